@@ -1,0 +1,363 @@
+"""Experiments: fan each `experiments:` block of the config out into runs.
+
+A block names one or more substrates, a number of seeds, how many hours to simulate, what to record,
+an optional `set:` (fixed model-parameter overrides) and an optional `grid:` (model parameter ->
+list of levels; the runs cover the cartesian product of the grid levels). Each run is one
+simulation and one netCDF file, `results/{experiment}/runs/{name}.nc`, whose stem spells out what
+makes it different, e.g. `33kPa_Fmax-2100_seed3`.
+
+This module only reads the config: the workflow (Snakefile, workflow/scripts/) and notebooks use it
+to enumerate runs and to label them in tables; it never imports the simulator.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+__all__ = [
+    "EXPERIMENT_KEYS",
+    "RECORD_MODES",
+    "Run",
+    "expand_experiments",
+    "experiment_runs",
+    "factors",
+    "find_run",
+    "format_level",
+    "group_column",
+    "level_label",
+    "meta_columns",
+    "record_frames",
+    "run_fingerprint",
+    "run_meta",
+    "snapshot_times",
+    "substrates_of",
+    "validate_experiments",
+]
+
+#: Keys an experiment block may have (`set` and `grid` are optional).
+EXPERIMENT_KEYS = ("substrate", "seeds", "hours", "record", "set", "grid")
+REQUIRED_KEYS = ("substrate", "seeds", "hours", "record")
+#: `record: full` keeps every `record_interval` frame; `snapshots` only the frames analysis reads.
+RECORD_MODES = ("full", "snapshots")
+
+# Experiment names and string levels become path components: keep them portable.
+_SAFE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+_SAFE_LEVEL = re.compile(r"^[A-Za-z0-9.+_-]+$")
+
+
+@dataclass(frozen=True)
+class Run:
+    """One simulation of an experiment.
+
+    experiment: name of the `experiments:` block.
+    substrate: name of the `substrates:` block.
+    seed: random seed (0 .. seeds-1).
+    grid: this run's grid levels, parameter -> value, in the block's grid order ({} without grid).
+    overrides: the block's `set:` merged with `grid` (grid wins), handed to the simulator.
+    hours: simulated time (h).
+    record: 'full' or 'snapshots'.
+    name: file stem, e.g. `33kPa_Fmax-2100_seed3`.
+    path: `results/{experiment}/runs/{name}.nc`.
+    """
+
+    experiment: str
+    substrate: str
+    seed: int
+    grid: dict = field(hash=False)
+    overrides: dict = field(hash=False)
+    hours: float
+    record: str
+    name: str
+    path: str
+
+
+def _config_error(message: str) -> Exception:
+    # Imported late so that enumerating runs works without the simulator layers.
+    from leadercells import ConfigError
+
+    return ConfigError(message)
+
+
+def format_level(value: Any) -> str:
+    """A level as it appears in a file name: 2100.0 -> '2100', 0.5 -> '0.5', True -> 'true'."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if value.is_integer() and abs(value) < 1e15:
+            return str(int(value))
+        return repr(value)
+    return str(value)
+
+
+def substrates_of(block: Mapping) -> list[str]:
+    """The block's `substrate:` as a list."""
+    sub = block["substrate"]
+    return [sub] if isinstance(sub, str) else list(sub)
+
+
+def _grid_points(block: Mapping) -> list[dict]:
+    grid = block.get("grid") or {}
+    keys = list(grid)
+    return [dict(zip(keys, levels)) for levels in itertools.product(*(grid[k] for k in keys))]
+
+
+def _run_name(substrate: str, grid: Mapping, seed: int) -> str:
+    parts = [substrate] + [f"{k}-{format_level(v)}" for k, v in grid.items()] + [f"seed{seed}"]
+    return "_".join(parts)
+
+
+def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
+    """The runs of one experiment block: substrate x grid x seed, in that nesting order."""
+    block = config["experiments"][experiment]
+    fixed = dict(block.get("set") or {})
+    runs = []
+    for substrate in substrates_of(block):
+        for point in _grid_points(block):
+            for seed in range(int(block["seeds"])):
+                name = _run_name(substrate, point, seed)
+                runs.append(Run(
+                    experiment=experiment,
+                    substrate=substrate,
+                    seed=seed,
+                    grid=dict(point),
+                    overrides={**fixed, **point},
+                    hours=float(block["hours"]),
+                    record=block["record"],
+                    name=name,
+                    path=f"results/{experiment}/runs/{name}.nc",
+                ))
+    return runs
+
+
+def expand_experiments(config: Mapping) -> list[Run]:
+    """Every run of every experiment block, in config order."""
+    return [run for exp in (config.get("experiments") or {}) for run in experiment_runs(config, exp)]
+
+
+def find_run(config: Mapping, experiment: str, name: str) -> Run:
+    """The run of `experiment` whose file stem is `name` (KeyError if there is none)."""
+    for run in experiment_runs(config, experiment):
+        if run.name == name:
+            return run
+    raise KeyError(f"experiment {experiment!r} has no run named {name!r}")
+
+
+def snapshot_times(config: Mapping, hours: float) -> list[float]:
+    """Frames for `record: snapshots`: what the 16 h measurements read, plus the last frame.
+
+    [0, measure_time - piv_interval, measure_time], and `hours` if the run goes on longer.
+    """
+    analysis = config["analysis"]
+    t = float(analysis["measure_time"])
+    times = [0.0, t - float(analysis["piv_interval"]), t]
+    if hours > t:
+        times.append(float(hours))
+    return times
+
+
+def record_frames(run: Run, config: Mapping) -> str | list[float]:
+    """The `record=` argument of `leadercells.simulate` for this run."""
+    return "full" if run.record == "full" else snapshot_times(config, run.hours)
+
+
+def run_fingerprint(run: Run, config: Mapping) -> dict:
+    """Everything in the config that decides this run's file (the workflow's rerun trigger).
+
+    The model block, the substrate block, the overrides, seed, hours and the recorded frames: a
+    config change reruns exactly the runs it touches.
+    """
+    return {
+        "model": dict(config.get("model") or {}),
+        "substrate": {run.substrate: dict(config["substrates"][run.substrate])},
+        "overrides": dict(run.overrides),
+        "seed": run.seed,
+        "hours": run.hours,
+        "record": record_frames(run, config),
+    }
+
+
+def factors(config: Mapping, experiment: str) -> list[str]:
+    """What varies between the runs of an experiment besides the seed.
+
+    'substrate' if the block names more than one, then the grid keys in order.
+    """
+    block = config["experiments"][experiment]
+    out = ["substrate"] if len(substrates_of(block)) > 1 else []
+    return out + list(block.get("grid") or {})
+
+
+def group_column(config: Mapping, experiment: str) -> str:
+    """The summary column that tells the groups apart for statistics and box plots.
+
+    The single varying factor; 'level' (the combined label) if several vary; 'substrate' if
+    nothing but the seed varies.
+    """
+    f = factors(config, experiment)
+    if len(f) == 1:
+        return f[0]
+    return "level" if f else "substrate"
+
+
+def level_label(run: Run, config: Mapping) -> str:
+    """The combined level of a run, e.g. 'Fmax=2100, Fcable=800' or '21kPa, beta=30'."""
+    parts = []
+    for key in factors(config, run.experiment):
+        parts.append(run.substrate if key == "substrate" else f"{key}={format_level(run.grid[key])}")
+    return ", ".join(parts) if parts else run.substrate
+
+
+def meta_columns(config: Mapping, experiment: str) -> list[str]:
+    """The identifying (non-measurement) columns of `results/{experiment}/summary.csv`."""
+    block = config["experiments"][experiment]
+    cols = ["experiment", "substrate", "seed", "run"] + list(block.get("grid") or {})
+    if group_column(config, experiment) == "level":
+        cols.append("level")
+    return cols
+
+
+def run_meta(run: Run, config: Mapping) -> dict:
+    """The identifying columns of this run's summary row (see `meta_columns`)."""
+    row = {"experiment": run.experiment, "substrate": run.substrate, "seed": run.seed,
+           "run": run.name, **run.grid}
+    if group_column(config, run.experiment) == "level":
+        row["level"] = level_label(run, config)
+    return row
+
+
+# ---------------------------------------------------------------------------------------------
+# Validation
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _describe(v: Any) -> str:
+    return f"{v!r} ({type(v).__name__})"
+
+
+def _check_block_shape(exp: str, block: Any, substrates: Mapping, measure_time: float) -> None:
+    where = f"experiments.{exp}"
+    if not _SAFE.match(str(exp)):
+        raise _config_error(f"{where}: the experiment name must match {_SAFE.pattern} "
+                            "(it becomes a directory name)")
+    if not isinstance(block, Mapping):
+        raise _config_error(f"{where}: expected a mapping of {', '.join(EXPERIMENT_KEYS)}, "
+                            f"got {_describe(block)}")
+    for key in block:
+        if key not in EXPERIMENT_KEYS:
+            raise _config_error(f"{where}.{key}: unknown experiment key {key!r} "
+                                f"(allowed: {', '.join(EXPERIMENT_KEYS)})")
+    for key in REQUIRED_KEYS:
+        if key not in block:
+            raise _config_error(f"{where}.{key}: missing (required: {', '.join(REQUIRED_KEYS)})")
+
+    sub = block["substrate"]
+    subs = [sub] if isinstance(sub, str) else sub
+    if not isinstance(subs, list) or not subs or not all(isinstance(s, str) for s in subs):
+        raise _config_error(f"{where}.substrate: expected a substrate name or a non-empty list of "
+                            f"them, got {_describe(sub)}")
+    for s in subs:
+        if not _SAFE.match(s):
+            raise _config_error(f"{where}.substrate: the substrate name {s!r} must match "
+                                f"{_SAFE.pattern} (it starts every run's file name)")
+        if s not in substrates:
+            raise _config_error(f"{where}.substrate: {s!r} is not under substrates: "
+                                f"(known: {', '.join(substrates) or 'none'})")
+    if len(set(subs)) != len(subs):
+        raise _config_error(f"{where}.substrate: lists a substrate twice: {subs}")
+
+    seeds = block["seeds"]
+    if not isinstance(seeds, int) or isinstance(seeds, bool) or seeds < 1:
+        raise _config_error(f"{where}.seeds: expected an integer >= 1, got {_describe(seeds)}")
+
+    hours = block["hours"]
+    if not _is_number(hours) or hours <= 0:
+        raise _config_error(f"{where}.hours: expected a number of hours > 0, got {_describe(hours)}")
+    if hours < measure_time:
+        raise _config_error(f"{where}.hours: {hours} h is shorter than analysis.measure_time = "
+                            f"{measure_time} h, which the measurements read")
+
+    if block["record"] not in RECORD_MODES:
+        raise _config_error(f"{where}.record: expected one of {', '.join(RECORD_MODES)}, "
+                            f"got {_describe(block['record'])}")
+
+
+def _check_overrides(exp: str, block: Mapping, model_keys) -> None:
+    where = f"experiments.{exp}"
+    fixed = block.get("set")
+    if fixed is None:
+        fixed = {}
+    if not isinstance(fixed, Mapping):
+        raise _config_error(f"{where}.set: expected a mapping of parameter -> value, "
+                            f"got {_describe(fixed)}")
+    for key in fixed:
+        if key not in model_keys:
+            raise _config_error(f"{where}.set.{key}: {key!r} is not a model parameter "
+                                "(see leadercells.params.MODEL_KEYS)")
+
+    grid = block.get("grid")
+    if grid is None:
+        grid = {}
+    if not isinstance(grid, Mapping):
+        raise _config_error(f"{where}.grid: expected a mapping of parameter -> list of levels, "
+                            f"got {_describe(grid)}")
+    for key, levels in grid.items():
+        if key not in model_keys:
+            raise _config_error(f"{where}.grid.{key}: {key!r} is not a model parameter "
+                                "(see leadercells.params.MODEL_KEYS)")
+        if key in fixed:
+            raise _config_error(f"{where}.grid.{key}: {key!r} is both in set: and in grid:")
+        if not isinstance(levels, list) or not levels:
+            raise _config_error(f"{where}.grid.{key}: expected a non-empty list of levels, "
+                                f"got {_describe(levels)}")
+        for level in levels:
+            if not (_is_number(level) or isinstance(level, (str, bool))):
+                raise _config_error(f"{where}.grid.{key}: levels must be numbers or strings, "
+                                    f"got {_describe(level)}")
+            if not _SAFE_LEVEL.match(format_level(level)):
+                raise _config_error(f"{where}.grid.{key}: level {level!r} cannot go into a file "
+                                    f"name (allowed characters: {_SAFE_LEVEL.pattern})")
+        shown = [format_level(v) for v in levels]
+        if len(set(shown)) != len(shown):
+            raise _config_error(f"{where}.grid.{key}: levels repeat once written as names: {shown}")
+
+
+def validate_experiments(config: Mapping) -> None:
+    """Check every experiment block; raise `leadercells.ConfigError` naming the offending key.
+
+    Structure (keys, seeds, hours, record, substrates), that every `set:`/`grid:` key is in
+    `leadercells.params.MODEL_KEYS`, and that every substrate x grid combination resolves: each is
+    handed to `leadercells.resolve_params`, which type-checks the values (a string level for a
+    numeric parameter fails here, before any job starts).
+    """
+    from leadercells import resolve_params
+    from leadercells.params import MODEL_KEYS
+
+    experiments = config.get("experiments")
+    if not isinstance(experiments, Mapping) or not experiments:
+        raise _config_error("experiments: expected a non-empty mapping of experiment name -> block")
+    substrates = config.get("substrates") or {}
+    try:
+        measure_time = float(config["analysis"]["measure_time"])
+    except (KeyError, TypeError, ValueError):
+        raise _config_error("analysis.measure_time: missing or not a number") from None
+
+    ConfigError = type(_config_error(""))
+    for exp, block in experiments.items():
+        _check_block_shape(exp, block, substrates, measure_time)
+        _check_overrides(exp, block, MODEL_KEYS)
+        fixed = dict(block.get("set") or {})
+        for substrate in substrates_of(block):
+            for point in _grid_points(block):
+                try:
+                    resolve_params(config, substrate, {**fixed, **point})
+                except ConfigError as err:
+                    where = ", ".join([f"substrate {substrate}"]
+                                      + [f"{k}={v!r}" for k, v in point.items()])
+                    key = next((k for k in point if k in str(err)), None)
+                    prefix = f"experiments.{exp}.grid.{key}" if key else f"experiments.{exp}"
+                    raise _config_error(f"{prefix} ({where}): {err}") from err

@@ -1,0 +1,245 @@
+"""Geometry shared by the simulator and the measurements (base layer).
+
+Sector neighbours, the alpha-shape border loop, its signed curvature and normals, polygons.
+All functions take plain arrays; positions in um. No Python loop over cells or loop vertices
+(pinch vertices of the alpha shape, usually none, are resolved in a loop over those only).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import Delaunay, cKDTree
+
+N_SECTORS = 6
+
+
+# --- neighbours --------------------------------------------------------------------------------
+
+def candidate_pairs(xy: np.ndarray, radius: float) -> np.ndarray:
+    """(P, 2) int array of unordered pairs i < j closer than `radius` (um)."""
+    if len(xy) < 2:
+        return np.empty((0, 2), dtype=np.intp)
+    return cKDTree(xy).query_pairs(radius, output_type="ndarray")
+
+
+def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = None) -> np.ndarray:
+    """Nearest cell in each lab-frame 60-degree sector within `r_cut`.
+
+    xy: (N, 2) um. pairs: optional (P, 2) candidate pairs (a superset of the pairs within r_cut,
+    e.g. a Verlet list). Returns (N, 6) int array, column s = sector [60 s, 60 (s+1)) degrees of the
+    direction from i to j, -1 where the sector is empty. Ties go to the higher pair index.
+    """
+    n = len(xy)
+    out = np.full(n * N_SECTORS, -1, dtype=np.intp)
+    if pairs is None:
+        pairs = candidate_pairs(xy, r_cut)
+    if len(pairs) == 0:
+        return out.reshape(n, N_SECTORS)
+    i = np.concatenate([pairs[:, 0], pairs[:, 1]])
+    j = np.concatenate([pairs[:, 1], pairs[:, 0]])
+    d = xy[j] - xy[i]
+    r = np.hypot(d[:, 0], d[:, 1])
+    keep = r < r_cut
+    i, j, d, r = i[keep], j[keep], d[keep], r[keep]
+    ang = np.arctan2(d[:, 1], d[:, 0])  # (-pi, pi]
+    sector = np.floor(ang / (np.pi / 3.0)).astype(np.intp) % N_SECTORS
+    key = i * N_SECTORS + sector
+    best = np.full(n * N_SECTORS, np.inf)
+    np.minimum.at(best, key, r)
+    win = r == best[key]
+    out[key[win]] = j[win]
+    return out.reshape(n, N_SECTORS)
+
+
+def delaunay_edges(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unique undirected Delaunay edges (E, 2) and the triangles (T, 3) oriented counter-clockwise."""
+    tri = Delaunay(xy).simplices.astype(np.intp)
+    a, b, c = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    flip = cross < 0
+    tri[flip, 1], tri[flip, 2] = tri[flip, 2].copy(), tri[flip, 1].copy()
+    e = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+    e = np.unique(np.sort(e, axis=1), axis=0)
+    return e, tri
+
+
+def padded_lists(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:
+    """Directed pairs i -> j as an (n, K) array of j per row, padded with -1."""
+    if len(i) == 0:
+        return np.full((n, 1), -1, dtype=np.intp)
+    order = np.argsort(i, kind="stable")
+    i, j = i[order], j[order]
+    counts = np.bincount(i, minlength=n)
+    k = max(int(counts.max()), 1)
+    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    col = np.arange(len(i)) - start[i]
+    out = np.full((n, k), -1, dtype=np.intp)
+    out[i, col] = j
+    return out
+
+
+# --- the border loop -----------------------------------------------------------------------------
+
+def alpha_shape_loops(xy: np.ndarray, edge_max: float):
+    """Boundary loops of the alpha shape and the sheet's connected components.
+
+    Delaunay triangles with an edge longer than `edge_max` (um) are dropped; the directed edges of
+    the kept counter-clockwise triangles whose reverse is not kept are the boundary, so every loop
+    keeps the sheet on its left: outer loops run counter-clockwise, holes clockwise.
+    Returns (loops, labels): loops is a list of (L,) index arrays in traversal order, sorted by
+    decreasing signed area (the first is the outer border of the largest piece); labels (N,) are
+    connected-component labels over Delaunay edges no longer than edge_max.
+    """
+    n = len(xy)
+    if n < 3:
+        return [], np.arange(n)
+    edges, tri = delaunay_edges(xy)
+    elen = np.hypot(*(xy[edges[:, 0]] - xy[edges[:, 1]]).T)
+    short = edges[elen <= edge_max]
+    graph = coo_matrix((np.ones(len(short)), (short[:, 0], short[:, 1])), shape=(n, n))
+    _, labels = connected_components(graph, directed=False)
+
+    side = lambda u, w: np.hypot(*(xy[tri[:, u]] - xy[tri[:, w]]).T)  # noqa: E731
+    kept = tri[(side(0, 1) <= edge_max) & (side(1, 2) <= edge_max) & (side(2, 0) <= edge_max)]
+    if len(kept) == 0:
+        return [], labels
+    src = np.concatenate([kept[:, 0], kept[:, 1], kept[:, 2]])
+    dst = np.concatenate([kept[:, 1], kept[:, 2], kept[:, 0]])
+    fwd = src * n + dst
+    rev = dst * n + src
+    bnd = ~np.isin(fwd, rev)
+    src, dst = src[bnd], dst[bnd]
+    m = len(src)
+    # successor edge of edge e = (a -> b): the boundary edge leaving b
+    order = np.argsort(src, kind="stable")
+    out_count = np.bincount(src, minlength=n)
+    first_out = np.concatenate([[0], np.cumsum(out_count)[:-1]])
+    succ = order[first_out[dst]]
+    pinch = np.flatnonzero(out_count[dst] > 1)
+    for e in pinch:  # rare: pick the out-edge with the smallest clockwise turn from the way back
+        b = dst[e]
+        cand = order[first_out[b]:first_out[b] + out_count[b]]
+        back = np.arctan2(*(xy[src[e]] - xy[b])[::-1])
+        ahead = np.arctan2(xy[dst[cand], 1] - xy[b, 1], xy[dst[cand], 0] - xy[b, 0])
+        succ[e] = cand[np.argmin((back - ahead) % (2 * np.pi))]
+    cyc_graph = coo_matrix((np.ones(m), (np.arange(m), succ)), shape=(m, m))
+    ncyc, cyc = connected_components(cyc_graph, directed=True, connection="strong")
+    loops = []
+    for c in range(ncyc):  # one iteration per loop (a handful), not per cell
+        members = np.flatnonzero(cyc == c)
+        if len(members) < 3:
+            continue
+        loops.append(src[_cycle_order(members, succ)])
+    loops.sort(key=lambda lp: -polygon_area(xy[lp]))
+    return loops, labels
+
+
+def _cycle_order(members: np.ndarray, succ: np.ndarray) -> np.ndarray:
+    """Edges of one permutation cycle in traversal order from members[0].
+
+    Wyllie list ranking by pointer jumping: rank[e] = steps from the start, in log2(L) vector
+    passes (no loop over edges).
+    """
+    m = len(members)
+    local = np.full(len(succ), -1, dtype=np.intp)
+    local[members] = np.arange(m)
+    nxt = local[succ[members]]
+    ptr = np.empty(m, dtype=np.intp)
+    ptr[nxt] = np.arange(m)          # predecessor
+    ptr[0] = 0                       # cut the cycle at the start
+    rank = np.ones(m, dtype=np.intp)
+    rank[0] = 0
+    for _ in range(int(np.ceil(np.log2(max(m, 2))))):
+        rank = rank + rank[ptr]
+        ptr = ptr[ptr]
+    out = np.empty(m, dtype=np.intp)
+    out[rank] = members
+    return out
+
+
+# --- curvature, normals, polygons ----------------------------------------------------------------
+
+def circle_curvature(loop_xy: np.ndarray, k: int = 1) -> np.ndarray:
+    """Signed curvature (1/um) from the circle through (i-k, i, i+k) of a closed loop.
+
+    loop_xy: (L, 2) counter-clockwise. Convex (left) turns are negative: a circle of radius R gives
+    -1/R at every vertex; a notch (right turn) is positive. Degenerate triples give 0.
+    """
+    a = np.roll(loop_xy, k, axis=0)
+    c = np.roll(loop_xy, -k, axis=0)
+    u, w = loop_xy - a, c - loop_xy
+    cross = u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
+    denom = np.hypot(*u.T) * np.hypot(*w.T) * np.hypot(*(c - a).T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(denom > 0, -2.0 * cross / denom, 0.0)
+    return h
+
+
+def tangent_curvature(loop_xy: np.ndarray) -> np.ndarray:
+    """Signed curvature (1/um) from the turn of the tangent between i-1 and i+1 over the arc.
+
+    The tangent at i is the direction of x_{i+1} - x_{i-1}; H_i = -(angle from t_{i-1} to t_{i+1})
+    / (|x_i - x_{i-1}| + |x_{i+1} - x_i|). Sign convention as `circle_curvature`.
+    """
+    t = np.roll(loop_xy, -1, axis=0) - np.roll(loop_xy, 1, axis=0)
+    tp, tn = np.roll(t, 1, axis=0), np.roll(t, -1, axis=0)
+    turn = np.arctan2(tp[:, 0] * tn[:, 1] - tp[:, 1] * tn[:, 0], (tp * tn).sum(axis=1))
+    seg = np.hypot(*(loop_xy - np.roll(loop_xy, 1, axis=0)).T)
+    arc = seg + np.roll(seg, -1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(arc > 0, -turn / arc, 0.0)
+
+
+def smooth_circular(values: np.ndarray, width: int) -> np.ndarray:
+    """Centred moving average over `width` loop cells (rounded up to odd), wrapping around."""
+    if width <= 1 or len(values) < 3:
+        return values
+    half = min(width // 2, (len(values) - 1) // 2)
+    padded = np.concatenate([values[-half:], values, values[:half]])
+    csum = np.concatenate([[0.0], np.cumsum(padded)])
+    return (csum[2 * half + 1:] - csum[:-2 * half - 1]) / (2 * half + 1)
+
+
+def outward_normals(loop_xy: np.ndarray) -> np.ndarray:
+    """(L, 2) outward unit normals of a counter-clockwise loop from the tangent x_{i+1} - x_{i-1}."""
+    t = np.roll(loop_xy, -1, axis=0) - np.roll(loop_xy, 1, axis=0)
+    norm = np.hypot(*t.T)
+    norm[norm == 0] = 1.0
+    return np.stack([t[:, 1], -t[:, 0]], axis=1) / norm[:, None]
+
+
+def second_derivative_along(values: np.ndarray, loop_xy: np.ndarray) -> np.ndarray:
+    """d2(values)/ds2 along a closed loop by non-uniform central differences (s = arc length, um)."""
+    hm = np.hypot(*(loop_xy - np.roll(loop_xy, 1, axis=0)).T)
+    hp = np.roll(hm, -1)
+    vm, vp = np.roll(values, 1), np.roll(values, -1)
+    denom = hm * hp * (hm + hp)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d2 = 2.0 * (hm * vp - (hm + hp) * values + hp * vm) / denom
+    return np.where(denom > 0, d2, 0.0)
+
+
+def polygon_area(loop_xy: np.ndarray) -> float:
+    """Signed shoelace area (um^2) of a closed polygon (L, 2); positive when counter-clockwise."""
+    if len(loop_xy) < 3:
+        return 0.0
+    x, y = loop_xy[:, 0], loop_xy[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def distance_to_polyline(points: np.ndarray, loop_xy: np.ndarray, chunk: int = 4096) -> np.ndarray:
+    """(M,) distance (um) from each point to the closed polyline through loop_xy (L, 2)."""
+    a = loop_xy
+    b = np.roll(loop_xy, -1, axis=0)
+    ab = b - a
+    ab2 = (ab ** 2).sum(axis=1)
+    ab2[ab2 == 0] = 1.0
+    out = np.empty(len(points))
+    for s in range(0, len(points), chunk):  # chunks of points bound memory, not a per-cell loop
+        p = points[s:s + chunk, None, :]
+        tpar = np.clip(((p - a) * ab).sum(axis=2) / ab2, 0.0, 1.0)
+        d = p - (a + tpar[..., None] * ab)
+        out[s:s + chunk] = np.sqrt((d ** 2).sum(axis=2).min(axis=1))
+    return out

@@ -1,0 +1,69 @@
+"""Time integrators for dv/dt = -c v + R(x, v), dx/dt = v. They know no biology.
+
+c: (N,) linear rate (1/h); R: (N, 2) the rest of the acceleration (um/h^2), evaluated at the
+start of the step with the noise of the step start. `rest_fn(x, v)` re-evaluates R at other
+(x, v) with neighbours, border and the end-of-step noise held fixed (used by `heun`).
+All return (x_new, v_new).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+RestFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+def _phi(c: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """exp(-c dt), phi1 = (1 - e^{-c dt})/c, phi2 = (dt - phi1)/c, stable as c -> 0."""
+    cdt = c * dt
+    e = np.exp(-cdt)
+    small = cdt < 1e-8
+    safe = np.where(small, 1.0, c)
+    phi1 = np.where(small, dt * (1 - 0.5 * cdt), -np.expm1(-cdt) / safe)
+    phi2 = np.where(small, 0.5 * dt * dt * (1 - cdt / 3.0), (dt - phi1) / safe)
+    return e, phi1, phi2
+
+
+def exponential(x, v, c, R, dt: float, rest_fn: RestFn | None = None):
+    """Exponential Euler: the -c v part exact over the step, R held fixed.
+
+    v(dt) = v e^{-c dt} + R phi1;  x(dt) = x + v phi1 + R phi2 (exact for constant R).
+    Unconditionally stable for the linear part; |v| contracts whenever |R| does.
+    """
+    e, phi1, phi2 = _phi(np.asarray(c, dtype=float), dt)
+    return x + v * phi1[:, None] + R * phi2[:, None], v * e[:, None] + R * phi1[:, None]
+
+
+def euler_maruyama(x, v, c, R, dt: float, rest_fn: RestFn | None = None):
+    """Explicit Euler(-Maruyama): x += v dt, v += (-c v + R) dt. Stable for dt < 2 / lambda_max."""
+    a = -np.asarray(c)[:, None] * v + R
+    return x + dt * v, v + dt * a
+
+
+def heun(x, v, c, R, dt: float, rest_fn: RestFn | None = None):
+    """Stochastic Heun (explicit trapezoid): second order in the deterministic part.
+
+    Predictor: Euler; corrector: average of the slopes at the start and at the predictor, the
+    second evaluated by rest_fn with the end-of-step noise (trapezoidal noise integral).
+    """
+    c = np.asarray(c)[:, None]
+    a0 = -c * v + R
+    xp, vp = x + dt * v, v + dt * a0
+    R1 = rest_fn(xp, vp) if rest_fn is not None else R
+    a1 = -c * vp + R1
+    return x + 0.5 * dt * (v + vp), v + 0.5 * dt * (a0 + a1)
+
+
+SCHEMES = {"exponential": exponential, "euler_maruyama": euler_maruyama, "heun": heun}
+
+
+def stability_bound(scheme: str, lambda_max: float) -> float | None:
+    """Largest stable dt (h) of the linear part for a stiffest rate lambda_max (1/h), or None.
+
+    Euler and Heun on the real-negative axis: dt < 2 / lambda_max. Exponential: no linear bound.
+    """
+    if scheme in ("euler_maruyama", "heun"):
+        return 2.0 / lambda_max
+    return None

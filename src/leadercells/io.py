@@ -1,0 +1,44 @@
+"""Reading and writing run files (netCDF via xarray), whole or not at all."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import xarray as xr
+
+FIELDS_FLOAT = ("x", "y", "vx", "vy", "H", "density")
+
+
+def encoding_for(ds: xr.Dataset) -> dict:
+    """zlib compression for every variable; float32 fields stay float32."""
+    enc = {}
+    for name, var in ds.data_vars.items():
+        e = {"zlib": True, "complevel": 4}
+        if var.dims == ("time", "cell"):
+            e["chunksizes"] = (1, max(1, var.shape[1]))
+        enc[name] = e
+    return enc
+
+
+def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
+    """Write `ds` to `path` atomically: a temporary file in the same folder, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding_for(ds))
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    return path
+
+
+def read_dataset(path: str | os.PathLike) -> xr.Dataset:
+    """Open a run file and load it into memory (the file is closed on return)."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()

@@ -1,0 +1,273 @@
+"""The time loop: seeding, neighbours, density, border, forces, one integrator step, the guard,
+noise, division, recording. Returns an `xarray.Dataset` following docs/netcdf.md.
+"""
+
+from __future__ import annotations
+
+import sys
+import time as _time
+import warnings
+import zlib
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from . import __version__, integrators
+from .model import border as border_mod
+from .model import forces
+from .model.density import local_density
+from .model.division import divide, dividing_cells
+from .model.neighbours import extend_for_division, find_neighbours
+from .model.seeding import seed_monolayer
+from .params import ConfigError, Params, resolve_params
+
+
+class NumericalInstability(RuntimeError):
+    """A run went unstable: the message names the step, time, dt, displacement and a dt to try."""
+
+
+def rng_streams(seed: int, substrate: str, stream: int = 0) -> dict[str, np.random.Generator]:
+    """Independent generators for seeding, noise and division, keyed by (seed, substrate, stream)."""
+    ss = np.random.SeedSequence(entropy=int(seed),
+                                spawn_key=(zlib.crc32(substrate.encode()), int(stream)))
+    seeding, noise, division = ss.spawn(3)
+    return {"seeding": np.random.default_rng(seeding), "noise": np.random.default_rng(noise),
+            "division": np.random.default_rng(division)}
+
+
+def stiffest_rate(p: Params) -> float:
+    """alpha + 2 beta (1/h): the largest eigenvalue of friction + alignment (MODEL.md section 8)."""
+    return p.alpha + 2.0 * p.beta
+
+
+def check_time_step(p: Params) -> None:
+    """Warn when dt exceeds the known linear stability bound of the scheme."""
+    bound = integrators.stability_bound(p.integrator, stiffest_rate(p))
+    if bound is not None and p.dt > bound:
+        warnings.warn(f"dt = {p.dt:.4g} h exceeds the {p.integrator} stability bound "
+                      f"2/(alpha + 2 beta) = {bound:.4g} h; expect a blow-up. Use dt <= "
+                      f"{0.9 * bound:.4g} h or integrator: exponential", RuntimeWarning,
+                      stacklevel=3)
+
+
+@dataclass
+class _Recorder:
+    frame_steps: set
+    frames: list = field(default_factory=list)
+    summary: list = field(default_factory=list)
+    lineage_parent: list = field(default_factory=list)  # in id order: parents of ids
+    lineage_birth: list = field(default_factory=list)
+
+    def frame(self, t, st, rho, loop, H, detached):
+        n = st.n
+        border = np.zeros(n, dtype=np.int8)
+        border[loop] = 1
+        rank = np.full(n, -1, dtype=np.int16)
+        rank[loop[::-1]] = np.arange(len(loop))[::-1]  # first visit wins for a pinch cell
+        Hc = np.full(n, np.nan, dtype=np.float32)
+        Hc[loop] = H
+        lead = np.zeros(n, dtype=np.int8)
+        lead[loop] = H < -self.p_Hmax
+        self.frames.append(dict(t=t, ids=st.ids.copy(), x=st.x.astype(np.float32),
+                                v=st.v.astype(np.float32), border=border, rank=rank,
+                                leader=lead, detached=detached.astype(np.int8), H=Hc,
+                                density=rho.astype(np.float32)))
+
+
+def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
+             config: Mapping | str | None = None, overrides: Mapping[str, Any] | None = None,
+             record: str | Sequence[float] = "full", stream: int = 0, progress: bool = False,
+             params: Params | None = None) -> xr.Dataset:
+    """Simulate one monolayer and return its Dataset (docs/netcdf.md).
+
+    substrate: a key of the config's `substrates:`; seed, stream: the random streams; hours: the
+    simulated time (h); config: a path or dict (default config/config.yaml); overrides: parameter
+    values that win over the config; record: "full" (frames every record_interval) or "snapshots"
+    is not accepted here - pass the frame times (h) as a list; params: a resolved Params that
+    replaces config/overrides. Raises ConfigError before any work on bad input, and
+    NumericalInstability if the run goes unstable.
+    """
+    p = params if params is not None else resolve_params(config, substrate, overrides)
+    if not isinstance(hours, (int, float)) or isinstance(hours, bool) or not hours > 0:
+        raise ConfigError(f"hours: expected a number > 0, got {hours!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ConfigError(f"seed: expected an integer >= 0, got {seed!r}")
+    n_steps = int(round(hours / p.dt))
+    if abs(n_steps * p.dt - hours) > 1e-6 * max(1.0, hours):
+        raise ConfigError(f"hours: expected a whole multiple of dt = {p.dt:.6g} h, got {hours!r}")
+    every = int(round(p.record_interval / p.dt))
+    if isinstance(record, str):
+        if record != "full":
+            raise ConfigError(f"record: expected 'full' or a list of frame times (h), got {record!r}")
+        frame_steps = set(range(0, n_steps + 1, every))
+    else:
+        times = [float(t) for t in record]
+        bad = [t for t in times if t < 0 or t > hours + 1e-9 or
+               abs(round(t / p.dt) * p.dt - t) > 1e-6]
+        if bad:
+            raise ConfigError(f"record: expected frame times on the dt grid within [0, {hours}] h, "
+                              f"got {bad[0]!r}")
+        frame_steps = {int(round(t / p.dt)) for t in times}
+    check_time_step(p)
+    return _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps,
+                "full" if isinstance(record, str) else "snapshots", progress)
+
+
+def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress):
+    rngs = rng_streams(seed, substrate, stream)
+    st = seed_monolayer(p, rngs["seeding"])
+    spacing = forces.equilibrium_distance(p)
+    max_disp_allowed = p.max_step_fraction * spacing
+    step_fn = integrators.SCHEMES[p.integrator]
+    decay = np.exp(-p.dt / p.tau)
+    kick = np.sqrt((1.0 - decay ** 2) / (2.0 * p.tau))
+
+    rec = _Recorder(frame_steps)
+    rec.p_Hmax = p.Hmax
+    rec.lineage_parent.append(st.parent.copy())
+    rec.lineage_birth.append(st.birth.copy())
+    cache = None
+    brd = None
+    rho = None
+    max_disp = 0.0
+    clipped = 0
+    t0 = _time.perf_counter()
+    last_print = t0
+    for step in range(n_steps + 1):
+        t = step * p.dt
+        st.t = t
+        if brd is None or step % p.border_interval == 0:
+            brd = border_mod.detect_border(st.x, p)
+        if rho is None or step % p.density_interval == 0 or len(rho) != st.n:
+            rho = local_density(st.x, p)
+        geo = border_mod.border_geometry(st.x, brd.loop, p)
+        if step in frame_steps:
+            rec.frame(t, st, rho, brd.loop, geo.H, brd.detached)
+        if step % every == 0:
+            lead = int(np.sum(geo.H < -p.Hmax))
+            rec.summary.append((t, st.n, len(brd.loop), lead, int(brd.detached.sum()), max_disp,
+                                float(np.hypot(*st.v.T).mean()), clipped))
+            max_disp, clipped = 0.0, 0
+        if step == n_steps:
+            break
+
+        nb, cache = find_neighbours(st.x, p, cache)
+        c = forces.linear_rate(nb, p)
+        sigma, n_clip = forces.noise_amplitude(rho, p)
+        clipped += n_clip
+        contour = forces.contour_force(st.n, brd.loop, geo.normals, geo.H, geo.d2H, p)
+        eta_next = st.eta * decay + kick * rngs["noise"].standard_normal(st.eta.shape)
+        R = forces.deterministic_rest(st.x, st.v, nb, contour, p) + sigma[:, None] * st.eta
+
+        def rest_fn(x, v, nb=nb, contour=contour, sigma=sigma, eta=eta_next):
+            return forces.deterministic_rest(x, v, nb, contour, p) + sigma[:, None] * eta
+
+        x_new, v_new = step_fn(st.x, st.v, c, R, p.dt, rest_fn)
+        disp = np.hypot(*(x_new - st.x).T).max(initial=0.0)
+        if not (np.isfinite(x_new).all() and np.isfinite(v_new).all()) or disp > max_disp_allowed:
+            _raise_instability(p, step, t, disp, max_disp_allowed, spacing, v_new)
+        max_disp = max(max_disp, disp)
+        st.x, st.v, st.eta = x_new, v_new, eta_next
+        st.t = t + p.dt
+
+        mothers = dividing_cells(rho, p.dt, p, rngs["division"])
+        if len(mothers):
+            n_before = st.n
+            mother_ids = st.ids[mothers]
+            st = divide(st, mothers, p, rngs["division"])
+            rec.lineage_parent.append(np.concatenate([mother_ids, mother_ids]))
+            rec.lineage_birth.append(np.full(2 * len(mothers), st.t))
+            cache = extend_for_division(cache, mothers, n_before)
+            rho = np.concatenate([rho, rho[mothers]])
+            brd = border_mod.Border(brd.loop, np.concatenate([brd.detached,
+                                                              brd.detached[mothers]]))
+        if progress and (_time.perf_counter() - last_print > 0.5 or step == n_steps - 1):
+            last_print = _time.perf_counter()
+            rate = (step + 1) / (last_print - t0)
+            sys.stderr.write(f"\r  t = {st.t:6.2f} / {n_steps * p.dt:.2f} h  cells {st.n:5d}  "
+                             f"{rate:7.1f} steps/s")
+            sys.stderr.flush()
+    wall = _time.perf_counter() - t0
+    if progress:
+        sys.stderr.write("\n")
+    return _to_dataset(rec, st, p, substrate, seed, stream, record_mode, n_steps, wall)
+
+
+def _raise_instability(p, step, t, disp, allowed, spacing, v_new):
+    finite = np.isfinite(v_new)
+    vmax = float(np.nanmax(np.abs(np.where(finite, v_new, np.nan)))) if finite.any() else np.nan
+    bound = integrators.stability_bound(p.integrator, stiffest_rate(p))
+    if bound is not None and p.dt > 0.9 * bound:
+        suggest = 0.9 * bound
+        why = (f"dt exceeds the {p.integrator} stability bound 2/(alpha + 2 beta) = {bound:.4g} h")
+    else:
+        suggest = p.dt * 0.5 * (allowed / disp if np.isfinite(disp) and disp > 0 else 1.0)
+        why = "cells move too far per step to resolve the pair force"
+    what = "non-finite positions or velocities" if not np.isfinite(disp) or not finite.all() \
+        else f"largest per-step displacement {disp:.3g} um > {p.max_step_fraction} x spacing " \
+             f"{spacing:.3g} um = {allowed:.3g} um"
+    raise NumericalInstability(
+        f"step {step + 1} (t = {t + p.dt:.4f} h), integrator {p.integrator}, dt = {p.dt:.4g} h: "
+        f"{what} (largest |v| {vmax:.3g} um/h); {why}. Try dt <= {suggest:.3g} h"
+        + ("" if p.integrator == "exponential" else " or integrator: exponential"))
+
+
+def _to_dataset(rec, st, p, substrate, seed, stream, record_mode, n_steps, wall) -> xr.Dataset:
+    n_ids = st.next_id
+    nf = len(rec.frames)
+    times = np.array([f["t"] for f in rec.frames])
+
+    def grid(name, dtype, fill, col=None):
+        a = np.full((nf, n_ids), fill, dtype=dtype)
+        for k, f in enumerate(rec.frames):
+            a[k, f["ids"]] = f[name] if col is None else f[name][:, col]
+        return a
+
+    parent = np.concatenate(rec.lineage_parent).astype(np.int64)
+    birth = np.concatenate(rec.lineage_birth).astype(float)
+    assert len(parent) == n_ids
+    summ = np.array(rec.summary, dtype=float)
+    fld = lambda a, units, long: (("time", "cell"), a, {"units": units, "long_name": long})  # noqa
+    cnt = lambda k, long: (("summary_time",), summ[:, k].astype(np.int32),  # noqa: E731
+                           {"units": "1", "long_name": long})
+    ds = xr.Dataset(
+        {
+            "x": fld(grid("x", np.float32, np.nan, 0), "um", "position x"),
+            "y": fld(grid("x", np.float32, np.nan, 1), "um", "position y"),
+            "vx": fld(grid("v", np.float32, np.nan, 0), "um/h", "velocity x"),
+            "vy": fld(grid("v", np.float32, np.nan, 1), "um/h", "velocity y"),
+            "border": fld(grid("border", np.int8, 0), "1", "on the outer border loop"),
+            "border_rank": fld(grid("rank", np.int16, -1), "1",
+                               "position on the counter-clockwise border loop (-1 off it)"),
+            "leader": fld(grid("leader", np.int8, 0), "1", "leader cell (H < -Hmax)"),
+            "detached": fld(grid("detached", np.int8, 0), "1", "not connected to the main sheet"),
+            "H": fld(grid("H", np.float32, np.nan), "1/um", "signed border curvature"),
+            "density": fld(grid("density", np.float32, np.nan), "1/um^2", "Gaussian density"),
+            "parent": (("cell",), parent, {"units": "1", "long_name": "mother id, -1 if seeded"}),
+            "birth_time": (("cell",), birth, {"units": "h", "long_name": "birth time"}),
+            "n_cells": cnt(1, "cells alive"),
+            "n_border": cnt(2, "border cells"),
+            "n_leaders": cnt(3, "leader cells"),
+            "n_detached": cnt(4, "detached cells"),
+            "max_step_displacement": (("summary_time",), summ[:, 5].astype(np.float32),
+                                      {"units": "um", "long_name":
+                                       "largest per-step displacement since the last summary"}),
+            "mean_speed": (("summary_time",), summ[:, 6].astype(np.float32),
+                           {"units": "um/h", "long_name": "mean cell speed"}),
+            "n_sigma_clipped": (("summary_time",), summ[:, 7].astype(np.int32),
+                                {"units": "1", "long_name":
+                                 "cell-steps with sigma(rho) clipped at 0 since the last summary"}),
+        },
+        coords={"time": ("time", times, {"units": "h", "long_name": "time"}),
+                "summary_time": ("summary_time", summ[:, 0], {"units": "h", "long_name": "time"}),
+                "cell": ("cell", np.arange(n_ids, dtype=np.int64), {"long_name": "cell id"})},
+        attrs={"params": p.to_json(), "substrate": substrate, "seed": seed, "stream": stream,
+               "integrator": p.integrator, "dt": p.dt, "record": record_mode,
+               "leadercells_version": __version__, "Conventions": "CF-1.8",
+               "wall_time_s": wall, "steps": n_steps,
+               "steps_per_s": n_steps / wall if wall > 0 else np.nan,
+               "title": f"leadercells monolayer, {substrate}, seed {seed}"},
+    )
+    return ds
