@@ -305,7 +305,15 @@ def measure_run(ds, t: float = 16.0, band: tuple[float, float] = (50.0, 100.0),
       n_band, n_piv_bins         cells / PIV bins entering the two band averages
       piv_dt_h          the PIV time step used (h)
     """
-    f0, fp, ft = frame(ds, 0.0, tol), frame(ds, t - piv_interval, tol), frame(ds, t, tol)
+    def get(when, role):
+        try:
+            return frame(ds, when, tol)
+        except ValueError as err:
+            raise ValueError(f"measure_run: {role} frame missing: {err}") from None
+
+    ft = get(t, "measurement")
+    f0 = get(0.0, "t = 0")
+    fp = get(t - piv_interval, "PIV (t - piv_interval)")
     if not fp["time"] < ft["time"]:
         raise ValueError(
             f"PIV frame for t - piv_interval = {t - piv_interval:.6g} h resolved to {fp['time']:.6g} h, "
