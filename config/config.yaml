@@ -5,7 +5,7 @@
 # experiment's `set:`/`grid:` may override any of them.
 model:
   neighbours: sectors          # sectors | delaunay
-  r_cut: 35.0                  # um, neighbour cutoff
+  r_cut: 45.0                  # um, neighbour cutoff (MODEL.md default 35; see docs/model.md)
   symmetric: false             # symmetrise the sector-neighbour relation
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells
@@ -15,7 +15,7 @@ model:
   curvature_stencil: 1         # loop cells each side for the circle through (i-k, i, i+k)
   curvature_smoothing: 0       # moving-average width over loop cells (0 = none)
   bending: true                # Eq 5 bending force on/off
-  border_edge_max: 35.0        # um, alpha-shape edge length for border detection
+  border_edge_max: 45.0        # um, alpha-shape edge length for border detection (= r_cut)
   division_distance: 5.0       # um, daughter separation
   division_clock: poisson      # poisson
   clip_density_ratio: false    # clip rho/rho0 to [0, 1] inside sigma(rho)
@@ -24,11 +24,11 @@ model:
   record_interval: 0.08333333333333333   # h (5 min)
   max_step_fraction: 0.5       # guard: largest per-step displacement / equilibrium spacing
   density_method: grid         # grid | pairs
-  density_grid: 4.0            # um, grid spacing for density_method: grid
-  density_interval: 1          # steps between density refreshes
-  border_interval: 1           # steps between border (alpha-shape) refreshes
+  density_grid: 8.0            # um, grid spacing for density_method: grid
+  density_interval: 5          # steps between density refreshes
+  border_interval: 5           # steps between border (alpha-shape) refreshes
   neighbour_skin: 0.0          # um, Verlet skin for reusing the candidate pair list (0 = rebuild each step)
-  seed_min_distance: 0.72      # RSA minimum distance as a fraction of the hexagonal spacing
+  seed_min_distance: 0.75      # RSA minimum distance as a fraction of the hexagonal spacing
   seed_relax_time: 0.0         # h of relaxation under F_int and friction after seeding
 
 # Table 2 (read through its page break) and Table 1 seeding, one block per substrate.

@@ -69,7 +69,7 @@ class Params:
     sigma_G: float = _f(35.0, "um, width of the Gaussian density kernel", 0.0, True)
     # MODEL.md knobs
     neighbours: str = _f("sectors", "sectors | delaunay")
-    r_cut: float = _f(35.0, "um, neighbour cutoff", 0.0, True)
+    r_cut: float = _f(45.0, "um, neighbour cutoff", 0.0, True)
     symmetric: bool = _f(False, "symmetrise the sector-neighbour relation")
     u1_sign: int = _f(-1, "-1 (U1 attractive, default) or +1 (Eq 2 as printed)")
     F0: float = _f(0.0, "um/h^2, Eq 6 force where H > 0")
@@ -79,7 +79,7 @@ class Params:
     curvature_stencil: int = _f(1, "loop cells each side in the curvature stencil", 1)
     curvature_smoothing: int = _f(0, "moving-average width over loop cells (0 = none)", 0)
     bending: bool = _f(True, "include the Eq 5 bending force")
-    border_edge_max: float = _f(35.0, "um, alpha-shape edge length for the border", 0.0, True)
+    border_edge_max: float = _f(45.0, "um, alpha-shape edge length for the border", 0.0, True)
     division_distance: float = _f(5.0, "um, separation of two daughters", 0.0, True)
     division_clock: str = _f("poisson", "poisson (probability dt/T(rho) per step)")
     clip_density_ratio: bool = _f(False, "clip rho/rho0 to [0, 1] in sigma(rho)")

@@ -4,6 +4,7 @@ noise, division, recording. Returns an `xarray.Dataset` following docs/netcdf.md
 
 from __future__ import annotations
 
+import copy
 import sys
 import time as _time
 import warnings
@@ -22,6 +23,7 @@ from .model.division import divide, dividing_cells
 from .model.neighbours import extend_for_division, find_neighbours
 from .model.seeding import seed_monolayer
 from .params import ConfigError, Params, resolve_params
+from .state import State
 
 
 class NumericalInstability(RuntimeError):
@@ -35,6 +37,15 @@ def rng_streams(seed: int, substrate: str, stream: int = 0) -> dict[str, np.rand
     seeding, noise, division = ss.spawn(3)
     return {"seeding": np.random.default_rng(seeding), "noise": np.random.default_rng(noise),
             "division": np.random.default_rng(division)}
+
+
+def ou_update(eta: np.ndarray, dt: float, tau: float, xi: np.ndarray) -> np.ndarray:
+    """Exact step of tau d eta = -eta dt + dW (Eq 4): stationary variance 1/(2 tau) per component.
+
+    eta <- eta exp(-dt/tau) + sqrt((1 - exp(-2 dt/tau)) / (2 tau)) xi, xi ~ N(0, 1).
+    """
+    decay = np.exp(-dt / tau)
+    return eta * decay + np.sqrt(-np.expm1(-2.0 * dt / tau) / (2.0 * tau)) * xi
 
 
 def stiffest_rate(p: Params) -> float:
@@ -79,14 +90,15 @@ class _Recorder:
 def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
              config: Mapping | str | None = None, overrides: Mapping[str, Any] | None = None,
              record: str | Sequence[float] = "full", stream: int = 0, progress: bool = False,
-             params: Params | None = None) -> xr.Dataset:
+             params: Params | None = None, initial: State | None = None) -> xr.Dataset:
     """Simulate one monolayer and return its Dataset (docs/netcdf.md).
 
     substrate: a key of the config's `substrates:`; seed, stream: the random streams; hours: the
     simulated time (h); config: a path or dict (default config/config.yaml); overrides: parameter
     values that win over the config; record: "full" (frames every record_interval) or "snapshots"
     is not accepted here - pass the frame times (h) as a list; params: a resolved Params that
-    replaces config/overrides. Raises ConfigError before any work on bad input, and
+    replaces config/overrides; initial: a State to start from instead of the Table 1 seeding
+    (its t must be 0). Raises ConfigError before any work on bad input, and
     NumericalInstability if the run goes unstable.
     """
     p = params if params is not None else resolve_params(config, substrate, overrides)
@@ -112,17 +124,16 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
         frame_steps = {int(round(t / p.dt)) for t in times}
     check_time_step(p)
     return _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps,
-                "full" if isinstance(record, str) else "snapshots", progress)
+                "full" if isinstance(record, str) else "snapshots", progress, initial)
 
 
-def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress):
+def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress,
+         initial=None):
     rngs = rng_streams(seed, substrate, stream)
-    st = seed_monolayer(p, rngs["seeding"])
+    st = seed_monolayer(p, rngs["seeding"]) if initial is None else copy.deepcopy(initial)
     spacing = forces.equilibrium_distance(p)
     max_disp_allowed = p.max_step_fraction * spacing
     step_fn = integrators.SCHEMES[p.integrator]
-    decay = np.exp(-p.dt / p.tau)
-    kick = np.sqrt((1.0 - decay ** 2) / (2.0 * p.tau))
 
     rec = _Recorder(frame_steps)
     rec.p_Hmax = p.Hmax
@@ -154,15 +165,15 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
             break
 
         nb, cache = find_neighbours(st.x, p, cache)
-        c = forces.linear_rate(nb, p)
         sigma, n_clip = forces.noise_amplitude(rho, p)
         clipped += n_clip
-        contour = forces.contour_force(st.n, brd.loop, geo.normals, geo.H, geo.d2H, p)
-        eta_next = st.eta * decay + kick * rngs["noise"].standard_normal(st.eta.shape)
-        R = forces.deterministic_rest(st.x, st.v, nb, contour, p) + sigma[:, None] * st.eta
+        eta_next = ou_update(st.eta, p.dt, p.tau, rngs["noise"].standard_normal(st.eta.shape))
+        c, R = forces.total_force(st.x, st.v, st.eta, nb, sigma, brd.loop, geo.normals, geo.H,
+                                  geo.d2H, p)
 
-        def rest_fn(x, v, nb=nb, contour=contour, sigma=sigma, eta=eta_next):
-            return forces.deterministic_rest(x, v, nb, contour, p) + sigma[:, None] * eta
+        def rest_fn(x, v, nb=nb, sigma=sigma, eta=eta_next, geo=geo, loop=brd.loop):
+            return forces.total_force(x, v, eta, nb, sigma, loop, geo.normals, geo.H, geo.d2H,
+                                      p)[1]
 
         x_new, v_new = step_fn(st.x, st.v, c, R, p.dt, rest_fn)
         disp = np.hypot(*(x_new - st.x).T).max(initial=0.0)

@@ -133,3 +133,15 @@ def deterministic_rest(x, v, neighbours, contour, p: Params) -> np.ndarray:
     has = (neighbour_count(neighbours) > 0)[:, None]
     return p.beta * has * neighbour_mean_velocity(v, neighbours) \
         + interaction_force(x, neighbours, p) + contour
+
+
+def total_force(x, v, eta, neighbours, sigma, loop, normals, H, d2H, p: Params):
+    """Eq 1 summed in one place, split for the integrators: dv/dt = -c v + R.
+
+    Returns c (N,) 1/h (friction + alignment self-term) and R (N, 2) um/h^2: alignment's
+    neighbour mean, F_int (Eq 2), the contour forces on border cells (Eq 5, Eq 6, cable) and the
+    noise sigma(rho) eta (Eq 3-4).
+    """
+    contour = contour_force(len(x), loop, normals, H, d2H, p)
+    R = deterministic_rest(x, v, neighbours, contour, p) + sigma[:, None] * eta
+    return linear_rate(neighbours, p), R
