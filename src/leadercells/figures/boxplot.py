@@ -18,6 +18,7 @@ import pandas as pd
 import seaborn as sns
 
 from . import style
+from . import reference as refs
 from .reference import EXP_LABEL, NO_VALUES_NOTE
 
 DEFAULT_MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity",
@@ -107,7 +108,7 @@ def significant_pairs(stats_df: pd.DataFrame | None, measurement: str,
 def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
                measurement: str, order: list[str], *, title: str | None = None,
                ref_by_level: dict[str, tuple[float, float]] | None = None,
-               ref_line: tuple[float, float] | None = None, ref_line_label: str = EXP_LABEL,
+               ref_line: tuple[float, float] | None = None,
                expect_reference: bool = False, claim: str | None = None,
                max_brackets: int = 3, xlabel: str | None = None) -> dict:
     """One measurement against the levels of ``group``: boxes over seeds, seeds as points.
@@ -144,28 +145,19 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
     ax.set_xlabel(xlabel or style.group_label(group) + "   (n = seeds per level)")
     ax.set_ylabel(ylabel)
 
-    handles = []
-    if len(data):
-        handles.append(ax.scatter([], [], color=style.MODEL_COLOR, s=12,
-                                  label="model (this work), one point per seed"))
     has_ref = False
     if ref_by_level:
         for lvl, (mean, sd) in ref_by_level.items():
             if lvl not in pos:
                 continue
-            eb = ax.errorbar(pos[lvl] + 0.36, mean, yerr=sd if math.isfinite(sd) else None,
-                             fmt="D", color=style.EXP_COLOR, ms=5, capsize=3, zorder=4,
-                             label=EXP_LABEL if not has_ref else None)
-            if not has_ref:
-                handles.append(eb)
+            ax.errorbar(pos[lvl] + 0.36, mean, yerr=sd if math.isfinite(sd) else None,
+                        fmt="D", color=style.EXP_COLOR, ms=5, capsize=3, zorder=4)
             has_ref = True
     if ref_line is not None:
         mean, sd = ref_line
-        line = ax.axhline(mean, color=style.EXP_COLOR, ls="--", lw=1.2, zorder=1,
-                          label=ref_line_label)
+        ax.axhline(mean, color=style.EXP_COLOR, ls="--", lw=1.2, zorder=1)
         if math.isfinite(sd):
             ax.axhspan(mean - sd, mean + sd, color=style.EXP_COLOR, alpha=0.12, lw=0, zorder=0)
-        handles.append(line)
         has_ref = True
 
     # statistics
@@ -186,9 +178,12 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
         if ref_line is not None:
             hi, lo = max(hi, ref_line[0]), min(lo, ref_line[0])
         span = (hi - lo) or max(abs(hi), 1.0)
-        step = 0.09 * span
+        step = 0.11 * span
         if 0 < len(pairs) <= max_brackets:
-            for j, (a, b, pb) in enumerate(pairs):
+            # short brackets low, long ones above, so no line crosses another's asterisks
+            pairs_drawn = sorted(pairs, key=lambda t: (abs(pos[t[0]] - pos[t[1]]),
+                                                       min(pos[t[0]], pos[t[1]])))
+            for j, (a, b, pb) in enumerate(pairs_drawn):
                 y = hi + (j + 1) * step
                 xa, xb = sorted((pos[a], pos[b]))
                 ax.plot([xa, xa, xb, xb], [y - step * 0.3, y, y, y - step * 0.3],
@@ -196,8 +191,6 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
                 ax.text((xa + xb) / 2, y, style.stars(pb), ha="center", va="bottom", fontsize=9)
             hi = hi + (len(pairs) + 0.6) * step
         ax.set_ylim(lo - 0.08 * span, hi + 0.08 * span)
-    if handles:
-        ax.legend(handles=handles, loc="best", frameon=True, framealpha=0.8)
 
     # notes under the axis: the paper's trend, and that no experimental value was transcribed
     anchor = ax.xaxis.label
@@ -211,6 +204,37 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
                              textcoords="offset points", ha="center", va="top", fontsize=7.5,
                              color=colour, style="italic")
     return {"counts": counts.to_dict(), "anova": a_text, "pairs": pairs, "has_reference": has_ref}
+
+
+def substrate_panels(axes_and_measurements, df: pd.DataFrame, stats_df: pd.DataFrame | None,
+                     order: list[str], ref: dict) -> bool:
+    """Per-substrate panels (Figs 3 and 4) with the experiment's values from ``ref`` as red
+    markers, or, where none is transcribed, the paper's claim. Returns whether any experimental
+    value was drawn."""
+    drawn = False
+    for ax, m in axes_and_measurements:
+        info = draw_panel(ax, df, stats_df, "substrate", m, order,
+                          ref_by_level=refs.experiment_values(ref, m), expect_reference=True,
+                          claim=refs.claim("experiment", m))
+        drawn |= info["has_reference"]
+    return drawn
+
+
+def figure_legend(fig, reference: str | None = None, reference_label: str = EXP_LABEL) -> None:
+    """One legend for the whole figure, under the panels: the model's boxes and points, and the
+    experiment's red markers (``reference='marker'``) or line (``'line'``) if any was drawn."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    handles = [Patch(facecolor="0.9", edgecolor=style.MODEL_COLOR,
+                     label="model (this work): box = quartiles over seeds"),
+               Line2D([], [], ls="", marker="o", ms=4, color=style.MODEL_COLOR,
+                      label="model: one point per seed")]
+    if reference == "marker":
+        handles.append(Line2D([], [], ls="", marker="D", ms=5, color=style.EXP_COLOR,
+                              label=reference_label))
+    elif reference == "line":
+        handles.append(Line2D([], [], ls="--", color=style.EXP_COLOR, label=reference_label))
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
 
 
 def experiment_boxplot(summary_df, stats_df, group: str, out_png: str, out_pdf: str | None = None,
@@ -236,6 +260,7 @@ def experiment_boxplot(summary_df, stats_df, group: str, out_png: str, out_pdf: 
             draw_panel(ax, df, stats, group, m, order)
         for ax in axes[len(measurements):]:
             ax.set_visible(False)
+        figure_legend(fig)
         exps = [str(e) for e in summary.get("experiment", pd.Series(dtype=str)).dropna().unique()]
         name = ", ".join(exps) if exps else "experiment"
         fig.suptitle(f"{name}: model measurements per {group} level "

@@ -1,0 +1,313 @@
+"""Fig. 1 and Table 1: the monolayer at 16 h, and the seeding statistics at t = 0 (paper Fig. 1).
+
+(a) The 21 kPa monolayer at 16 h (first seed): seeded cells (birth_time == 0) blue, cells born by
+    division green, leaders magenta; a zoom on one interior cell (cyan), its six sector
+    neighbours (red) and the 60-degree sector lines.
+(b) Distance from each cell to its sector neighbours at t = 0, per substrate, pooled over seeds,
+    with the fitted normal (model, black) and the Table 1 normal (paper, red dashed).
+(c) The same for the angle between neighbours.
+
+``table1.csv`` sets the model's seeding beside Table 1 (MODEL.md section 10, claim 11).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+from matplotlib.collections import EllipseCollection
+from matplotlib.lines import Line2D
+from scipy import stats as sps
+from scipy.spatial import cKDTree
+
+from leadercells import measure
+from leadercells.io import read_dataset
+
+from . import style
+from . import reference as refs
+
+DEFAULT_R_CUT = 35.0  # um, MODEL.md section 2
+
+TABLE1_COLUMNS = [
+    "substrate", "n_seeds",
+    "diameter_config_um", "diameter_border_um", "diameter_border_sd_um", "diameter_paper_um",
+    "n_cells_t0", "n_cells_config", "n_cells_paper",
+    "distance_mean_um", "distance_sd_um", "distance_mean_paper_um", "distance_sd_paper_um",
+    "angle_mean_deg", "angle_sd_deg", "angle_mean_paper_deg", "angle_sd_paper_deg",
+    "n_distances", "n_angles",
+]
+
+
+def _open(run) -> xr.Dataset:
+    """A run Dataset as given, or read from a netCDF path (docs/netcdf.md)."""
+    return run if isinstance(run, xr.Dataset) else read_dataset(run)
+
+
+def _params(ds: xr.Dataset) -> dict:
+    p = ds.attrs.get("params", {})
+    if isinstance(p, str):
+        try:
+            p = json.loads(p)
+        except ValueError:
+            p = {}
+    return p if isinstance(p, dict) else {}
+
+
+def _frame(ds: xr.Dataset, t: float) -> dict:
+    """``measure.frame`` (alive cells of the frame nearest t), plus ``born`` (birth_time > 0)."""
+    fr = measure.frame(ds, t)
+    if "birth_time" in ds:
+        birth = ds["birth_time"].sel(cell=fr["ids"]).values
+    else:
+        birth = np.zeros(len(fr["ids"]))
+    fr["born"] = np.asarray(birth, float) > 0
+    return fr
+
+
+def _border_loop(fr: dict) -> np.ndarray:
+    return measure.border_polygon(fr["xy"], fr["border_rank"])
+
+
+def _focus_cell(fr: dict, r_cut: float) -> tuple[int, np.ndarray] | None:
+    """An interior cell with all six sector neighbours, the nearest such to the centroid, and
+    its neighbours' indices (one per 60-degree sector)."""
+    xy = fr["xy"]
+    nb = measure.sector_neighbours(xy, r_cut)
+    ok = (fr["border_rank"] < 0) & ~fr["detached"] & (nb >= 0).all(axis=1)
+    if not ok.any():
+        return None
+    cand = np.flatnonzero(ok)
+    i = int(cand[np.argmin(np.hypot(*(xy[cand] - xy.mean(axis=0)).T))])
+    return i, nb[i]
+
+
+def _cell_diameter(xy: np.ndarray) -> float:
+    """Drawing size of a cell: 0.85 x the median nearest-neighbour distance (um)."""
+    if len(xy) < 2:
+        return 10.0
+    d, _ = cKDTree(xy).query(xy, k=2)
+    return 0.85 * float(np.median(d[:, 1]))
+
+
+def _cell_colours(frame: dict) -> np.ndarray:
+    col = np.where(frame["born"], style.BORN_COLOR, style.SEEDED_COLOR).astype(object)
+    col[frame["leader"]] = style.LEADER_COLOR
+    return col
+
+
+def _draw_cells(ax, frame: dict, size: float, colours=None, zorder=2):
+    xy = frame["xy"]
+    colours = _cell_colours(frame) if colours is None else colours
+    coll = EllipseCollection(np.full(len(xy), size), np.full(len(xy), size), np.zeros(len(xy)),
+                             units="xy", offsets=xy, offset_transform=ax.transData,
+                             facecolors=list(colours), edgecolors="none", zorder=zorder)
+    ax.add_collection(coll)
+
+
+def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_cut: float):
+    frame = _frame(ds, t)
+    xy = frame["xy"]
+    size = _cell_diameter(xy)
+    _draw_cells(ax, frame, size)
+    loop = _border_loop(frame)
+    if len(loop) >= 3:
+        closed = np.vstack([loop, loop[:1]])
+        ax.plot(closed[:, 0], closed[:, 1], color="0.4", lw=0.6, zorder=1)
+    pad = 2 * size
+    ax.set_xlim(xy[:, 0].min() - pad, xy[:, 0].max() + pad)
+    ax.set_ylim(xy[:, 1].min() - pad, xy[:, 1].max() + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    seed = ds.attrs.get("seed", "?")
+    ax.set_title(f"{style.format_level(substrate, 'substrate')}, t = {frame['time']:g} h, "
+                 f"seed {seed} (first of n = {n_seeds} seeds)")
+    style.panel_label(ax, "a")
+
+    n_border = int((frame["border_rank"] >= 0).sum())
+    counts = (f"{len(xy)} cells: {int((~frame['born']).sum())} seeded, "
+              f"{int(frame['born'].sum())} born;\n{int(frame['leader'].sum())} leaders of "
+              f"{n_border} border cells (H < -Hmax)")
+    key = [Line2D([], [], ls="", marker="o", color=c, label=lab) for c, lab in
+           ((style.SEEDED_COLOR, "seeded cell (t = 0)"), (style.BORN_COLOR, "born by division"),
+            (style.LEADER_COLOR, "leader cell"), (style.FOCUS_COLOR, "cell shown in the zoom"),
+            (style.NEIGHBOUR_COLOR, "its sector neighbours"))]
+    key.append(Line2D([], [], color="0.4", lw=0.8, label="border loop"))
+    ax_key.axis("off")
+    ax_key.legend(handles=key, loc="upper left", frameon=False, borderaxespad=0)
+    ax_key.text(0.0, 0.22, counts, transform=ax_key.transAxes, va="top", fontsize=8)
+
+    found = _focus_cell(frame, r_cut)
+    if found is None:
+        ax_zoom.axis("off")
+        ax_zoom.text(0.5, 0.5, "no interior cell with\nsix sector neighbours", ha="center",
+                     va="center", transform=ax_zoom.transAxes, color=style.NOTE_COLOR)
+        return
+    i, nb = found
+    colours = _cell_colours(frame).astype(object)
+    colours[nb] = style.NEIGHBOUR_COLOR
+    colours[i] = style.FOCUS_COLOR
+    _draw_cells(ax_zoom, frame, size, colours)
+    c = xy[i]
+    for s in range(6):
+        a = math.radians(60 * s)
+        ax_zoom.plot([c[0], c[0] + r_cut * math.cos(a)], [c[1], c[1] + r_cut * math.sin(a)],
+                     color="0.25", lw=0.7, ls="--", zorder=3)
+    for j in nb:
+        ax_zoom.plot([c[0], xy[j, 0]], [c[1], xy[j, 1]], color=style.NEIGHBOUR_COLOR, lw=0.8,
+                     zorder=3)
+    circle = np.linspace(0, 2 * np.pi, 200)
+    ax_zoom.plot(c[0] + r_cut * np.cos(circle), c[1] + r_cut * np.sin(circle), color="0.25",
+                 lw=0.6, ls=":", zorder=3)
+    half = 1.2 * r_cut
+    ax_zoom.set_xlim(c[0] - half, c[0] + half)
+    ax_zoom.set_ylim(c[1] - half, c[1] + half)
+    ax_zoom.set_aspect("equal")
+    ax_zoom.set_xlabel("x (µm)")
+    ax_zoom.set_ylabel("y (µm)")
+    ax_zoom.set_title(f"zoom: 60° sectors, nearest cell\nper sector within {r_cut:g} µm",
+                      fontsize=8)
+    ax.indicate_inset_zoom(ax_zoom, edgecolor="0.2")
+
+
+def _seeding(runs: list[xr.Dataset], r_cut: float) -> dict:
+    """Pooled t = 0 neighbour distances and angles and the border-polygon diameters of the runs."""
+    dists, angles, diam, counts = [], [], [], []
+    for ds in runs:
+        fr = _frame(ds, 0.0)
+        st = measure.neighbour_stats(fr["xy"], r_cut=r_cut)
+        dists.append(np.asarray(st["distances"], float).ravel())
+        angles.append(np.asarray(st["angles"], float).ravel())
+        diam.append(2.0 * math.sqrt(abs(measure.polygon_area(_border_loop(fr))) / math.pi))
+        counts.append(len(fr["xy"]))
+    d, a = np.concatenate(dists), np.concatenate(angles)
+    return {"distances": d[np.isfinite(d)], "angles": a[np.isfinite(a)],
+            "diameters": np.asarray(diam), "counts": np.asarray(counts)}
+
+
+def _fit(values: np.ndarray) -> tuple[float, float]:
+    if len(values) < 2:
+        return float("nan"), float("nan")
+    mu, sd = sps.norm.fit(values)
+    return float(mu), float(sd)
+
+
+def _table_row(substrate: str, runs: list[xr.Dataset], seeding: dict, paper: dict) -> dict:
+    params = _params(runs[0])
+    d_mu, d_sd = _fit(seeding["distances"])
+    a_mu, a_sd = _fit(seeding["angles"])
+    diam = seeding["diameters"][np.isfinite(seeding["diameters"])]
+    counts = seeding["counts"]
+    return {
+        "substrate": substrate,
+        "n_seeds": len(runs),
+        "diameter_config_um": float(params.get("diameter", np.nan)),
+        "diameter_border_um": float(diam.mean()) if len(diam) else np.nan,
+        "diameter_border_sd_um": float(diam.std(ddof=1)) if len(diam) > 1 else np.nan,
+        "diameter_paper_um": paper.get("diameter_um"),
+        "n_cells_t0": float(counts.mean()),
+        "n_cells_config": params.get("n_cells", np.nan),
+        "n_cells_paper": paper.get("n_cells"),
+        "distance_mean_um": d_mu, "distance_sd_um": d_sd,
+        "distance_mean_paper_um": paper.get("distance_mean_um"),
+        "distance_sd_paper_um": paper.get("distance_sd_um"),
+        "angle_mean_deg": a_mu, "angle_sd_deg": a_sd,
+        "angle_mean_paper_deg": paper.get("angle_mean_deg"),
+        "angle_sd_paper_deg": paper.get("angle_sd_deg"),
+        "n_distances": len(seeding["distances"]), "n_angles": len(seeding["angles"]),
+    }
+
+
+def _histogram(ax, values, fit, paper, bins, unit, n_seeds, show_paper_label):
+    ax.hist(values, bins=bins, density=True, color="0.8", edgecolor="0.55", lw=0.4)
+    grid = np.linspace(bins[0], bins[-1], 400)
+    if all(map(np.isfinite, fit)) and fit[1] > 0:
+        ax.plot(grid, sps.norm.pdf(grid, *fit), color=style.MODEL_COLOR, lw=1.3)
+    text = [f"model: {fit[0]:.2f} ± {fit[1]:.2f} {unit}"]
+    mu, sd = paper
+    if mu is not None and sd is not None and sd > 0:
+        ax.plot(grid, sps.norm.pdf(grid, mu, sd), color=style.EXP_COLOR, lw=1.2, ls="--")
+        text.append(f"paper (Table 1): {mu:g} ± {sd:g} {unit}")
+    elif show_paper_label:
+        text.append("paper: not given")
+    text.append(f"n = {n_seeds} seeds, {len(values)} pairs")
+    ax.text(0.98, 0.97, "\n".join(text), transform=ax.transAxes, ha="right", va="top",
+            fontsize=7, bbox={"boxstyle": "round,pad=0.25", "fc": "white", "ec": "0.8",
+                              "alpha": 0.85})
+    ax.set_xlim(bins[0], bins[-1])
+
+
+def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=None,
+         t: float = 16.0, substrate_a: str = "21kPa", r_cut: float | None = None) -> pd.DataFrame:
+    """Write Fig. 1 (PNG at 200 dpi and PDF) and table1.csv, each atomically.
+
+    run_paths_by_substrate: {substrate: [run .nc paths or Datasets, one per seed]}; panel (a)
+    shows the first run of ``substrate_a`` (else of the first substrate) at time ``t``.
+    reference: None (shipped defaults), a reference.yaml path or its dict (Table 1 values).
+    r_cut: sector-neighbour cutoff (um); default the runs' ``params`` r_cut, else 35.
+    Returns the Table 1 comparison as a DataFrame (the columns of TABLE1_COLUMNS).
+    """
+    ref = refs.as_reference(reference)
+    order = style.order_levels(run_paths_by_substrate, "substrate")
+    runs = {s: [_open(r) for r in run_paths_by_substrate[s]] for s in order}
+    runs = {s: r for s, r in runs.items() if r}
+    if not runs:
+        raise ValueError("fig1.make: no runs given")
+    order = [s for s in order if s in runs]
+    if r_cut is None:
+        r_cut = float(_params(runs[order[0]][0]).get("r_cut", DEFAULT_R_CUT))
+
+    seeding = {s: _seeding(runs[s], r_cut) for s in order}
+    paper = {s: ref["seeding"].get(s, {}) or {} for s in order}
+    table = pd.DataFrame([_table_row(s, runs[s], seeding[s], paper[s]) for s in order],
+                         columns=TABLE1_COLUMNS)
+
+    sub_a = substrate_a if substrate_a in runs else order[0]
+    ncol = len(order)
+    with style.style():
+        fig = style.new_figure((7.4 + 3.0 * ncol, 7.6))
+        left, right = fig.subfigures(1, 2, width_ratios=[7.4, 3.0 * ncol])
+        gs = left.add_gridspec(2, 2, width_ratios=[2.25, 1.0])
+        ax_a = left.add_subplot(gs[:, 0])
+        ax_key = left.add_subplot(gs[0, 1])
+        ax_zoom = left.add_subplot(gs[1, 1])
+        _panel_a(ax_a, ax_zoom, ax_key, runs[sub_a][0], sub_a, len(runs[sub_a]), t, r_cut)
+
+        axes = right.subplots(2, ncol, squeeze=False)
+        d_bins = np.arange(0.0, r_cut + 1.0, 1.0)
+        a_max = max(180.0, *(float(np.percentile(seeding[s]["angles"], 99.5))
+                             for s in order if len(seeding[s]["angles"])))
+        a_bins = np.arange(0.0, 5.0 * math.ceil(a_max / 5.0) + 5.0, 5.0)
+        for j, s in enumerate(order):
+            row = table.iloc[j]
+            _histogram(axes[0, j], seeding[s]["distances"],
+                       (row["distance_mean_um"], row["distance_sd_um"]),
+                       (paper[s].get("distance_mean_um"), paper[s].get("distance_sd_um")),
+                       d_bins, "µm", len(runs[s]), True)
+            _histogram(axes[1, j], seeding[s]["angles"],
+                       (row["angle_mean_deg"], row["angle_sd_deg"]),
+                       (paper[s].get("angle_mean_deg"), paper[s].get("angle_sd_deg")),
+                       a_bins, "°", len(runs[s]), True)
+            title = f"{style.format_level(s, 'substrate')}, t = 0 h"
+            axes[0, j].set_title(title)
+            axes[1, j].set_title(title)
+            axes[0, j].set_xlabel("distance to sector neighbour (µm)")
+            axes[1, j].set_xlabel("angle between neighbours (°)")
+        axes[0, 0].set_ylabel("probability density (1/µm)")
+        axes[1, 0].set_ylabel("probability density (1/°)")
+        style.panel_label(axes[0, 0], "b")
+        style.panel_label(axes[1, 0], "c")
+        right.legend(handles=[
+            Line2D([], [], color="0.8", lw=6, label="model, pooled over seeds"),
+            Line2D([], [], color=style.MODEL_COLOR, lw=1.3, label="normal fit (model)"),
+            Line2D([], [], color=style.EXP_COLOR, lw=1.2, ls="--",
+                   label="normal from Table 1 (paper, experiment)")],
+            loc="outside lower center", ncols=3, frameon=False)
+        fig.suptitle("Fig. 1 (reproduction): the monolayer at 16 h and the seeding statistics "
+                     "at t = 0 h")
+        style.save_figure(fig, out_png, out_pdf)
+    style.write_csv(table, table_csv)
+    return table

@@ -1,0 +1,50 @@
+"""Fig. 2: leader cells at 16 h against Fmax (a, Fcable 800) and Fcable (b, Fmax 1900) on 33 kPa
+(paper Fig. 2), each with the detached-cell percentage of the same runs underneath (the paper
+attributes the drop in leaders at high Fmax to detachment).
+
+Model: boxes and points over seeds (black); the 33 kPa experiment: a red dashed line and band
+from config/reference.yaml (null by default, so the panels print the paper's claims 5 and 6).
+"""
+
+from __future__ import annotations
+
+from . import boxplot, style
+from . import reference as refs
+
+SWEEPS = (("a", "fmax_sweep", "Fmax", "$F_{max}$ sweep at $F_{cable}$ = 800 µm h$^{-2}$, 33 kPa"),
+          ("b", "fcable_sweep", "Fcable", "$F_{cable}$ sweep at $F_{max}$ = 1900 µm h$^{-2}$, 33 kPa"))
+
+
+def make(fmax_summary_csv, fmax_stats_csv, fcable_summary_csv, fcable_stats_csv, out_png,
+         out_pdf, reference=None) -> list[str]:
+    """Write Fig. 2 (PNG at 200 dpi and PDF, atomically); returns the written paths.
+
+    The four tables are the sweeps' summary and stats (paths or DataFrames); the summaries need
+    the grid column (Fmax, Fcable), leader_pct_border and detached_pct. reference: None (the
+    shipped defaults), a reference.yaml path, or its dict.
+    """
+    ref = refs.as_reference(reference)
+    tables = {"fmax_sweep": (fmax_summary_csv, fmax_stats_csv),
+              "fcable_sweep": (fcable_summary_csv, fcable_stats_csv)}
+    any_ref = False
+    with style.style():
+        fig = style.new_figure((15.0, 7.6))
+        subfigs = fig.subfigures(1, len(SWEEPS))
+        for sub, (label, sweep, group, title) in zip(subfigs, SWEEPS):
+            summary_csv, stats_csv = tables[sweep]
+            df, order = boxplot.prepare(style.read_table(summary_csv), group)
+            stats = style.read_table(stats_csv)
+            ax_l, ax_d = sub.subplots(2, 1, height_ratios=[1.0, 0.62])
+            line = refs.sweep_value(ref, sweep, "leader_pct_border")
+            info = boxplot.draw_panel(ax_l, df, stats, group, "leader_pct_border", order,
+                                      ref_line=line, expect_reference=True,
+                                      claim=refs.claim(sweep, "leader_pct_border"))
+            any_ref |= info["has_reference"]
+            boxplot.draw_panel(ax_d, df, stats, group, "detached_pct", order,
+                               title="Detached cells at 16 h (same runs)",
+                               claim=refs.claim(sweep, "detached_pct"))
+            sub.suptitle(f"{label}   {title}", x=0.02, ha="left", fontweight="bold")
+        boxplot.figure_legend(fig, "line" if any_ref else None,
+                              reference_label="experiment (paper), 33 kPa, mean ± sd")
+        fig.suptitle("Fig. 2 (reproduction): leader cells against the border forces on 33 kPa")
+        return style.save_figure(fig, out_png, out_pdf)

@@ -1,0 +1,244 @@
+"""Figures layer: every writer makes a non-empty 200-dpi PNG and a PDF; Table 1 numbers are right
+on a hexagonal lattice; the reference file loads and rejects bad values by name.
+
+Inputs are hand-built: summary/stats tables shaped like the measurement layer's, and tiny run
+Datasets following docs/netcdf.md.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+from PIL import Image
+
+from leadercells.figures import boxplot, fig1, fig2, fig3, fig4
+from leadercells.measure import neighbour_stats
+from leadercells.figures.reference import (ReferenceValueError, default_reference,
+                                           load_reference, validate_reference)
+
+ROOT = Path(__file__).resolve().parents[1]
+SUBSTRATES = ["9.4kPa", "21kPa", "33kPa"]
+MEASUREMENTS = list(boxplot.DEFAULT_MEASUREMENTS)
+
+
+# --------------------------------------------------------------------------- hand-built inputs
+def make_summary(experiment, group, levels, n_seeds=3, seed=0):
+    rng = np.random.default_rng(seed)
+    rows = []
+    for i, level in enumerate(levels):
+        for s in range(n_seeds):
+            row = {"experiment": experiment, "seed": s,
+                   "substrate": level if group == "substrate" else "33kPa"}
+            if group != "substrate":
+                row[group] = level
+            row.update(leader_pct_border=5 + i + rng.normal(0, 1), leader_pct_all=1.0,
+                       normalised_area=1.5 + 0.2 * i + rng.normal(0, 0.02), area_um2=1e5,
+                       radial_velocity=8 + 2 * i + rng.normal(0, 0.5),
+                       piv_velocity=12 + 2 * i + rng.normal(0, 0.5),
+                       n_cells=500 + 40 * i + int(rng.integers(0, 5)), n_detached=0,
+                       detached_pct=0.1 * i + abs(rng.normal(0, 0.05)), n_border=100,
+                       n_leaders=5, time_h=16.0)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def make_stats(summary, group, nan_anova_for=()):
+    """A stats table in the measure.stats layout (values need not be right, only well formed)."""
+    levels = list(dict.fromkeys(summary[group]))
+    pairs = list(itertools.combinations(levels, 2))
+    rows = []
+    for m in MEASUREMENTS:
+        nan = m in nan_anova_for
+        rows.append(dict(measurement=m, test="anova", group_a=np.nan, group_b=np.nan,
+                         statistic=np.nan if nan else 12.3, df=f"{len(levels) - 1}, 6",
+                         p=np.nan if nan else 0.004, p_bonferroni=np.nan, significant=False,
+                         note="fewer than two finite values per level" if nan else ""))
+        for k, (a, b) in enumerate(pairs):
+            pb = 0.01 if k == 0 else 0.6
+            rows.append(dict(measurement=m, test="pairwise", group_a=a, group_b=b,
+                             statistic=3.0, df=4.0, p=pb / len(pairs), p_bonferroni=pb,
+                             significant=pb < 0.05, note=""))
+    return pd.DataFrame(rows)
+
+
+def hex_disc(spacing, radius, rotation_deg=10.0):
+    n = int(radius / spacing) + 2
+    pts = np.array([(spacing * (i + 0.5 * j), spacing * math.sqrt(3) / 2 * j)
+                    for i in range(-2 * n, 2 * n + 1) for j in range(-2 * n, 2 * n + 1)])
+    pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= radius + 1e-9]
+    c, s = math.cos(math.radians(rotation_deg)), math.sin(math.radians(rotation_deg))
+    return pts @ np.array([[c, s], [-s, c]])
+
+
+def _border(xy, shell):
+    """border_rank for cells in the outer shell, counter-clockwise by polar angle."""
+    r = np.hypot(xy[:, 0], xy[:, 1])
+    on = np.flatnonzero(r > r.max() - shell)
+    rank = np.full(len(xy), -1, dtype=np.int16)
+    rank[on[np.argsort(np.arctan2(xy[on, 1], xy[on, 0]))]] = np.arange(len(on))
+    return rank
+
+
+def synthetic_run(substrate="21kPa", seed=0, spacing=18.0, radius=90.0, n_born=25):
+    """A run file per docs/netcdf.md: frames at 0 and 16 h, a hexagonal disc of seeded cells
+    (expanded by 1.3 at 16 h), some born cells, some leaders, border_rank set."""
+    rng = np.random.default_rng(seed)
+    xy0 = hex_disc(spacing, radius)
+    n0 = len(xy0)
+    xy16 = 1.3 * xy0 + rng.normal(0, 0.5, xy0.shape)
+    mothers = rng.choice(np.flatnonzero(np.hypot(*xy0.T) < radius - 2 * spacing), n_born,
+                         replace=False)
+    angle = np.radians(40.0)
+    born = xy16[mothers] + 0.5 * 1.3 * spacing * np.array([math.cos(angle), math.sin(angle)])
+    n = n0 + n_born
+    x = np.full((2, n), np.nan, np.float32)
+    y = np.full((2, n), np.nan, np.float32)
+    x[0, :n0], y[0, :n0] = xy0.T
+    x[1, :n0], y[1, :n0] = xy16.T
+    x[1, n0:], y[1, n0:] = born.T
+    rank = np.full((2, n), -1, np.int16)
+    rank[0, :n0] = _border(xy0, 0.6 * spacing)
+    rank[1] = _border(np.column_stack([x[1], y[1]]), 0.6 * 1.3 * spacing)
+    border = (rank >= 0).astype(np.int8)
+    leader = np.zeros((2, n), np.int8)
+    leader[1, np.flatnonzero(rank[1] % 5 == 0)] = 1
+    leader[1, rank[1] < 0] = 0
+    zeros = np.zeros((2, n), np.int8)
+    vel = np.where(np.isfinite(x), 1.0, np.nan).astype(np.float32)
+    H = np.where(rank >= 0, -0.01, np.nan).astype(np.float32)
+    params = {"diameter": 2 * radius + 10.0, "n_cells": n0, "r_cut": 25.0}
+    return xr.Dataset(
+        {"x": (("time", "cell"), x), "y": (("time", "cell"), y),
+         "vx": (("time", "cell"), vel), "vy": (("time", "cell"), vel),
+         "border": (("time", "cell"), border), "border_rank": (("time", "cell"), rank),
+         "leader": (("time", "cell"), leader), "detached": (("time", "cell"), zeros),
+         "H": (("time", "cell"), H),
+         "density": (("time", "cell"), np.where(np.isfinite(x), 0.004, np.nan)),
+         "parent": ("cell", np.r_[np.full(n0, -1), mothers].astype(np.int64)),
+         "birth_time": ("cell", np.r_[np.zeros(n0), np.full(n_born, 8.0)])},
+        coords={"time": [0.0, 16.0], "cell": np.arange(n)},
+        attrs={"params": json.dumps(params), "substrate": substrate, "seed": seed},
+    )
+
+
+def assert_figure(png, pdf=None):
+    assert os.path.getsize(png) > 10_000
+    with Image.open(png) as im:
+        dpi = im.info["dpi"]
+        assert im.format == "PNG"
+    assert dpi == pytest.approx((200, 200), abs=0.5)
+    if pdf is not None:
+        with open(pdf, "rb") as fh:
+            assert fh.read(5) == b"%PDF-"
+        assert os.path.getsize(pdf) > 5_000
+    leftovers = [f for f in os.listdir(os.path.dirname(png)) if ".tmp" in f]
+    assert not leftovers, leftovers
+
+
+# --------------------------------------------------------------------------- reference file
+def test_shipped_reference_loads_with_table1_and_null_figure_values():
+    ref = load_reference(ROOT / "config" / "reference.yaml")
+    assert ref == default_reference()
+    assert ref["seeding"]["21kPa"]["distance_mean_um"] == 17.69
+    assert ref["seeding"]["9.4kPa"]["n_cells"] == 325
+    leaves = [v for m in ref["experiment"].values() for s in m.values() for v in s.values()]
+    leaves += [v for e in ref["sweeps"].values() for m in e.values() for v in m.values()]
+    assert leaves and all(v is None for v in leaves)
+
+
+def test_bad_reference_value_names_the_key(tmp_path):
+    bad = tmp_path / "reference.yaml"
+    bad.write_text("experiment:\n  n_cells:\n    21kPa: {mean: lots, sd: null}\n")
+    with pytest.raises(ReferenceValueError, match=r"experiment\.n_cells\.21kPa\.mean"):
+        load_reference(bad)
+    with pytest.raises(ReferenceValueError, match=r"seeding\.33kPa\.n_cells"):
+        validate_reference({"seeding": {"33kPa": {"n_cells": 406.5}}})
+    with pytest.raises(ReferenceValueError, match=r"experiment\.leader_pct\b"):
+        validate_reference({"experiment": {"leader_pct": {}}})
+    with pytest.raises(ReferenceValueError, match=r"sweeps\.fmax_sweep\.leader_pct_border\.sd"):
+        validate_reference({"sweeps": {"fmax_sweep": {"leader_pct_border": {"sd": 1.0}}}})
+
+
+# --------------------------------------------------------------------------- box plots
+def test_experiment_boxplot_handles_nan_stats(tmp_path):
+    summary = make_summary("substrates", "substrate", SUBSTRATES)
+    stats = make_stats(summary, "substrate", nan_anova_for=("detached_pct",))
+    png, pdf = tmp_path / "box.png", tmp_path / "box.pdf"
+    written = boxplot.experiment_boxplot(summary, stats, "substrate", str(png), str(pdf))
+    assert written == [str(png), str(pdf)]
+    assert_figure(str(png), str(pdf))
+    text, p = boxplot.anova_text(stats, "detached_pct")
+    assert text == "ANOVA n/a: fewer than two finite values per level" and math.isnan(p)
+    assert boxplot.anova_text(stats, "n_cells")[0].startswith("ANOVA F(2, 6) = 12.3")
+    pairs, n_tested = boxplot.significant_pairs(stats, "n_cells", SUBSTRATES)
+    assert pairs == [("9.4kPa", "21kPa", 0.01)] and n_tested == 3
+
+
+def test_levels_match_across_number_formats():
+    summary = make_summary("fmax_sweep", "Fmax", [1600.0, 1700.0])
+    stats = make_stats(summary, "Fmax").astype({"group_a": str, "group_b": str})
+    df, order = boxplot.prepare(summary, "Fmax")
+    assert order == ["1600", "1700"]
+    assert boxplot.significant_pairs(stats, "leader_pct_border", order)[0] == [
+        ("1600", "1700", 0.01)]
+
+
+def test_fig2_fig3_fig4(tmp_path):
+    fmax = make_summary("fmax_sweep", "Fmax", [1600.0, 1900.0, 2200.0, 2500.0])
+    fcable = make_summary("fcable_sweep", "Fcable", [100.0, 500.0, 900.0])
+    paths = {}
+    for name, df, group in (("fmax", fmax, "Fmax"), ("fcable", fcable, "Fcable")):
+        paths[name] = (tmp_path / f"{name}_summary.csv", tmp_path / f"{name}_stats.csv")
+        df.to_csv(paths[name][0], index=False)
+        make_stats(df, group).to_csv(paths[name][1], index=False)
+    out = tmp_path / "figs"
+    fig2.make(*paths["fmax"], *paths["fcable"], str(out / "fig2.png"), str(out / "fig2.pdf"))
+    assert_figure(str(out / "fig2.png"), str(out / "fig2.pdf"))
+
+    summary = make_summary("substrates", "substrate", SUBSTRATES)
+    stats = make_stats(summary, "substrate")
+    ref = default_reference()
+    ref["experiment"]["leader_pct_border"]["21kPa"] = {"mean": 8.0, "sd": 1.0}
+    ref["experiment"]["n_cells"]["33kPa"] = {"mean": 560.0, "sd": None}
+    for mod in (fig3, fig4):
+        png, pdf = out / f"{mod.__name__[-4:]}.png", out / f"{mod.__name__[-4:]}.pdf"
+        assert mod.make(summary, stats, str(png), str(pdf), reference=ref) == [str(png), str(pdf)]
+        assert_figure(str(png), str(pdf))
+
+
+# --------------------------------------------------------------------------- Fig 1, Table 1
+def test_fig1_table1_on_a_hexagonal_lattice(tmp_path):
+    runs = {s: [synthetic_run(s, seed=k) for k in range(2)] for s in ("21kPa", "33kPa")}
+    nc = tmp_path / "run.nc"
+    runs["33kPa"][0].to_netcdf(nc)  # one run from a file, as the workflow passes them
+    runs["33kPa"][0] = str(nc)
+    png, pdf, csv = tmp_path / "fig1.png", tmp_path / "fig1.pdf", tmp_path / "table1.csv"
+    fig1.make(runs, str(png), str(pdf), str(csv))
+    assert_figure(str(png), str(pdf))
+
+    table = pd.read_csv(csv)
+    assert list(table.columns) == fig1.TABLE1_COLUMNS
+    assert list(table["substrate"]) == ["21kPa", "33kPa"]
+    row = table.set_index("substrate").loc["21kPa"]
+    lattice = hex_disc(18.0, 90.0)
+    assert row["n_seeds"] == 2
+    assert row["n_cells_t0"] == len(lattice) == row["n_cells_config"]
+    # every sector neighbour of a hexagonal lattice (r_cut 25 um from params) is at the spacing
+    assert row["distance_mean_um"] == pytest.approx(18.0, abs=1e-3)
+    assert row["distance_sd_um"] == pytest.approx(0.0, abs=1e-3)
+    assert row["n_distances"] == 2 * len(neighbour_stats(lattice, r_cut=25.0)["distances"])
+    assert row["angle_mean_deg"] == pytest.approx(60.0, abs=1e-3)
+    assert row["angle_sd_deg"] == pytest.approx(0.0, abs=1e-3)
+    assert row["distance_mean_paper_um"] == 17.69 and row["angle_sd_paper_deg"] == 18.65
+    assert row["diameter_paper_um"] == 356.0 and row["diameter_config_um"] == 190.0
+    # the border polygon runs through the outer cell centres (radius <= 90 um), inside the disc
+    assert 150.0 < row["diameter_border_um"] < 180.0
+    assert row["diameter_border_sd_um"] == pytest.approx(0.0, abs=1e-3)
