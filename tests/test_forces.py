@@ -1,0 +1,117 @@
+"""Forces: Eq 2 zero, invariances, the contour forces, the OU noise, alignment."""
+
+import numpy as np
+import pytest
+
+import leadercells as lc
+from leadercells.model import forces
+from leadercells.model.border import border_geometry, detect_border
+from leadercells.model.density import pair_density
+from leadercells.model.neighbours import find_neighbours
+from leadercells.simulate import ou_update
+
+from conftest import CONFIG
+
+
+def params(substrate="33kPa", **over):
+    return lc.resolve_params(CONFIG, substrate, over)
+
+
+@pytest.mark.parametrize("u1_sign,substrate,expected", [(-1, "33kPa", 15.9), (-1, "21kPa", 15.2),
+                                                         (1, "33kPa", 19.9), (1, "21kPa", 16.5)])
+def test_eq2_zero_matches_model_md(u1_sign, substrate, expected):
+    p = params(substrate, u1_sign=u1_sign)
+    r = forces.equilibrium_distance(p)
+    assert r == pytest.approx(expected, abs=0.06)
+    assert forces.interaction_magnitude(r - 1, p) > 0 > forces.interaction_magnitude(r + 1, p)
+
+
+def monolayer(seed=0):
+    p = params()
+    from leadercells.model.seeding import seed_monolayer
+    st = seed_monolayer(p, np.random.default_rng(seed))
+    return p, st.x
+
+
+def all_forces(x, v, eta, p):
+    nb, _ = find_neighbours(x, p)
+    brd = detect_border(x, p)
+    geo = border_geometry(x, brd.loop, p)
+    sigma, _ = forces.noise_amplitude(pair_density(x, p.sigma_G), p)
+    return forces.total_force(x, v, eta, nb, sigma, brd.loop, geo.normals, geo.H, geo.d2H, p)
+
+
+def test_forces_invariant_under_translation():
+    p, x = monolayer()
+    rng = np.random.default_rng(5)
+    v, eta = rng.normal(0, 5, x.shape), rng.normal(0, 0.6, x.shape)
+    c0, R0 = all_forces(x, v, eta, p)
+    c1, R1 = all_forces(x + [1234.5, -678.9], v, eta, p)
+    np.testing.assert_array_equal(c0, c1)
+    np.testing.assert_allclose(R1, R0, atol=1e-6 * np.abs(R0).max())
+
+
+def test_forces_rotate_with_a_60_degree_rotation():
+    p, x = monolayer(1)
+    rng = np.random.default_rng(6)
+    v, eta = rng.normal(0, 5, x.shape), rng.normal(0, 0.6, x.shape)
+    c, s = np.cos(np.pi / 3), np.sin(np.pi / 3)
+    M = np.array([[c, -s], [s, c]])
+    c0, R0 = all_forces(x, v, eta, p)
+    c1, R1 = all_forces(x @ M.T, v @ M.T, eta @ M.T, p)
+    np.testing.assert_array_equal(c0, c1)
+    np.testing.assert_allclose(R1, R0 @ M.T, atol=1e-6 * np.abs(R0).max())
+
+
+def test_border_force_eq6_and_cable_direction():
+    p = params(F0=7.0)
+    H = np.array([0.02, -0.01, -0.045, -0.09, 0.0])
+    np.testing.assert_allclose(forces.border_force(H, p),
+                               [7.0, p.Fmax * 0.01 / p.Hmax, p.Fmax, p.Fmax, 0.0])
+    out = forces.cable_force(H, p)
+    np.testing.assert_allclose(out, [p.Fcable, 0, 0, 0, 0])
+    np.testing.assert_allclose(forces.cable_force(H, params(cable_direction="inward")),
+                               [-p.Fcable, 0, 0, 0, 0])
+    flat = forces.cable_force(H, params(cable_flat_eps=0.015))
+    np.testing.assert_allclose(flat, [p.Fcable, p.Fcable, 0, 0, p.Fcable])
+
+
+def test_bending_force_on_a_circle_is_three_halves_kappa_H_cubed():
+    p = params(kappa=2.5)
+    R = 20.0
+    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    x = np.c_[R * np.cos(th), R * np.sin(th)]
+    geo = border_geometry(x, np.arange(40), p)
+    np.testing.assert_allclose(geo.d2H, 0.0, atol=1e-12)
+    np.testing.assert_allclose(forces.bending_force(geo.H, geo.d2H, p), 1.5 * 2.5 * (-1 / R) ** 3)
+    assert np.all(forces.bending_force(geo.H, geo.d2H, params(bending=False)) == 0)
+
+
+def test_noise_amplitude_clip_counted():
+    p = params()
+    sigma, n = forces.noise_amplitude(np.array([0.0, p.rho0, 10 * p.rho0]), p)
+    assert sigma[0] == pytest.approx(p.sigma1) and sigma[1] == pytest.approx(p.sigma0)
+    assert sigma[2] == 0.0 and n == 1
+    sigma, n = forces.noise_amplitude(np.array([10 * p.rho0]), params(clip_density_ratio=True))
+    assert sigma[0] == pytest.approx(p.sigma0) and n == 0
+
+
+def test_ou_update_stationary_variance_and_correlation():
+    tau, dt = 1.39, 0.05
+    rng = np.random.default_rng(0)
+    eta = rng.standard_normal(20000) * np.sqrt(1 / (2 * tau))
+    start = eta.copy()
+    for _ in range(40):
+        eta = ou_update(eta, dt, tau, rng.standard_normal(eta.shape))
+    assert eta.var() == pytest.approx(1 / (2 * tau), rel=0.03)
+    corr = np.corrcoef(start, eta)[0, 1]
+    assert corr == pytest.approx(np.exp(-40 * dt / tau), abs=0.02)
+
+
+def test_alignment_pulls_towards_neighbour_mean():
+    p = params()
+    v = np.array([[1.0, 0.0], [3.0, 0.0], [0.0, 0.0]])
+    nb = np.array([[1, -1], [0, 2], [-1, -1]])
+    a = forces.alignment(v, nb, p)
+    np.testing.assert_allclose(a, [[p.beta * 2, 0], [p.beta * (0.5 - 3), 0], [0, 0]])
+    np.testing.assert_allclose(forces.linear_rate(nb, p), [p.alpha + p.beta] * 2 + [p.alpha])
