@@ -27,7 +27,7 @@ model:
   density_grid: 8.0            # um, grid spacing for density_method: grid
   density_interval: 5          # steps between density refreshes
   border_interval: 5           # steps between border (alpha-shape) refreshes
-  neighbour_skin: 0.0          # um, Verlet skin for reusing the candidate pair list (0 = rebuild each step)
+  neighbour_skin: 5.0          # um, Verlet skin for reusing the candidate pair list (0 = rebuild each step)
   seed_min_distance: 0.75      # RSA minimum distance as a fraction of the hexagonal spacing
   seed_relax_time: 0.0         # h of relaxation under F_int and friction after seeding
 

@@ -135,3 +135,14 @@ def test_seeding_matches_table1(substrate, dist_mean, dist_sd):
     assert d.std() == pytest.approx(dist_sd, rel=0.1)
     assert a.mean() == pytest.approx(60.0, rel=0.1)
     assert a.std() == pytest.approx(19.2, rel=0.1)
+
+
+def test_neighbour_list_reuse_with_a_skin_is_exact():
+    # a Verlet list (kept across divisions) must give bit-identical trajectories
+    kw = dict(hours=1.0, config=CONFIG)
+    a = lc.simulate("21kPa", 2, overrides=dict(neighbour_skin=0.0), **kw)
+    b = lc.simulate("21kPa", 2, overrides=dict(neighbour_skin=6.0), **kw)
+    assert b.attrs["neighbour_rebuilds"] < a.attrs["neighbour_rebuilds"]
+    assert int(b.n_cells[-1]) > 444                                   # divisions happened
+    np.testing.assert_array_equal(a.x.values, b.x.values)
+    np.testing.assert_array_equal(a.vy.values, b.vy.values)

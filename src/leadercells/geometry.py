@@ -37,15 +37,17 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
         pairs = candidate_pairs(xy, r_cut)
     if len(pairs) == 0:
         return out.reshape(n, N_SECTORS)
-    i = np.concatenate([pairs[:, 0], pairs[:, 1]])
-    j = np.concatenate([pairs[:, 1], pairs[:, 0]])
-    d = xy[j] - xy[i]
-    r = np.hypot(d[:, 0], d[:, 1])
+    px, py = xy[:, 0], xy[:, 1]
+    a, b = pairs[:, 0], pairs[:, 1]
+    dx, dy = px[b] - px[a], py[b] - py[a]           # from a to b; b to a is the opposite sector
+    r = np.sqrt(dx * dx + dy * dy)
     keep = r < r_cut
-    i, j, d, r = i[keep], j[keep], d[keep], r[keep]
-    ang = np.arctan2(d[:, 1], d[:, 0])  # (-pi, pi]
-    sector = np.floor(ang / (np.pi / 3.0)).astype(np.intp) % N_SECTORS
-    key = i * N_SECTORS + sector
+    a, b, r = a[keep], b[keep], r[keep]
+    s_ab = np.floor(np.arctan2(dy[keep], dx[keep]) * (3.0 / np.pi)).astype(np.intp) % N_SECTORS
+    i = np.concatenate([a, b])
+    j = np.concatenate([b, a])
+    key = i * N_SECTORS + np.concatenate([s_ab, (s_ab + 3) % N_SECTORS])
+    r = np.concatenate([r, r])
     best = np.full(n * N_SECTORS, np.inf)
     np.minimum.at(best, key, r)
     win = r == best[key]
@@ -60,9 +62,11 @@ def delaunay_edges(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
     flip = cross < 0
     tri[flip, 1], tri[flip, 2] = tri[flip, 2].copy(), tri[flip, 1].copy()
-    e = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
-    e = np.unique(np.sort(e, axis=1), axis=0)
-    return e, tri
+    u = np.concatenate([tri[:, 0], tri[:, 1], tri[:, 2]])
+    w = np.concatenate([tri[:, 1], tri[:, 2], tri[:, 0]])
+    n = len(xy)
+    key = np.unique(np.minimum(u, w) * n + np.maximum(u, w))
+    return np.stack([key // n, key % n], axis=1), tri
 
 
 def padded_lists(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:

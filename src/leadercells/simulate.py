@@ -63,6 +63,24 @@ def check_time_step(p: Params) -> None:
                       stacklevel=3)
 
 
+class _Clock:
+    """Wall time per part of the step (s), accumulated over the run (attrs cost_<part>_s)."""
+
+    PARTS = ("neighbours", "density", "border", "forces", "integrator", "division", "recording")
+
+    def __init__(self):
+        self.total = dict.fromkeys(self.PARTS, 0.0)
+        self._t = 0.0
+
+    def start(self):
+        self._t = _time.perf_counter()
+
+    def lap(self, part):
+        now = _time.perf_counter()
+        self.total[part] += now - self._t
+        self._t = now
+
+
 @dataclass
 class _Recorder:
     frame_steps: set
@@ -144,16 +162,20 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     rho = None
     max_disp = 0.0
     clipped = 0
+    clock = _Clock()
     t0 = _time.perf_counter()
     last_print = t0
     for step in range(n_steps + 1):
         t = step * p.dt
         st.t = t
+        clock.start()
         if brd is None or step % p.border_interval == 0:
             brd = border_mod.detect_border(st.x, p)
-        if rho is None or step % p.density_interval == 0 or len(rho) != st.n:
-            rho = local_density(st.x, p)
         geo = border_mod.border_geometry(st.x, brd.loop, p)
+        clock.lap("border")
+        if rho is None or step % p.density_interval == 0:
+            rho = local_density(st.x, p)
+        clock.lap("density")
         if step in frame_steps:
             rec.frame(t, st, rho, brd.loop, geo.H, brd.detached)
         if step % every == 0:
@@ -161,10 +183,12 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
             rec.summary.append((t, st.n, len(brd.loop), lead, int(brd.detached.sum()), max_disp,
                                 float(np.hypot(*st.v.T).mean()), clipped))
             max_disp, clipped = 0.0, 0
+        clock.lap("recording")
         if step == n_steps:
             break
 
         nb, cache = find_neighbours(st.x, p, cache)
+        clock.lap("neighbours")
         sigma, n_clip = forces.noise_amplitude(rho, p)
         clipped += n_clip
         eta_next = ou_update(st.eta, p.dt, p.tau, rngs["noise"].standard_normal(st.eta.shape))
@@ -175,6 +199,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
             return forces.total_force(x, v, eta, nb, sigma, loop, geo.normals, geo.H, geo.d2H,
                                       p)[1]
 
+        clock.lap("forces")
         x_new, v_new = step_fn(st.x, st.v, c, R, p.dt, rest_fn)
         disp = np.hypot(*(x_new - st.x).T).max(initial=0.0)
         if not (np.isfinite(x_new).all() and np.isfinite(v_new).all()) or disp > max_disp_allowed:
@@ -182,6 +207,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         max_disp = max(max_disp, disp)
         st.x, st.v, st.eta = x_new, v_new, eta_next
         st.t = t + p.dt
+        clock.lap("integrator")
 
         mothers = dividing_cells(rho, p.dt, p, rngs["division"])
         if len(mothers):
@@ -190,10 +216,12 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
             st = divide(st, mothers, p, rngs["division"])
             rec.lineage_parent.append(np.concatenate([mother_ids, mother_ids]))
             rec.lineage_birth.append(np.full(2 * len(mothers), st.t))
-            cache = extend_for_division(cache, mothers, n_before)
+            cache = extend_for_division(cache, st.x, mothers, n_before,
+                                        p.r_cut + p.neighbour_skin)
             rho = np.concatenate([rho, rho[mothers]])
             brd = border_mod.Border(brd.loop, np.concatenate([brd.detached,
                                                               brd.detached[mothers]]))
+        clock.lap("division")
         if progress and (_time.perf_counter() - last_print > 0.5 or step == n_steps - 1):
             last_print = _time.perf_counter()
             rate = (step + 1) / (last_print - t0)
@@ -203,7 +231,10 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     wall = _time.perf_counter() - t0
     if progress:
         sys.stderr.write("\n")
-    return _to_dataset(rec, st, p, substrate, seed, stream, record_mode, n_steps, wall)
+    ds = _to_dataset(rec, st, p, substrate, seed, stream, record_mode, n_steps, wall)
+    ds.attrs.update({f"cost_{k}_s": v for k, v in clock.total.items()})
+    ds.attrs["neighbour_rebuilds"] = 0 if cache is None else cache.rebuilds
+    return ds
 
 
 def _raise_instability(p, step, t, disp, allowed, spacing, v_new):

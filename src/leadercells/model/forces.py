@@ -36,20 +36,17 @@ def equilibrium_distance(p: Params) -> float:
     return float(brentq(lambda s: float(interaction_magnitude(s, p)), r[k], r[k + 1]))
 
 
-def _pair_geometry(x: np.ndarray, neighbours: np.ndarray):
-    valid = neighbours >= 0
-    j = np.where(valid, neighbours, 0)
-    d = x[:, None, :] - x[j]             # (N, K, 2), from j to i
-    r = np.hypot(d[..., 0], d[..., 1])
-    return valid, j, d, r
-
-
 def interaction_force(x: np.ndarray, neighbours: np.ndarray, p: Params) -> np.ndarray:
     """Sum over neighbours of F_int(r_ij) e_ij (Eq 2), (N, 2) um/h^2."""
-    valid, _, d, r = _pair_geometry(x, neighbours)
-    safe = np.where(valid & (r > 0), r, 1.0)
-    mag = np.where(valid & (r > 0), interaction_magnitude(safe, p), 0.0)
-    return ((mag / safe)[..., None] * d).sum(axis=1)
+    valid = neighbours >= 0
+    j = np.where(valid, neighbours, np.arange(len(x))[:, None])  # padding points at i itself
+    dx = x[:, 0:1] - x[:, 0][j]                                 # (N, K), from j to i
+    dy = x[:, 1:2] - x[:, 1][j]
+    r = np.sqrt(dx * dx + dy * dy)
+    ok = valid & (r > 0)
+    safe = np.where(ok, r, 1.0)
+    w = np.where(ok, interaction_magnitude(safe, p) / safe, 0.0)
+    return np.stack([(w * dx).sum(axis=1), (w * dy).sum(axis=1)], axis=1)
 
 
 def neighbour_count(neighbours: np.ndarray) -> np.ndarray:
@@ -61,9 +58,10 @@ def neighbour_mean_velocity(v: np.ndarray, neighbours: np.ndarray) -> np.ndarray
     """(N, 2) mean velocity of each cell's neighbours (0 where it has none), um/h."""
     valid = neighbours >= 0
     j = np.where(valid, neighbours, 0)
-    s = (v[j] * valid[..., None]).sum(axis=1)
-    n = valid.sum(axis=1)
-    return s / np.maximum(n, 1)[:, None]
+    n = np.maximum(valid.sum(axis=1), 1)
+    sx = np.where(valid, v[:, 0][j], 0.0).sum(axis=1)
+    sy = np.where(valid, v[:, 1][j], 0.0).sum(axis=1)
+    return np.stack([sx / n, sy / n], axis=1)
 
 
 def alignment(v: np.ndarray, neighbours: np.ndarray, p: Params) -> np.ndarray:

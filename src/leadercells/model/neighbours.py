@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..geometry import candidate_pairs, delaunay_edges, padded_lists, sector_neighbours
 from ..params import Params
@@ -22,6 +23,7 @@ class NeighbourList:
     pairs: np.ndarray
     x_built: np.ndarray
     rebuilds: int = 0
+    tree: object = None
 
 
 def symmetrise(nb: np.ndarray) -> np.ndarray:
@@ -53,38 +55,43 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
         return nb, None
     skin = p.neighbour_skin
     if (cache is None or len(cache.x_built) != n or skin <= 0 or
-            np.max(np.abs(x - cache.x_built).sum(axis=1), initial=0.0) > 0.5 * skin):
+            np.max(((x - cache.x_built) ** 2).sum(axis=1), initial=0.0) > 0.25 * skin * skin):
         rebuilds = 0 if cache is None else cache.rebuilds
-        cache = NeighbourList(candidate_pairs(x, p.r_cut + skin), x.copy(), rebuilds + 1)
+        tree = cKDTree(x)
+        pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
+            np.empty((0, 2), dtype=np.intp)
+        cache = NeighbourList(pairs, x.copy(), rebuilds + 1, tree)
     nb = sector_neighbours(x, p.r_cut, cache.pairs)
     if p.symmetric:
         nb = symmetrise(nb)
     return nb, cache
 
 
-def extend_for_division(cache: NeighbourList | None, mothers: np.ndarray,
-                        n_before: int) -> NeighbourList | None:
-    """Keep a Verlet list valid after `division.divide` appended daughters n_before, ...
+def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.ndarray,
+                        n_before: int, radius: float) -> NeighbourList | None:
+    """Keep a Verlet list valid after `division.divide` (daughter A at index m, B appended).
 
-    Daughter B (index n_before + k) of mother m inherits m's candidate pairs (and B-B' where two
-    mothers were paired) and m's build position (so its offset counts against the skin), plus the
-    pair (m, B).
+    Both daughters get their birth position as build position; their pairs are found by querying
+    the stored tree of build positions of the other cells within `radius` (r_cut + skin), and
+    among the new cells directly, so the Verlet guarantee holds without a rebuild.
+    x: (N, 2) positions after division.
     """
     if cache is None or len(mothers) == 0:
         return cache
-    new = n_before + np.arange(len(mothers))
-    to_new = np.full(n_before, -1, dtype=np.intp)
-    to_new[mothers] = new
-    pr = cache.pairs
-    add = []
-    for col in (0, 1):
-        hit = to_new[pr[:, col]] >= 0
-        dup = pr[hit].copy()
-        dup[:, col] = to_new[dup[:, col]]
-        add.append(dup)
-    both = (to_new[pr[:, 0]] >= 0) & (to_new[pr[:, 1]] >= 0)
-    add.append(to_new[pr[both]])
-    add.append(np.stack([mothers, new], axis=1))
-    pairs = np.concatenate([pr] + add)
-    x_built = np.concatenate([cache.x_built, cache.x_built[mothers]])
-    return NeighbourList(pairs, x_built, cache.rebuilds)
+    from scipy.spatial import cKDTree
+
+    new = np.concatenate([mothers, n_before + np.arange(len(mothers))])
+    x_built = np.concatenate([cache.x_built, x[n_before:]])
+    x_built[mothers] = x[mothers]
+    stale = np.zeros(len(x), dtype=bool)
+    stale[new] = True
+    keep = ~(stale[cache.pairs[:, 0]] | stale[cache.pairs[:, 1]])
+    hits = cache.tree.query_ball_point(x_built[new], radius)
+    lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
+    other = np.fromiter((j for h in hits for j in h), dtype=np.intp, count=int(lens.sum()))
+    mine = np.repeat(new, lens)
+    ok = ~stale[other]                               # tree positions of new cells are stale
+    among = candidate_pairs(x_built[new], radius)    # new-new pairs, directly
+    pairs = np.concatenate([cache.pairs[keep], np.stack([mine[ok], other[ok]], axis=1),
+                            new[among]])
+    return NeighbourList(pairs, x_built, cache.rebuilds, cache.tree)
