@@ -202,6 +202,11 @@ def test_fig2_fig3_fig4(tmp_path):
     out = tmp_path / "figs"
     fig2.make(*paths["fmax"], *paths["fcable"], str(out / "fig2.png"), str(out / "fig2.pdf"))
     assert_figure(str(out / "fig2.png"), str(out / "fig2.pdf"))
+    # the workflow's generic call: lists of summaries and stats (here in the other order)
+    fig2.make([paths["fcable"][0], paths["fmax"][0]], [paths["fcable"][1], paths["fmax"][1]],
+              str(out / "fig2b.png"), str(out / "fig2b.pdf"), None)
+    assert_figure(str(out / "fig2b.png"), str(out / "fig2b.pdf"))
+    assert fig2._match_sweeps([fcable, fmax], [fcable, fmax])["fmax_sweep"][0].equals(fmax)
 
     summary = make_summary("substrates", "substrate", SUBSTRATES)
     stats = make_stats(summary, "substrate")
@@ -223,6 +228,9 @@ def test_fig1_table1_on_a_hexagonal_lattice(tmp_path):
     png, pdf, csv = tmp_path / "fig1.png", tmp_path / "fig1.pdf", tmp_path / "table1.csv"
     fig1.make(runs, str(png), str(pdf), str(csv))
     assert_figure(str(png), str(pdf))
+    # a flat list of runs (as the workflow passes them) is grouped by the substrate attribute
+    flat = [r for rs in runs.values() for r in rs][::-1]
+    assert fig1.make(flat, str(png), str(pdf), str(csv)).equals(pd.read_csv(csv))
 
     table = pd.read_csv(csv)
     assert list(table.columns) == fig1.TABLE1_COLUMNS

@@ -78,6 +78,9 @@ def anova_text(stats_df: pd.DataFrame | None, measurement: str) -> tuple[str, fl
         note = _text(row.get("note")) or "not computed"
         return f"ANOVA n/a: {note}", float("nan")
     dof = _format_df(row.get("df"))
+    resid = _num(row.get("df_resid"))  # measure.stats writes the residual df in its own column
+    if dof and math.isfinite(resid):
+        dof = f"{dof}, {resid:g}"
     dof = f"({dof})" if dof else ""
     return f"ANOVA F{dof} = {F:.3g}, {style.format_p(p)} ({style.stars(p)})", p
 

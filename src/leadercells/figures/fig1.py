@@ -46,6 +46,26 @@ def _open(run) -> xr.Dataset:
     return run if isinstance(run, xr.Dataset) else read_dataset(run)
 
 
+def _runs_by_substrate(runs) -> dict[str, list[xr.Dataset]]:
+    """{substrate: [Dataset, ...]} from that mapping of paths/Datasets, or from a flat sequence of
+    runs grouped by their ``substrate`` attribute; each list sorted by the runs' ``seed``
+    attribute (stable, so runs without one keep their order)."""
+    if isinstance(runs, dict):
+        out = {str(s): [_open(r) for r in rs] for s, rs in runs.items()}
+    else:
+        out = {}
+        for r in runs:
+            ds = _open(r)
+            out.setdefault(str(ds.attrs.get("substrate", "unknown")), []).append(ds)
+    def seed(ds):
+        try:
+            return int(ds.attrs.get("seed"))
+        except (TypeError, ValueError):
+            return math.inf
+
+    return {s: sorted(rs, key=seed) for s, rs in out.items() if rs}
+
+
 def _params(ds: xr.Dataset) -> dict:
     p = ds.attrs.get("params", {})
     if isinstance(p, str):
@@ -98,12 +118,12 @@ def _cell_colours(frame: dict) -> np.ndarray:
     return col
 
 
-def _draw_cells(ax, frame: dict, size: float, colours=None, zorder=2):
-    xy = frame["xy"]
-    colours = _cell_colours(frame) if colours is None else colours
+def _draw_cells(ax, xy: np.ndarray, size: float, colours, zorder=2, alpha=1.0):
+    """Cells as discs of diameter ``size`` in data units (um)."""
     coll = EllipseCollection(np.full(len(xy), size), np.full(len(xy), size), np.zeros(len(xy)),
                              units="xy", offsets=xy, offset_transform=ax.transData,
-                             facecolors=list(colours), edgecolors="none", zorder=zorder)
+                             facecolors=list(colours), edgecolors="none", zorder=zorder,
+                             alpha=alpha)
     ax.add_collection(coll)
 
 
@@ -111,7 +131,7 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     frame = _frame(ds, t)
     xy = frame["xy"]
     size = _cell_diameter(xy)
-    _draw_cells(ax, frame, size)
+    _draw_cells(ax, xy, size, _cell_colours(frame))
     loop = _border_loop(frame)
     if len(loop) >= 3:
         closed = np.vstack([loop, loop[:1]])
@@ -123,22 +143,22 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
     seed = ds.attrs.get("seed", "?")
+    n_border = int((frame["border_rank"] >= 0).sum())
     ax.set_title(f"{style.format_level(substrate, 'substrate')}, t = {frame['time']:g} h, "
-                 f"seed {seed} (first of n = {n_seeds} seeds)")
+                 f"seed {seed} (first of n = {n_seeds} seeds)\n{len(xy)} cells: "
+                 f"{int((~frame['born']).sum())} seeded, {int(frame['born'].sum())} born; "
+                 f"{int(frame['leader'].sum())} leaders of {n_border} border cells")
     style.panel_label(ax, "a")
 
-    n_border = int((frame["border_rank"] >= 0).sum())
-    counts = (f"{len(xy)} cells: {int((~frame['born']).sum())} seeded, "
-              f"{int(frame['born'].sum())} born;\n{int(frame['leader'].sum())} leaders of "
-              f"{n_border} border cells (H < -Hmax)")
     key = [Line2D([], [], ls="", marker="o", color=c, label=lab) for c, lab in
-           ((style.SEEDED_COLOR, "seeded cell (t = 0)"), (style.BORN_COLOR, "born by division"),
-            (style.LEADER_COLOR, "leader cell"), (style.FOCUS_COLOR, "cell shown in the zoom"),
+           ((style.SEEDED_COLOR, "seeded cell (birth at t = 0)"),
+            (style.BORN_COLOR, "born by division"),
+            (style.LEADER_COLOR, "leader (border, H < -Hmax)"),
+            (style.FOCUS_COLOR, "cell shown in the zoom"),
             (style.NEIGHBOUR_COLOR, "its sector neighbours"))]
     key.append(Line2D([], [], color="0.4", lw=0.8, label="border loop"))
     ax_key.axis("off")
-    ax_key.legend(handles=key, loc="upper left", frameon=False, borderaxespad=0)
-    ax_key.text(0.0, 0.22, counts, transform=ax_key.transAxes, va="top", fontsize=8)
+    ax_key.legend(handles=key, loc="center left", frameon=False, borderaxespad=0)
 
     found = _focus_cell(frame, r_cut)
     if found is None:
@@ -147,18 +167,18 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
                      va="center", transform=ax_zoom.transAxes, color=style.NOTE_COLOR)
         return
     i, nb = found
-    colours = _cell_colours(frame).astype(object)
-    colours[nb] = style.NEIGHBOUR_COLOR
-    colours[i] = style.FOCUS_COLOR
-    _draw_cells(ax_zoom, frame, size, colours)
+    others = np.ones(len(xy), bool)
+    others[np.r_[i, nb]] = False
+    _draw_cells(ax_zoom, xy[others], size, _cell_colours(frame)[others], alpha=0.45)
+    _draw_cells(ax_zoom, xy[nb], size, [style.NEIGHBOUR_COLOR] * len(nb), zorder=4)
+    _draw_cells(ax_zoom, xy[[i]], size, [style.FOCUS_COLOR], zorder=4)
     c = xy[i]
     for s in range(6):
         a = math.radians(60 * s)
         ax_zoom.plot([c[0], c[0] + r_cut * math.cos(a)], [c[1], c[1] + r_cut * math.sin(a)],
                      color="0.25", lw=0.7, ls="--", zorder=3)
     for j in nb:
-        ax_zoom.plot([c[0], xy[j, 0]], [c[1], xy[j, 1]], color=style.NEIGHBOUR_COLOR, lw=0.8,
-                     zorder=3)
+        ax_zoom.plot([c[0], xy[j, 0]], [c[1], xy[j, 1]], color="darkred", lw=0.9, zorder=5)
     circle = np.linspace(0, 2 * np.pi, 200)
     ax_zoom.plot(c[0] + r_cut * np.cos(circle), c[1] + r_cut * np.sin(circle), color="0.25",
                  lw=0.6, ls=":", zorder=3)
@@ -168,9 +188,9 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     ax_zoom.set_aspect("equal")
     ax_zoom.set_xlabel("x (µm)")
     ax_zoom.set_ylabel("y (µm)")
-    ax_zoom.set_title(f"zoom: 60° sectors, nearest cell\nper sector within {r_cut:g} µm",
-                      fontsize=8)
-    ax.indicate_inset_zoom(ax_zoom, edgecolor="0.2")
+    ax_zoom.set_title(f"zoom (box in a): six 60° sectors,\nnearest cell per sector "
+                      f"within {r_cut:g} µm (dotted)", fontsize=8)
+    ax.indicate_inset_zoom(ax_zoom, edgecolor="black", linewidth=1.3, alpha=1.0)
 
 
 def _seeding(runs: list[xr.Dataset], r_cut: float) -> dict:
@@ -221,7 +241,7 @@ def _table_row(substrate: str, runs: list[xr.Dataset], seeding: dict, paper: dic
     }
 
 
-def _histogram(ax, values, fit, paper, bins, unit, n_seeds, show_paper_label):
+def _histogram(ax, values, fit, paper, bins, unit, n_seeds, noun):
     ax.hist(values, bins=bins, density=True, color="0.8", edgecolor="0.55", lw=0.4)
     grid = np.linspace(bins[0], bins[-1], 400)
     if all(map(np.isfinite, fit)) and fit[1] > 0:
@@ -231,9 +251,9 @@ def _histogram(ax, values, fit, paper, bins, unit, n_seeds, show_paper_label):
     if mu is not None and sd is not None and sd > 0:
         ax.plot(grid, sps.norm.pdf(grid, mu, sd), color=style.EXP_COLOR, lw=1.2, ls="--")
         text.append(f"paper (Table 1): {mu:g} ± {sd:g} {unit}")
-    elif show_paper_label:
-        text.append("paper: not given")
-    text.append(f"n = {n_seeds} seeds, {len(values)} pairs")
+    else:
+        text.append("paper (Table 1): not given")
+    text.append(f"n = {n_seeds} seeds, {len(values)} {noun}")
     ax.text(0.98, 0.97, "\n".join(text), transform=ax.transAxes, ha="right", va="top",
             fontsize=7, bbox={"boxstyle": "round,pad=0.25", "fc": "white", "ec": "0.8",
                               "alpha": 0.85})
@@ -244,19 +264,18 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=No
          t: float = 16.0, substrate_a: str = "21kPa", r_cut: float | None = None) -> pd.DataFrame:
     """Write Fig. 1 (PNG at 200 dpi and PDF) and table1.csv, each atomically.
 
-    run_paths_by_substrate: {substrate: [run .nc paths or Datasets, one per seed]}; panel (a)
-    shows the first run of ``substrate_a`` (else of the first substrate) at time ``t``.
+    run_paths_by_substrate: {substrate: [run .nc paths or Datasets, one per seed]}, or a flat
+    list of runs (grouped by their ``substrate`` attribute); panel (a) shows the first run of
+    ``substrate_a`` (else of the first substrate) at time ``t``, the run with the lowest seed.
     reference: None (shipped defaults), a reference.yaml path or its dict (Table 1 values).
     r_cut: sector-neighbour cutoff (um); default the runs' ``params`` r_cut, else 35.
     Returns the Table 1 comparison as a DataFrame (the columns of TABLE1_COLUMNS).
     """
     ref = refs.as_reference(reference)
-    order = style.order_levels(run_paths_by_substrate, "substrate")
-    runs = {s: [_open(r) for r in run_paths_by_substrate[s]] for s in order}
-    runs = {s: r for s, r in runs.items() if r}
+    runs = _runs_by_substrate(run_paths_by_substrate)
     if not runs:
         raise ValueError("fig1.make: no runs given")
-    order = [s for s in order if s in runs]
+    order = style.order_levels(runs, "substrate")
     if r_cut is None:
         r_cut = float(_params(runs[order[0]][0]).get("r_cut", DEFAULT_R_CUT))
 
@@ -268,9 +287,9 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=No
     sub_a = substrate_a if substrate_a in runs else order[0]
     ncol = len(order)
     with style.style():
-        fig = style.new_figure((7.4 + 3.0 * ncol, 7.6))
-        left, right = fig.subfigures(1, 2, width_ratios=[7.4, 3.0 * ncol])
-        gs = left.add_gridspec(2, 2, width_ratios=[2.25, 1.0])
+        fig = style.new_figure((9.0 + 2.9 * ncol, 8.0))
+        left, right = fig.subfigures(1, 2, width_ratios=[9.0, 2.9 * ncol])
+        gs = left.add_gridspec(2, 2, width_ratios=[2.3, 1.4], height_ratios=[0.45, 1.0])
         ax_a = left.add_subplot(gs[:, 0])
         ax_key = left.add_subplot(gs[0, 1])
         ax_zoom = left.add_subplot(gs[1, 1])
@@ -286,11 +305,11 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=No
             _histogram(axes[0, j], seeding[s]["distances"],
                        (row["distance_mean_um"], row["distance_sd_um"]),
                        (paper[s].get("distance_mean_um"), paper[s].get("distance_sd_um")),
-                       d_bins, "µm", len(runs[s]), True)
+                       d_bins, "µm", len(runs[s]), "distances")
             _histogram(axes[1, j], seeding[s]["angles"],
                        (row["angle_mean_deg"], row["angle_sd_deg"]),
                        (paper[s].get("angle_mean_deg"), paper[s].get("angle_sd_deg")),
-                       a_bins, "°", len(runs[s]), True)
+                       a_bins, "°", len(runs[s]), "angles")
             title = f"{style.format_level(s, 'substrate')}, t = 0 h"
             axes[0, j].set_title(title)
             axes[1, j].set_title(title)
