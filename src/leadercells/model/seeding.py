@@ -17,30 +17,36 @@ def hexagonal_spacing(n_cells: int, diameter: float) -> float:
 
 
 def random_disc_points(n: int, radius: float, d_min: float, rng: np.random.Generator,
-                       batch: int = 64, max_tries: int = 200_000) -> np.ndarray:
+                       max_rounds: int = 2000) -> np.ndarray:
     """Random sequential adsorption: n points in a disc with pairwise distance >= d_min (um).
 
-    Candidates come in batches; each is tested against the accepted points (seeding only, not in
-    the time step). Raises ValueError if the disc cannot hold n points at that distance.
+    Vectorized in rounds: each round draws a batch of candidates, drops those within d_min of an
+    accepted point (KD-tree query) and, of two candidates closer than d_min, the later one; the
+    survivors are accepted in draw order up to n. Raises ValueError when the disc cannot be
+    filled (near the RSA jamming coverage of 0.547).
     """
-    pts = np.empty((n, 2))
-    k = 0
-    tries = 0
-    while k < n:
-        if tries > max_tries:
-            raise ValueError(f"seeding: could not place {n} cells at minimum distance {d_min:.2f} um"
-                             f" in a disc of radius {radius:.1f} um (placed {k}); lower "
-                             f"seed_min_distance")
-        r = radius * np.sqrt(rng.random(batch))
-        phi = rng.uniform(0.0, 2.0 * np.pi, batch)
+    from scipy.spatial import cKDTree
+
+    pts = np.empty((0, 2))
+    for _ in range(max_rounds):
+        need = n - len(pts)
+        if need <= 0:
+            break
+        m = max(1024, 2 * need)
+        r = radius * np.sqrt(rng.random(m))
+        phi = rng.uniform(0.0, 2.0 * np.pi, m)
         cand = np.stack([r * np.cos(phi), r * np.sin(phi)], axis=1)
-        tries += batch
-        for c in cand:
-            if k == n:
-                break
-            if k == 0 or np.min(((pts[:k] - c) ** 2).sum(axis=1)) >= d_min * d_min:
-                pts[k] = c
-                k += 1
+        if len(pts):
+            dist, _ = cKDTree(pts).query(cand, distance_upper_bound=d_min)
+            cand = cand[~(dist < d_min)]
+        clash = cKDTree(cand).query_pairs(d_min, output_type="ndarray")
+        drop = np.zeros(len(cand), dtype=bool)
+        drop[clash.max(axis=1)] = True if len(clash) else False
+        pts = np.concatenate([pts, cand[~drop][:need]])
+    if len(pts) < n:
+        raise ValueError(f"seeding: could not place {n} cells at minimum distance {d_min:.2f} um "
+                         f"in a disc of radius {radius:.1f} um (placed {len(pts)}); lower "
+                         f"seed_min_distance")
     return pts
 
 
