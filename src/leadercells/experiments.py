@@ -7,7 +7,7 @@ simulation and one netCDF file, `results/{experiment}/runs/{name}.nc`, whose ste
 makes it different, e.g. `33kPa_Fmax-2100_seed3`.
 
 This module only reads the config: the workflow (Snakefile, workflow/scripts/) and notebooks use it
-to enumerate runs and to label them in tables; it never imports the simulator.
+to enumerate runs and to label them in tables; it needs only the config and leadercells.params.
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ import itertools
 import re
 from dataclasses import dataclass, field
 from typing import Any, Mapping
+
+from .params import MODEL_KEYS, ConfigError, resolve_params
 
 __all__ = [
     "EXPERIMENT_KEYS",
@@ -46,6 +48,8 @@ RECORD_MODES = ("full", "snapshots")
 # Experiment names and string levels become path components: keep them portable.
 _SAFE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 _SAFE_LEVEL = re.compile(r"^[A-Za-z0-9.+_-]+$")
+#: results/<name>/ folders the workflow uses for other stages.
+RESERVED_NAMES = ("figures", "logs", "benchmarks")
 
 
 @dataclass(frozen=True)
@@ -72,13 +76,6 @@ class Run:
     record: str
     name: str
     path: str
-
-
-def _config_error(message: str) -> Exception:
-    # Imported late so that enumerating runs works without the simulator layers.
-    from leadercells import ConfigError
-
-    return ConfigError(message)
 
 
 def format_level(value: Any) -> str:
@@ -242,88 +239,91 @@ def _describe(v: Any) -> str:
 def _check_block_shape(exp: str, block: Any, substrates: Mapping, measure_time: float) -> None:
     where = f"experiments.{exp}"
     if not _SAFE.match(str(exp)):
-        raise _config_error(f"{where}: the experiment name must match {_SAFE.pattern} "
-                            "(it becomes a directory name)")
+        raise ConfigError(f"{where}: the experiment name must match {_SAFE.pattern} "
+                          "(it becomes a directory name)")
+    if exp in RESERVED_NAMES:
+        raise ConfigError(f"{where}: the experiment name {exp!r} is taken by results/{exp}/ "
+                          f"(reserved: {', '.join(RESERVED_NAMES)})")
     if not isinstance(block, Mapping):
-        raise _config_error(f"{where}: expected a mapping of {', '.join(EXPERIMENT_KEYS)}, "
-                            f"got {_describe(block)}")
+        raise ConfigError(f"{where}: expected a mapping of {', '.join(EXPERIMENT_KEYS)}, "
+                          f"got {_describe(block)}")
     for key in block:
         if key not in EXPERIMENT_KEYS:
-            raise _config_error(f"{where}.{key}: unknown experiment key {key!r} "
-                                f"(allowed: {', '.join(EXPERIMENT_KEYS)})")
+            raise ConfigError(f"{where}.{key}: unknown experiment key {key!r} "
+                              f"(allowed: {', '.join(EXPERIMENT_KEYS)})")
     for key in REQUIRED_KEYS:
         if key not in block:
-            raise _config_error(f"{where}.{key}: missing (required: {', '.join(REQUIRED_KEYS)})")
+            raise ConfigError(f"{where}.{key}: missing (required: {', '.join(REQUIRED_KEYS)})")
 
     sub = block["substrate"]
     subs = [sub] if isinstance(sub, str) else sub
     if not isinstance(subs, list) or not subs or not all(isinstance(s, str) for s in subs):
-        raise _config_error(f"{where}.substrate: expected a substrate name or a non-empty list of "
-                            f"them, got {_describe(sub)}")
+        raise ConfigError(f"{where}.substrate: expected a substrate name or a non-empty list of "
+                          f"them, got {_describe(sub)}")
     for s in subs:
         if not _SAFE.match(s):
-            raise _config_error(f"{where}.substrate: the substrate name {s!r} must match "
-                                f"{_SAFE.pattern} (it starts every run's file name)")
+            raise ConfigError(f"{where}.substrate: the substrate name {s!r} must match "
+                              f"{_SAFE.pattern} (it starts every run's file name)")
         if s not in substrates:
-            raise _config_error(f"{where}.substrate: {s!r} is not under substrates: "
-                                f"(known: {', '.join(substrates) or 'none'})")
+            raise ConfigError(f"{where}.substrate: {s!r} is not under substrates: "
+                              f"(known: {', '.join(substrates) or 'none'})")
     if len(set(subs)) != len(subs):
-        raise _config_error(f"{where}.substrate: lists a substrate twice: {subs}")
+        raise ConfigError(f"{where}.substrate: lists a substrate twice: {subs}")
 
     seeds = block["seeds"]
     if not isinstance(seeds, int) or isinstance(seeds, bool) or seeds < 1:
-        raise _config_error(f"{where}.seeds: expected an integer >= 1, got {_describe(seeds)}")
+        raise ConfigError(f"{where}.seeds: expected an integer >= 1, got {_describe(seeds)}")
 
     hours = block["hours"]
     if not _is_number(hours) or hours <= 0:
-        raise _config_error(f"{where}.hours: expected a number of hours > 0, got {_describe(hours)}")
+        raise ConfigError(f"{where}.hours: expected a number of hours > 0, got {_describe(hours)}")
     if hours < measure_time:
-        raise _config_error(f"{where}.hours: {hours} h is shorter than analysis.measure_time = "
-                            f"{measure_time} h, which the measurements read")
+        raise ConfigError(f"{where}.hours: {hours} h is shorter than analysis.measure_time = "
+                          f"{measure_time} h, which the measurements read")
 
     if block["record"] not in RECORD_MODES:
-        raise _config_error(f"{where}.record: expected one of {', '.join(RECORD_MODES)}, "
-                            f"got {_describe(block['record'])}")
+        raise ConfigError(f"{where}.record: expected one of {', '.join(RECORD_MODES)}, "
+                          f"got {_describe(block['record'])}")
 
 
-def _check_overrides(exp: str, block: Mapping, model_keys) -> None:
+def _check_overrides(exp: str, block: Mapping) -> None:
     where = f"experiments.{exp}"
     fixed = block.get("set")
     if fixed is None:
         fixed = {}
     if not isinstance(fixed, Mapping):
-        raise _config_error(f"{where}.set: expected a mapping of parameter -> value, "
-                            f"got {_describe(fixed)}")
+        raise ConfigError(f"{where}.set: expected a mapping of parameter -> value, "
+                          f"got {_describe(fixed)}")
     for key in fixed:
-        if key not in model_keys:
-            raise _config_error(f"{where}.set.{key}: {key!r} is not a model parameter "
-                                "(see leadercells.params.MODEL_KEYS)")
+        if key not in MODEL_KEYS:
+            raise ConfigError(f"{where}.set.{key}: {key!r} is not a model parameter "
+                              "(see leadercells.params.MODEL_KEYS)")
 
     grid = block.get("grid")
     if grid is None:
         grid = {}
     if not isinstance(grid, Mapping):
-        raise _config_error(f"{where}.grid: expected a mapping of parameter -> list of levels, "
-                            f"got {_describe(grid)}")
+        raise ConfigError(f"{where}.grid: expected a mapping of parameter -> list of levels, "
+                          f"got {_describe(grid)}")
     for key, levels in grid.items():
-        if key not in model_keys:
-            raise _config_error(f"{where}.grid.{key}: {key!r} is not a model parameter "
-                                "(see leadercells.params.MODEL_KEYS)")
+        if key not in MODEL_KEYS:
+            raise ConfigError(f"{where}.grid.{key}: {key!r} is not a model parameter "
+                              "(see leadercells.params.MODEL_KEYS)")
         if key in fixed:
-            raise _config_error(f"{where}.grid.{key}: {key!r} is both in set: and in grid:")
+            raise ConfigError(f"{where}.grid.{key}: {key!r} is both in set: and in grid:")
         if not isinstance(levels, list) or not levels:
-            raise _config_error(f"{where}.grid.{key}: expected a non-empty list of levels, "
-                                f"got {_describe(levels)}")
+            raise ConfigError(f"{where}.grid.{key}: expected a non-empty list of levels, "
+                              f"got {_describe(levels)}")
         for level in levels:
             if not (_is_number(level) or isinstance(level, (str, bool))):
-                raise _config_error(f"{where}.grid.{key}: levels must be numbers or strings, "
-                                    f"got {_describe(level)}")
+                raise ConfigError(f"{where}.grid.{key}: levels must be numbers or strings, "
+                                  f"got {_describe(level)}")
             if not _SAFE_LEVEL.match(format_level(level)):
-                raise _config_error(f"{where}.grid.{key}: level {level!r} cannot go into a file "
-                                    f"name (allowed characters: {_SAFE_LEVEL.pattern})")
+                raise ConfigError(f"{where}.grid.{key}: level {level!r} cannot go into a file "
+                                  f"name (allowed characters: {_SAFE_LEVEL.pattern})")
         shown = [format_level(v) for v in levels]
         if len(set(shown)) != len(shown):
-            raise _config_error(f"{where}.grid.{key}: levels repeat once written as names: {shown}")
+            raise ConfigError(f"{where}.grid.{key}: levels repeat once written as names: {shown}")
 
 
 def validate_experiments(config: Mapping) -> None:
@@ -334,30 +334,28 @@ def validate_experiments(config: Mapping) -> None:
     handed to `leadercells.resolve_params`, which type-checks the values (a string level for a
     numeric parameter fails here, before any job starts).
     """
-    from leadercells import resolve_params
-    from leadercells.params import MODEL_KEYS
-
     experiments = config.get("experiments")
     if not isinstance(experiments, Mapping) or not experiments:
-        raise _config_error("experiments: expected a non-empty mapping of experiment name -> block")
+        raise ConfigError("experiments: expected a non-empty mapping of experiment name -> block")
     substrates = config.get("substrates") or {}
     try:
         measure_time = float(config["analysis"]["measure_time"])
     except (KeyError, TypeError, ValueError):
-        raise _config_error("analysis.measure_time: missing or not a number") from None
+        raise ConfigError("analysis.measure_time: missing or not a number") from None
 
-    ConfigError = type(_config_error(""))
     for exp, block in experiments.items():
         _check_block_shape(exp, block, substrates, measure_time)
-        _check_overrides(exp, block, MODEL_KEYS)
+        _check_overrides(exp, block)
         fixed = dict(block.get("set") or {})
         for substrate in substrates_of(block):
             for point in _grid_points(block):
                 try:
                     resolve_params(config, substrate, {**fixed, **point})
                 except ConfigError as err:
+                    # resolve_params names the offending parameter first: "beta: expected ..."
+                    key = str(err).split(":", 1)[0]
+                    part = "grid" if key in point else "set" if key in fixed else None
                     where = ", ".join([f"substrate {substrate}"]
                                       + [f"{k}={v!r}" for k, v in point.items()])
-                    key = next((k for k in point if k in str(err)), None)
-                    prefix = f"experiments.{exp}.grid.{key}" if key else f"experiments.{exp}"
-                    raise _config_error(f"{prefix} ({where}): {err}") from err
+                    prefix = f"experiments.{exp}" + (f".{part}.{key}" if part else "")
+                    raise ConfigError(f"{prefix} ({where}): {err}") from err

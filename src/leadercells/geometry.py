@@ -41,7 +41,7 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     a, b = pairs[:, 0], pairs[:, 1]
     dx, dy = px[b] - px[a], py[b] - py[a]           # from a to b; b to a is the opposite sector
     r = np.sqrt(dx * dx + dy * dy)
-    keep = r < r_cut
+    keep = (r < r_cut) & (a != b)
     a, b, r = a[keep], b[keep], r[keep]
     s_ab = np.floor(np.arctan2(dy[keep], dx[keep]) * (3.0 / np.pi)).astype(np.intp) % N_SECTORS
     i = np.concatenate([a, b])

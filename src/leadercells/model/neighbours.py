@@ -72,26 +72,22 @@ def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.
     """Keep a Verlet list valid after `division.divide` (daughter A at index m, B appended).
 
     Both daughters get their birth position as build position; their pairs are found by querying
-    the stored tree of build positions of the other cells within `radius` (r_cut + skin), and
-    among the new cells directly, so the Verlet guarantee holds without a rebuild.
+    the stored tree of build positions within `radius` (r_cut + skin), and among the new cells
+    directly, so the Verlet guarantee holds without a rebuild.
     x: (N, 2) positions after division.
     """
     if cache is None or len(mothers) == 0:
         return cache
-    from scipy.spatial import cKDTree
-
     new = np.concatenate([mothers, n_before + np.arange(len(mothers))])
     x_built = np.concatenate([cache.x_built, x[n_before:]])
     x_built[mothers] = x[mothers]
-    stale = np.zeros(len(x), dtype=bool)
-    stale[new] = True
-    keep = ~(stale[cache.pairs[:, 0]] | stale[cache.pairs[:, 1]])
-    hits = cache.tree.query_ball_point(x_built[new], radius)
+    # extra or duplicate candidate pairs are harmless (the sector search filters by distance), so
+    # the mothers' old pairs stay and only the pairs the new positions need are added
+    hits = cache.tree.query_ball_point(x_built[new], radius, return_sorted=False)
     lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
     other = np.fromiter((j for h in hits for j in h), dtype=np.intp, count=int(lens.sum()))
+    among = candidate_pairs(x_built[new], radius)    # new-new pairs (tree entries are stale)
     mine = np.repeat(new, lens)
-    ok = ~stale[other]                               # tree positions of new cells are stale
-    among = candidate_pairs(x_built[new], radius)    # new-new pairs, directly
-    pairs = np.concatenate([cache.pairs[keep], np.stack([mine[ok], other[ok]], axis=1),
-                            new[among]])
+    ok = mine != other                               # the tree still holds a mother's old place
+    pairs = np.concatenate([cache.pairs, np.stack([mine[ok], other[ok]], axis=1), new[among]])
     return NeighbourList(pairs, x_built, cache.rebuilds, cache.tree)

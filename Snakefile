@@ -1,0 +1,46 @@
+# leadercells workflow: simulate every run of every experiment, measure each at analysis.measure_time,
+# tabulate and test each experiment, draw the paper's figures. docs/workflow.md explains it;
+# config/README.md documents every config key.
+#
+#   snakemake --cores 2                      # everything (or --profile workflow/profiles/default)
+#   snakemake -n --cores 2                   # plan only
+#   snakemake --cores 2 results/figures/fig2.png   # one target and what it needs
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version, validate
+
+import leadercells
+from leadercells.experiments import validate_experiments
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+# Structure and types first (stops on an unknown experiment key before any job), then what only
+# the package knows: parameter names (leadercells.params.MODEL_KEYS) and per-substrate types.
+validate(config, "workflow/schemas/config.schema.yaml")
+try:
+    validate_experiments(config)
+except leadercells.ConfigError as err:
+    raise WorkflowError(f"config: {err}") from None
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analysis.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        expand(
+            "results/{experiment}/{table}",
+            experiment=EXPERIMENTS,
+            table=["summary.csv", "stats.csv", "boxplot.png"],
+        ),
+        FIGURE_TARGETS,

@@ -1,0 +1,282 @@
+"""leadercells.experiments: fanning experiment blocks out into runs, and rejecting bad blocks."""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from pathlib import Path
+
+import pytest
+import yaml
+
+from leadercells import ConfigError
+from leadercells.experiments import (
+    expand_experiments,
+    experiment_runs,
+    find_run,
+    format_level,
+    group_column,
+    level_label,
+    meta_columns,
+    record_frames,
+    run_fingerprint,
+    run_meta,
+    snapshot_times,
+    validate_experiments,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture()
+def config():
+    return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def with_block(config, name, block):
+    cfg = copy.deepcopy(config)
+    cfg["experiments"] = {name: block}
+    return cfg
+
+
+BETA = {"substrate": "21kPa", "seeds": 6, "hours": 16, "record": "snapshots",
+        "grid": {"beta": [20, 30, 40]}}
+
+
+# --- expansion ---------------------------------------------------------------------------------
+
+def test_default_config_expands_to_132_runs(config):
+    runs = expand_experiments(config)
+    counts = {e: sum(r.experiment == e for r in runs) for e in config["experiments"]}
+    assert counts == {"substrates": 18, "fmax_sweep": 60, "fcable_sweep": 54}
+    assert len({r.path for r in runs}) == 132
+
+
+def test_names_and_paths_say_their_parameters(config):
+    run = find_run(config, "fmax_sweep", "33kPa_Fmax-2100_seed3")
+    assert (run.substrate, run.seed, run.grid) == ("33kPa", 3, {"Fmax": 2100.0})
+    assert run.overrides == {"Fcable": 800.0, "Fmax": 2100.0}  # set: merged with grid
+    assert run.path == "results/fmax_sweep/runs/33kPa_Fmax-2100_seed3.nc"
+    assert (run.hours, run.record) == (16.0, "snapshots")
+
+    subs = experiment_runs(config, "substrates")
+    assert [r.name for r in subs[:2]] == ["9.4kPa_seed0", "9.4kPa_seed1"]
+    assert subs[-1].name == "33kPa_seed5"
+    assert all(r.grid == {} and r.overrides == {} and r.record == "full" for r in subs)
+
+
+def test_seeds_run_from_zero(config):
+    seeds = [r.seed for r in experiment_runs(config, "fcable_sweep") if r.grid["Fcable"] == 300.0]
+    assert seeds == [0, 1, 2, 3, 4, 5]
+
+
+@pytest.mark.parametrize("value, text", [
+    (2100.0, "2100"), (2100, "2100"), (0.5, "0.5"), (1e-05, "1e-05"), (-1, "-1"),
+    (0.016666666666666666, "0.016666666666666666"), (True, "true"), ("delaunay", "delaunay"),
+])
+def test_levels_format_without_float_noise(value, text):
+    assert format_level(value) == text
+
+
+def test_grid_is_a_cartesian_product(config):
+    cfg = with_block(config, "both", {
+        "substrate": ["21kPa", "33kPa"], "seeds": 2, "hours": 16.0, "record": "snapshots",
+        "set": {"beta": 40.0}, "grid": {"Fmax": [1600.0, 1900.0, 2200.0], "Fcable": [100, 900]}})
+    runs = expand_experiments(cfg)
+    assert len(runs) == 2 * 3 * 2 * 2
+    assert len({r.name for r in runs}) == len(runs)
+    combos = {(r.substrate, r.grid["Fmax"], r.grid["Fcable"]) for r in runs}
+    assert len(combos) == 12
+    first = runs[0]
+    assert first.name == "21kPa_Fmax-1600_Fcable-100_seed0"
+    assert first.overrides == {"beta": 40.0, "Fmax": 1600.0, "Fcable": 100}
+    # several factors vary: one combined level label to group by
+    assert group_column(cfg, "both") == "level"
+    assert level_label(first, cfg) == "21kPa, Fmax=1600, Fcable=100"
+    assert meta_columns(cfg, "both") == ["experiment", "substrate", "seed", "run", "Fmax",
+                                         "Fcable", "level"]
+    assert run_meta(first, cfg)["level"] == "21kPa, Fmax=1600, Fcable=100"
+
+
+def test_group_column(config):
+    assert group_column(config, "substrates") == "substrate"
+    assert group_column(config, "fmax_sweep") == "Fmax"
+    assert group_column(config, "fcable_sweep") == "Fcable"
+    one = with_block(config, "one", {"substrate": "33kPa", "seeds": 3, "hours": 16, "record": "full"})
+    assert group_column(one, "one") == "substrate"
+    two = with_block(config, "two", {"substrate": "33kPa", "seeds": 3, "hours": 16,
+                                     "record": "full", "grid": {"beta": [30, 50], "tau": [1, 2]}})
+    assert group_column(two, "two") == "level"
+
+
+def test_summary_labels(config):
+    run = find_run(config, "fmax_sweep", "33kPa_Fmax-1600_seed0")
+    assert run_meta(run, config) == {"experiment": "fmax_sweep", "substrate": "33kPa", "seed": 0,
+                                     "run": "33kPa_Fmax-1600_seed0", "Fmax": 1600.0}
+    assert meta_columns(config, "fmax_sweep") == list(run_meta(run, config))
+
+
+def test_snapshot_frames(config):
+    assert snapshot_times(config, 16.0) == pytest.approx([0.0, 16.0 - 1 / 6, 16.0])
+    assert snapshot_times(config, 20.0) == pytest.approx([0.0, 16.0 - 1 / 6, 16.0, 20.0])
+    snap = find_run(config, "fmax_sweep", "33kPa_Fmax-1600_seed0")
+    assert record_frames(snap, config) == snapshot_times(config, 16.0)
+    assert record_frames(find_run(config, "substrates", "21kPa_seed0"), config) == "full"
+
+
+def test_fingerprint_changes_only_with_what_decides_the_run(config):
+    run = find_run(config, "fmax_sweep", "33kPa_Fmax-1600_seed0")
+    before = run_fingerprint(run, config)
+    other = copy.deepcopy(config)
+    other["substrates"]["9.4kPa"]["beta"] = 99.0  # another substrate
+    assert run_fingerprint(run, other) == before
+    other["substrates"]["33kPa"]["beta"] = 99.0
+    assert run_fingerprint(run, other) != before
+
+
+def test_run_is_frozen_and_hashable(config):
+    run = expand_experiments(config)[0]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        run.seed = 7
+    assert len({run, run}) == 1
+
+
+def test_find_run_unknown_name(config):
+    with pytest.raises(KeyError, match="no run named"):
+        find_run(config, "fmax_sweep", "33kPa_Fmax-9999_seed0")
+
+
+def test_an_added_block_needs_no_code(config):
+    cfg = copy.deepcopy(config)
+    cfg["experiments"]["beta_21kPa"] = BETA
+    validate_experiments(cfg)
+    runs = experiment_runs(cfg, "beta_21kPa")
+    assert len(runs) == 18 and len(expand_experiments(cfg)) == 150
+    assert runs[0].name == "21kPa_beta-20_seed0" and runs[-1].name == "21kPa_beta-40_seed5"
+    assert group_column(cfg, "beta_21kPa") == "beta"
+
+
+# --- validation --------------------------------------------------------------------------------
+
+def test_default_config_is_valid(config):
+    validate_experiments(config)
+
+
+def bad(config, match, **changes):
+    block = {**BETA, **changes}
+    block = {k: v for k, v in block.items() if v is not None}
+    with pytest.raises(ConfigError, match=match):
+        validate_experiments(with_block(config, "beta_21kPa", block))
+
+
+def test_unknown_experiment_key(config):
+    bad(config, r"experiments\.beta_21kPa\.sedes: unknown experiment key", sedes=6)
+
+
+def test_grid_key_that_is_not_a_parameter(config):
+    bad(config, r"experiments\.beta_21kPa\.grid\.betta: 'betta' is not a model parameter",
+        grid={"betta": [20, 30]})
+
+
+def test_set_key_that_is_not_a_parameter(config):
+    bad(config, r"experiments\.beta_21kPa\.set\.Fmaxx: 'Fmaxx' is not a model parameter",
+        set={"Fmaxx": 1})
+
+
+def test_non_numeric_level_for_a_numeric_parameter(config):
+    bad(config, r"experiments\.beta_21kPa\.grid\.beta .*beta='high'.*beta: expected a number",
+        grid={"beta": [20, "high"]})
+
+
+def test_bad_value_in_set_names_the_key(config):
+    bad(config, r"experiments\.beta_21kPa\.set\.Fcable .*Fcable: expected a number",
+        set={"Fcable": "strong"})
+
+
+def test_substrate_not_under_substrates(config):
+    bad(config, r"experiments\.beta_21kPa\.substrate: '50kPa' is not under substrates:",
+        substrate=["21kPa", "50kPa"])
+
+
+def test_hours_shorter_than_the_measurements(config):
+    bad(config, r"experiments\.beta_21kPa\.hours: 12 h is shorter than analysis\.measure_time",
+        hours=12)
+
+
+@pytest.mark.parametrize("changes, match", [
+    ({"seeds": 0}, r"\.seeds: expected an integer >= 1"),
+    ({"seeds": 2.5}, r"\.seeds: expected an integer >= 1"),
+    ({"hours": -1}, r"\.hours: expected a number of hours > 0"),
+    ({"record": "some"}, r"\.record: expected one of full, snapshots"),
+    ({"grid": {"beta": []}}, r"\.grid\.beta: expected a non-empty list"),
+    ({"grid": {"beta": 30}}, r"\.grid\.beta: expected a non-empty list"),
+    ({"grid": {"beta": [[1, 2]]}}, r"\.grid\.beta: levels must be numbers or strings"),
+    ({"grid": {"beta": [30, 30.0]}}, r"\.grid\.beta: levels repeat"),
+    ({"set": {"beta": 30}}, r"\.grid\.beta: 'beta' is both in set: and in grid:"),
+    ({"substrate": None}, r"\.substrate: missing"),
+    ({"substrate": []}, r"\.substrate: expected a substrate name"),
+])
+def test_malformed_blocks(config, changes, match):
+    bad(config, match, **changes)
+
+
+def test_reserved_experiment_name(config):
+    with pytest.raises(ConfigError, match=r"experiments\.figures: .*reserved"):
+        validate_experiments(with_block(config, "figures", BETA))
+
+
+def test_no_experiments(config):
+    cfg = copy.deepcopy(config)
+    cfg["experiments"] = {}
+    with pytest.raises(ConfigError, match="experiments: expected a non-empty mapping"):
+        validate_experiments(cfg)
+
+
+# --- the config's documentation and schema keep up with the parameters -------------------------
+
+def test_schema_and_readme_cover_every_parameter():
+    from leadercells.params import MODEL_KEYS, SUBSTRATE_KEYS
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    defs = schema["$defs"]
+    assert set(defs["substrate_keys"]["properties"]) == set(SUBSTRATE_KEYS)
+    assert set(defs["model_keys"]["properties"]) | set(SUBSTRATE_KEYS) == set(MODEL_KEYS)
+    readme = (ROOT / "config" / "README.md").read_text()
+    keys = (set(MODEL_KEYS) | set(schema["properties"]["analysis"]["properties"])
+            | set(defs["experiment"]["properties"]))
+    missing = sorted(k for k in keys if f"| `{k}` |" not in readme)
+    assert not missing, f"config/README.md does not document {missing}"
+
+
+def test_shipped_config_matches_the_schema(config):
+    import jsonschema
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    jsonschema.Draft202012Validator(schema).validate(config)
+    tiny = yaml.safe_load((ROOT / "tests" / "data" / "tiny_config.yaml").read_text())
+    assert set(tiny["experiments"]) == set(config["experiments"]), \
+        "tests/data/tiny_config.yaml should have a tiny version of every default experiment"
+
+
+def _readme_rows(readme: str) -> dict[str, list[str]]:
+    rows = {}
+    for line in readme.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 3 and cells[0].startswith("`") and cells[0].endswith("`"):
+            rows.setdefault(cells[0].strip("`"), cells[1:])
+    return rows
+
+
+def _documented(cell: str):
+    return yaml.safe_load(cell.split(" (")[0].replace("`", ""))
+
+
+def test_readme_defaults_are_the_shipped_values(config):
+    rows = _readme_rows((ROOT / "config" / "README.md").read_text())
+    for key, value in {**config["model"], **config["analysis"]}.items():
+        assert _documented(rows[key][1]) == value, f"config/README.md: default of {key}"
+    substrates = list(config["substrates"])  # the table's columns, in this order
+    for key in config["substrates"][substrates[0]]:
+        documented = [_documented(c) for c in rows[key][1:1 + len(substrates)]]
+        assert documented == [config["substrates"][s][key] for s in substrates], \
+            f"config/README.md: substrate values of {key}"

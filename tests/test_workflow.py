@@ -1,0 +1,176 @@
+"""The Snakemake workflow: the default plan (dry run) and a real end-to-end run of a tiny config."""
+
+from __future__ import annotations
+
+import copy
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+import leadercells
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "tests" / "data" / "tiny_config.yaml"
+
+# The workflow calls the simulator API (docs/api.md) at parse time (validate_experiments) and in
+# every simulate job. Skip only while that API has not landed.
+if not callable(getattr(leadercells, "simulate", None)):
+    pytest.skip("leadercells.simulate (the simulator API of docs/api.md) is not there yet",
+                allow_module_level=True)
+
+from leadercells.experiments import expand_experiments, meta_columns  # noqa: E402
+
+
+def workdir(tmp_path: Path, config: dict | None = None) -> Path:
+    """A fresh working directory laid out like the checkout's: config/config.yaml (the default or
+    `config`) and config/reference.yaml, no results/. Runs there neither see nor touch the
+    checkout's own results/ and .snakemake/."""
+    work = tmp_path / "work"
+    (work / "config").mkdir(parents=True)
+    shutil.copy(ROOT / "config" / "reference.yaml", work / "config" / "reference.yaml")
+    if config is None:
+        shutil.copy(ROOT / "config" / "config.yaml", work / "config" / "config.yaml")
+    else:
+        (work / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    return work
+
+
+def snakemake(work: Path, *args, timeout=300):
+    """The checkout's Snakefile run in `work`."""
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+           "--directory", str(work), *args]
+    return subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=timeout)
+
+
+def planned_jobs(output: str) -> dict[str, int]:
+    """The 'Job stats' table of a dry run: rule -> job count."""
+    table = output.split("Job stats:", 1)[1]
+    counts = {}
+    for line in table.splitlines()[3:]:
+        m = re.match(r"^(\w+)\s+(\d+)$", line.strip())
+        if not m:
+            break
+        counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def tiny_config() -> dict:
+    """config/config.yaml with tests/data/tiny_config.yaml merged in, experiments replaced."""
+    base = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    tiny = yaml.safe_load(TINY.read_text())
+    merged = _merge({k: v for k, v in base.items() if k != "experiments"}, tiny)
+    merged["experiments"] = tiny["experiments"]
+    return merged
+
+
+def test_dry_run_plans_every_default_job(tmp_path):
+    result = snakemake(workdir(tmp_path), "-n", "--cores", "2")
+    assert result.returncode == 0, result.stderr[-3000:]
+    jobs = planned_jobs(result.stdout + result.stderr)
+    assert jobs["simulate"] == 132  # 3 substrates x 6 + 10 Fmax x 6 + 9 Fcable x 6
+    for rule in ("summary", "stats", "boxplot"):
+        assert jobs[rule] == 3, rule
+    for rule in ("fig1", "fig2", "fig3", "fig4", "all"):
+        assert jobs[rule] == 1, rule
+
+
+def test_dry_run_plans_an_added_experiment_without_code_change(tmp_path):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text(yaml.safe_dump({"experiments": {"beta_21kPa": {
+        "substrate": "21kPa", "seeds": 6, "hours": 16, "record": "snapshots",
+        "grid": {"beta": [20, 30, 40]}}}}))
+    result = snakemake(workdir(tmp_path), "-n", "--cores", "2", "--configfile", str(extra))
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout + result.stderr
+    jobs = planned_jobs(out)
+    assert jobs["simulate"] == 132 + 18
+    assert jobs["summary"] == jobs["stats"] == jobs["boxplot"] == 4
+    for f in ("summary.csv", "stats.csv", "boxplot.png"):
+        assert f"results/beta_21kPa/{f}" in out
+    assert "results/beta_21kPa/runs/21kPa_beta-30_seed5.nc" in out
+
+
+def test_unknown_experiment_key_stops_before_any_job(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"experiments": {"fmax_sweep": {"sedes": 3}}}))
+    result = snakemake(workdir(tmp_path), "-n", "--cores", "2", "--configfile", str(bad))
+    assert result.returncode != 0
+    assert "sedes" in result.stdout + result.stderr
+    assert "Job stats" not in result.stdout + result.stderr
+
+
+def test_bad_grid_level_stops_with_the_key_named(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"experiments": {"fmax_sweep": {"grid": {"Fmax": [1600, "high"]}}}}))
+    result = snakemake(workdir(tmp_path), "-n", "--cores", "2", "--configfile", str(bad))
+    assert result.returncode != 0
+    out = result.stdout + result.stderr
+    assert "experiments.fmax_sweep.grid.Fmax" in out and "Job stats" not in out
+
+
+def _is_png(path: Path) -> bool:
+    return path.stat().st_size > 1000 and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_tiny_workflow_end_to_end(tmp_path):
+    """The real workflow (simulator, measurements, statistics, figures) on a tiny config."""
+    cfg = tiny_config()
+    work = workdir(tmp_path, cfg)
+    result = snakemake(work, "--cores", "2", timeout=170)
+    log = result.stdout + result.stderr
+    assert result.returncode == 0, log[-5000:]
+
+    runs = expand_experiments(cfg)
+    assert len(runs) == 6 + 4 + 4
+    for run in runs:
+        path = work / run.path
+        ds = leadercells.io.read_dataset(path)
+        assert {"x", "y", "vx", "vy", "border", "leader"} <= set(ds.data_vars), run.name
+        assert ds.attrs["substrate"] == run.substrate and int(ds.attrs["seed"]) == run.seed
+        times = ds["time"].values
+        if run.record == "full":
+            assert len(times) == round(run.hours / cfg["model"]["record_interval"]) + 1
+        else:
+            assert times == pytest.approx([0.0, 2.0 - cfg["analysis"]["piv_interval"], 2.0])
+        assert (work / "results" / "benchmarks" / "simulate" / run.experiment
+                / f"{run.name}.tsv").stat().st_size > 0
+        assert (work / "results" / "logs" / "simulate" / run.experiment / f"{run.name}.log").exists()
+
+    import pandas as pd
+
+    measured = {"leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
+                "n_cells"}
+    for exp, group in (("substrates", "substrate"), ("fmax_sweep", "Fmax"),
+                       ("fcable_sweep", "Fcable")):
+        summary = pd.read_csv(work / "results" / exp / "summary.csv")
+        exp_runs = [r for r in runs if r.experiment == exp]
+        assert list(summary["run"]) == [r.name for r in exp_runs]
+        assert set(meta_columns(cfg, exp)) | measured <= set(summary.columns), exp
+        assert summary[group].nunique() == (3 if exp == "substrates" else 2)
+        assert summary["n_cells"].min() >= 100, exp
+        stats = pd.read_csv(work / "results" / exp / "stats.csv")
+        assert {"measurement", "test", "p"} <= set(stats.columns)
+        assert measured <= set(stats["measurement"]), exp
+        assert _is_png(work / "results" / exp / "boxplot.png")
+
+    figures = work / "results" / "figures"
+    for n in (1, 2, 3, 4):
+        assert _is_png(figures / f"fig{n}.png"), n
+        assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
+    table1 = pd.read_csv(figures / "table1.csv")
+    assert len(table1) >= 1 and len(table1.columns) >= 2
+
+    # No temporary file of an atomic write is left behind.
+    assert not [p for p in (work / "results").rglob(".*tmp*")]

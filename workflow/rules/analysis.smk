@@ -1,0 +1,53 @@
+rule summary:
+    """Measure every run of an experiment at analysis.measure_time: one row per run, its labels
+    (experiment, substrate, seed, run, grid keys) then every measurement."""
+    input:
+        runs=lambda wc: [run.path for run in experiment_runs(config, wc.experiment)],
+    output:
+        summary="results/{experiment}/summary.csv",
+    params:
+        analysis=config["analysis"],
+    log:
+        "results/logs/summary/{experiment}.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/summary.py"
+
+
+rule stats:
+    """One-way ANOVA and Bonferroni pairwise tests across the experiment's levels."""
+    input:
+        summary="results/{experiment}/summary.csv",
+    output:
+        stats="results/{experiment}/stats.csv",
+    params:
+        group=lambda wc: group_column(config, wc.experiment),
+    log:
+        "results/logs/stats/{experiment}.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/stats.py"
+
+
+rule boxplot:
+    """Box plots of the experiment's measurements across its levels."""
+    input:
+        summary="results/{experiment}/summary.csv",
+        stats="results/{experiment}/stats.csv",
+    output:
+        png=report(
+            "results/{experiment}/boxplot.png",
+            caption="../report/boxplot.rst",
+            category="Experiments",
+            subcategory="{experiment}",
+        ),
+    params:
+        group=lambda wc: group_column(config, wc.experiment),
+    log:
+        "results/logs/boxplot/{experiment}.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/boxplot.py"

@@ -1,0 +1,11 @@
+"""Rule boxplot: box plots of one experiment's measurements over its groups."""
+import pandas as pd
+
+from leadercells.figures.boxplot import experiment_boxplot
+from wfutil import atomic, logged
+
+with logged(snakemake.log[0]):
+    summary = pd.read_csv(snakemake.input.summary)
+    stats = pd.read_csv(snakemake.input.stats)
+    with atomic(snakemake.output.png) as png:
+        experiment_boxplot(summary, stats, snakemake.params.group, png)

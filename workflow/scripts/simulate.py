@@ -1,0 +1,14 @@
+"""Rule simulate: run one simulation of the package and write its run file (docs/netcdf.md)."""
+import leadercells as lc
+from leadercells.experiments import find_run, record_frames
+from wfutil import logged
+
+with logged(snakemake.log[0]):
+    config = snakemake.config
+    run = find_run(config, snakemake.wildcards.experiment, snakemake.wildcards.name)
+    print(f"{run.path}: substrate {run.substrate}, seed {run.seed}, {run.hours} h, "
+          f"record {run.record}, overrides {run.overrides}", flush=True)
+    ds = lc.simulate(substrate=run.substrate, seed=run.seed, hours=run.hours, config=config,
+                     overrides=run.overrides, record=record_frames(run, config), stream=0,
+                     progress=False)
+    lc.io.write_dataset(ds, snakemake.output.run)  # atomic: temporary file, then rename

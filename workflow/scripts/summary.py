@@ -1,0 +1,27 @@
+"""Rule summary: measure each run of one experiment at analysis.measure_time, one row per run."""
+import pandas as pd
+
+import leadercells as lc
+from leadercells.experiments import experiment_runs, run_meta
+from leadercells.measure.observables import measure_run
+from wfutil import logged, write_csv
+
+with logged(snakemake.log[0]):
+    config, analysis = snakemake.config, snakemake.params.analysis
+    runs = experiment_runs(config, snakemake.wildcards.experiment)
+    rows = []
+    for run, path in zip(runs, snakemake.input.runs, strict=True):
+        ds = lc.io.read_dataset(path)
+        try:
+            values = measure_run(ds, float(analysis["measure_time"]), tuple(analysis["band"]),
+                                 float(analysis["piv_interval"]), float(analysis["piv_grid"]))
+        except Exception as err:
+            raise RuntimeError(f"{path}: measurement failed: {err}") from err
+        meta = run_meta(run, config)
+        clash = sorted(set(meta) & set(values))
+        if clash:
+            raise ValueError(f"{path}: measurement column(s) {clash} clash with the run "
+                             f"labels {list(meta)}; rename the grid key")
+        rows.append({**meta, **values})
+        print(f"{run.name}: {values}", flush=True)
+    write_csv(pd.DataFrame(rows), snakemake.output.summary)
