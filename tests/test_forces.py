@@ -115,3 +115,20 @@ def test_alignment_pulls_towards_neighbour_mean():
     a = forces.alignment(v, nb, p)
     np.testing.assert_allclose(a, [[p.beta * 2, 0], [p.beta * (0.5 - 3), 0], [0, 0]])
     np.testing.assert_allclose(forces.linear_rate(nb, p), [p.alpha + p.beta] * 2 + [p.alpha])
+
+
+def test_coarse_noise_reproduces_the_fine_ou_path():
+    from leadercells.simulate import coarse_noise
+    rng = np.random.default_rng(0)
+    tau, dtf, m = 1.39, 0.001, 20
+    xi = rng.standard_normal((400, 7, 2))
+    fine = coarse = np.full((7, 2), 0.3)
+    for k in range(400):
+        fine = ou_update(fine, dtf, tau, xi[k])
+    xc = coarse_noise(xi, m, dtf, tau)
+    assert xc.shape == (20, 7, 2)
+    for k in range(20):
+        coarse = ou_update(coarse, m * dtf, tau, xc[k])
+    np.testing.assert_allclose(coarse, fine, atol=1e-12)
+    big = coarse_noise(rng.standard_normal((50 * 2000, 1, 1)), 50, dtf, tau)
+    assert big.var() == pytest.approx(1.0, rel=0.1)                # still standard normal

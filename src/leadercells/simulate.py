@@ -48,6 +48,23 @@ def ou_update(eta: np.ndarray, dt: float, tau: float, xi: np.ndarray) -> np.ndar
     return eta * decay + np.sqrt(-np.expm1(-2.0 * dt / tau) / (2.0 * tau)) * xi
 
 
+def coarse_noise(xi_fine: np.ndarray, m: int, dt_fine: float, tau: float) -> np.ndarray:
+    """OU increments of a run with step m dt_fine that reproduce the fine run's eta path.
+
+    xi_fine: (K m, N, 2) standard normals of the fine steps. The exact OU update over m fine steps
+    is eta d^m + sum_k d^(m-1-k) k_f xi_k (d = exp(-dt_fine/tau)); dividing the sum by the coarse
+    kick k_c gives a standard normal xi_c, so both runs see eta at the same times identically.
+    Returns (K, N, 2).
+    """
+    K = xi_fine.shape[0] // m
+    d = np.exp(-dt_fine / tau)
+    k_f = np.sqrt(-np.expm1(-2.0 * dt_fine / tau) / (2.0 * tau))
+    k_c = np.sqrt(-np.expm1(-2.0 * m * dt_fine / tau) / (2.0 * tau))
+    w = d ** (m - 1 - np.arange(m)) * k_f / k_c
+    blocks = xi_fine[:K * m].reshape(K, m, *xi_fine.shape[1:])
+    return np.tensordot(w, blocks, axes=([0], [1]))
+
+
 def stiffest_rate(p: Params) -> float:
     """alpha + 2 beta (1/h): the largest eigenvalue of friction + alignment (MODEL.md section 8)."""
     return p.alpha + 2.0 * p.beta
@@ -108,7 +125,8 @@ class _Recorder:
 def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
              config: Mapping | str | None = None, overrides: Mapping[str, Any] | None = None,
              record: str | Sequence[float] = "full", stream: int = 0, progress: bool = False,
-             params: Params | None = None, initial: State | None = None) -> xr.Dataset:
+             params: Params | None = None, initial: State | None = None,
+             noise_xi: np.ndarray | None = None) -> xr.Dataset:
     """Simulate one monolayer and return its Dataset (docs/netcdf.md).
 
     substrate: a key of the config's `substrates:`; seed, stream: the random streams; hours: the
@@ -116,7 +134,9 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
     values that win over the config; record: "full" (frames every record_interval) or "snapshots"
     is not accepted here - pass the frame times (h) as a list; params: a resolved Params that
     replaces config/overrides; initial: a State to start from instead of the Table 1 seeding
-    (its t must be 0). Raises ConfigError before any work on bad input, and
+    (its t must be 0); noise_xi: (n_steps, N, 2) standard-normal OU increments to use instead of
+    the noise stream (pathwise comparisons across dt, see `coarse_noise`; needs a fixed cell
+    count, so no division). Raises ConfigError before any work on bad input, and
     NumericalInstability if the run goes unstable.
     """
     p = params if params is not None else resolve_params(config, substrate, overrides)
@@ -140,13 +160,17 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
             raise ConfigError(f"record: expected frame times on the dt grid within [0, {hours}] h, "
                               f"got {bad[0]!r}")
         frame_steps = {int(round(t / p.dt)) for t in times}
+    if noise_xi is not None and (noise_xi.ndim != 3 or noise_xi.shape[0] < n_steps
+                                 or noise_xi.shape[2] != 2):
+        raise ConfigError(f"noise_xi: expected an array of shape (>= {n_steps}, N, 2), got "
+                          f"{getattr(noise_xi, 'shape', noise_xi)!r}")
     check_time_step(p)
     return _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps,
-                "full" if isinstance(record, str) else "snapshots", progress, initial)
+                "full" if isinstance(record, str) else "snapshots", progress, initial, noise_xi)
 
 
 def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress,
-         initial=None):
+         initial=None, noise_xi=None):
     rngs = rng_streams(seed, substrate, stream)
     st = seed_monolayer(p, rngs["seeding"]) if initial is None else copy.deepcopy(initial)
     spacing = forces.equilibrium_distance(p)
@@ -191,7 +215,14 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         clock.lap("neighbours")
         sigma, n_clip = forces.noise_amplitude(rho, p)
         clipped += n_clip
-        eta_next = ou_update(st.eta, p.dt, p.tau, rngs["noise"].standard_normal(st.eta.shape))
+        if noise_xi is None:
+            xi = rngs["noise"].standard_normal(st.eta.shape)
+        elif noise_xi.shape[1] != st.n:
+            raise ConfigError(f"noise_xi: holds increments for {noise_xi.shape[1]} cells, but "
+                              f"{st.n} are alive at step {step}; switch division off (T0 large)")
+        else:
+            xi = noise_xi[step]
+        eta_next = ou_update(st.eta, p.dt, p.tau, xi)
         c, R = forces.total_force(st.x, st.v, st.eta, nb, sigma, brd.loop, geo.normals, geo.H,
                                   geo.d2H, p)
 
