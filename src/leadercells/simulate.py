@@ -27,7 +27,15 @@ from .state import State
 
 
 class NumericalInstability(RuntimeError):
-    """A run went unstable: the message names the step, time, dt, displacement and a dt to try."""
+    """A run went unstable: the message names the step, time, dt, displacement and a dt to try.
+
+    Attributes: step, t (h), dt (h), max_displacement (um), suggested_dt (h), and speed_trace, a
+    (steps, 2) array of (time h, largest |v| um/h) for every step up to the failure.
+    """
+
+    def __init__(self, message, **info):
+        super().__init__(message)
+        self.__dict__.update(info)
 
 
 def rng_streams(seed: int, substrate: str, stream: int = 0) -> dict[str, np.random.Generator]:
@@ -187,6 +195,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     max_disp = 0.0
     clipped = 0
     clock = _Clock()
+    speed_trace = []
     t0 = _time.perf_counter()
     last_print = t0
     for step in range(n_steps + 1):
@@ -234,8 +243,9 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         x_new, v_new = step_fn(st.x, st.v, c, R, p.dt, rest_fn)
         disp = np.hypot(*(x_new - st.x).T).max(initial=0.0)
         if not (np.isfinite(x_new).all() and np.isfinite(v_new).all()) or disp > max_disp_allowed:
-            _raise_instability(p, step, t, disp, max_disp_allowed, spacing, v_new)
+            _raise_instability(p, step, t, disp, max_disp_allowed, spacing, v_new, speed_trace)
         max_disp = max(max_disp, disp)
+        speed_trace.append((t + p.dt, float(np.sqrt((v_new ** 2).sum(axis=1).max(initial=0.0)))))
         st.x, st.v, st.eta = x_new, v_new, eta_next
         st.t = t + p.dt
         clock.lap("integrator")
@@ -268,7 +278,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     return ds
 
 
-def _raise_instability(p, step, t, disp, allowed, spacing, v_new):
+def _raise_instability(p, step, t, disp, allowed, spacing, v_new, speed_trace):
     finite = np.isfinite(v_new)
     vmax = float(np.nanmax(np.abs(np.where(finite, v_new, np.nan)))) if finite.any() else np.nan
     bound = integrators.stability_bound(p.integrator, stiffest_rate(p))
@@ -284,7 +294,9 @@ def _raise_instability(p, step, t, disp, allowed, spacing, v_new):
     raise NumericalInstability(
         f"step {step + 1} (t = {t + p.dt:.4f} h), integrator {p.integrator}, dt = {p.dt:.4g} h: "
         f"{what} (largest |v| {vmax:.3g} um/h); {why}. Try dt <= {suggest:.3g} h"
-        + ("" if p.integrator == "exponential" else " or integrator: exponential"))
+        + ("" if p.integrator == "exponential" else " or integrator: exponential"),
+        step=step + 1, t=t + p.dt, dt=p.dt, max_displacement=float(disp), suggested_dt=suggest,
+        speed_trace=np.array(speed_trace + [(t + p.dt, vmax)], dtype=float).reshape(-1, 2))
 
 
 def _to_dataset(rec, st, p, substrate, seed, stream, record_mode, n_steps, wall) -> xr.Dataset:
