@@ -55,6 +55,22 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     return out.reshape(n, N_SECTORS)
 
 
+def _ccw_triangles(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Delaunay triangles (T, 3) made counter-clockwise and their neighbours (T, 3), -1 = none.
+
+    nbr[t, k] is the triangle across the edge opposite vertex k of triangle t.
+    """
+    d = Delaunay(xy)
+    tri = d.simplices.astype(np.intp)
+    nbr = d.neighbors.astype(np.intp)
+    a, b, c = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    flip = cross < 0
+    tri[flip, 1], tri[flip, 2] = tri[flip, 2].copy(), tri[flip, 1].copy()
+    nbr[flip, 1], nbr[flip, 2] = nbr[flip, 2].copy(), nbr[flip, 1].copy()
+    return tri, nbr
+
+
 def delaunay_edges(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Unique undirected Delaunay edges (E, 2) and the triangles (T, 3) oriented counter-clockwise."""
     tri = Delaunay(xy).simplices.astype(np.intp)
@@ -99,21 +115,20 @@ def alpha_shape_loops(xy: np.ndarray, edge_max: float):
     n = len(xy)
     if n < 3:
         return [], np.arange(n)
-    edges, tri = delaunay_edges(xy)
-    elen = np.hypot(*(xy[edges[:, 0]] - xy[edges[:, 1]]).T)
-    short = edges[elen <= edge_max]
-    graph = coo_matrix((np.ones(len(short)), (short[:, 0], short[:, 1])), shape=(n, n))
+    tri, nbr = _ccw_triangles(xy)
+    # directed edge k of triangle t runs tri[t, k+1] -> tri[t, k+2], opposite vertex k, across
+    # from triangle nbr[t, k]
+    src = tri[:, [1, 2, 0]]
+    dst = tri[:, [2, 0, 1]]
+    px, py = xy[:, 0], xy[:, 1]
+    short = np.hypot(px[dst] - px[src], py[dst] - py[src]) <= edge_max     # (T, 3)
+    graph = coo_matrix((np.ones(int(short.sum())), (src[short], dst[short])), shape=(n, n))
     _, labels = connected_components(graph, directed=False)
-
-    side = lambda u, w: np.hypot(*(xy[tri[:, u]] - xy[tri[:, w]]).T)  # noqa: E731
-    kept = tri[(side(0, 1) <= edge_max) & (side(1, 2) <= edge_max) & (side(2, 0) <= edge_max)]
-    if len(kept) == 0:
+    kept = short.all(axis=1)
+    if not kept.any():
         return [], labels
-    src = np.concatenate([kept[:, 0], kept[:, 1], kept[:, 2]])
-    dst = np.concatenate([kept[:, 1], kept[:, 2], kept[:, 0]])
-    fwd = src * n + dst
-    rev = dst * n + src
-    bnd = ~np.isin(fwd, rev)
+    across_kept = np.where(nbr >= 0, kept[np.maximum(nbr, 0)], False)
+    bnd = kept[:, None] & ~across_kept
     src, dst = src[bnd], dst[bnd]
     m = len(src)
     # successor edge of edge e = (a -> b): the boundary edge leaving b
