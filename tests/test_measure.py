@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from leadercells import geometry
 from leadercells.measure import observables as obs
 from leadercells.measure import seeding_stats as ss
 
@@ -35,7 +36,7 @@ def test_distance_to_polyline_closes_the_loop_and_chunks(monkeypatch):
     loop = circle(50, 37) + rng.normal(0, 3, (37, 2))
     pts = rng.uniform(-80, 80, (300, 2))
     brute = np.array([min(_seg_dist(p, loop[k], loop[(k + 1) % 37]) for k in range(37)) for p in pts])
-    monkeypatch.setattr(obs, "_CHUNK", 100)   # forces many chunks
+    monkeypatch.setattr(geometry, "_CHUNK", 100)   # forces many chunks
     np.testing.assert_allclose(obs.distance_to_polyline(pts, loop), brute, rtol=1e-12, atol=1e-12)
 
 

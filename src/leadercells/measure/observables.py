@@ -21,7 +21,8 @@ from typing import Callable
 
 import numpy as np
 
-_CHUNK = 2_000_000  # max (points x segments) elements held at once by the vectorised helpers
+from ..geometry import distance_to_polyline, points_in_polygon, polygon_area  # noqa: F401
+
 
 # --------------------------------------------------------------------------------------------------
 # Reading a frame
@@ -112,73 +113,6 @@ def border_polygon(xy: np.ndarray, border_rank: np.ndarray) -> np.ndarray:
     return np.asarray(xy, dtype=np.float64)[on[np.argsort(rank[on], kind="stable")]]
 
 
-def _shoelace(loop_xy: np.ndarray) -> float:
-    """Signed shoelace area of the closed polygon ``loop_xy`` (L, 2): positive if counter-clockwise."""
-    p = np.asarray(loop_xy, dtype=np.float64)
-    if p.shape[0] < 3:
-        return 0.0
-    x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def polygon_area(loop_xy: np.ndarray) -> float:
-    """Signed area (um^2) of the closed polygon ``loop_xy`` (L, 2), positive for counter-clockwise.
-
-    Same convention as ``leadercells.geometry.polygon_area``; implemented locally (shoelace)."""
-    return _shoelace(loop_xy)
-
-
-def _segments(loop_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    a = np.asarray(loop_xy, dtype=np.float64)
-    if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] == 0:
-        raise ValueError(f"loop_xy must have shape (L, 2) with L >= 1, got {a.shape}")
-    return a, np.roll(a, -1, axis=0)
-
-
-def distance_to_polyline(points: np.ndarray, loop_xy: np.ndarray) -> np.ndarray:
-    """Distance (um) from each of the M ``points`` (M, 2) to the closed polyline ``loop_xy`` (L, 2).
-
-    Exact point-to-segment distances over the L segments (last vertex joined to the first), minimum
-    over segments; computed in chunks of points so M x L never exceeds a few million elements.
-    Returns (M,) float64.
-    """
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    a, b = _segments(loop_xy)
-    ab = b - a
-    len2 = np.einsum("ij,ij->i", ab, ab)
-    safe = np.where(len2 > 0, len2, 1.0)  # zero-length segment: distance to its end point
-    out = np.empty(pts.shape[0])
-    step = max(1, _CHUNK // a.shape[0])
-    for s in range(0, pts.shape[0], step):
-        ap = pts[s:s + step, None, :] - a[None, :, :]                  # (m, L, 2)
-        u = np.clip(np.einsum("mlk,lk->ml", ap, ab) / safe, 0.0, 1.0)  # projection parameter
-        u[:, len2 == 0] = 0.0
-        d = ap - u[..., None] * ab[None, :, :]
-        out[s:s + step] = np.sqrt(np.einsum("mlk,mlk->ml", d, d).min(axis=1))
-    return out
-
-
-def points_in_polygon(points: np.ndarray, loop_xy: np.ndarray) -> np.ndarray:
-    """Even-odd (ray-crossing) inside test of ``points`` (M, 2) against ``loop_xy`` (L, 2).
-
-    Returns (M,) bool. Points exactly on an edge may fall either way (harmless for ``band_mask``,
-    which excludes points closer than ``inner`` > 0 to the edge)."""
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    a, b = _segments(loop_xy)
-    out = np.zeros(pts.shape[0], dtype=bool)
-    if a.shape[0] < 3:
-        return out
-    dy = b[:, 1] - a[:, 1]
-    safe = np.where(dy != 0, dy, 1.0)
-    step = max(1, _CHUNK // a.shape[0])
-    for s in range(0, pts.shape[0], step):
-        px, py = pts[s:s + step, 0:1], pts[s:s + step, 1:2]             # (m, 1)
-        straddle = (a[:, 1] > py) != (b[:, 1] > py)                     # (m, L); dy != 0 here
-        x_cross = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / safe
-        out[s:s + step] = (straddle & (px < x_cross)).sum(axis=1) % 2 == 1
-    return out
-
-
 def band_mask(xy: np.ndarray, loop_xy: np.ndarray, inner: float = 50.0, outer: float = 100.0) -> np.ndarray:
     """Cells in the band behind the border: inside the polygon ``loop_xy`` (L, 2) and at a distance
     d from its polyline with ``inner <= d <= outer`` (um). ``xy`` (M, 2). Returns (M,) bool.
@@ -211,8 +145,8 @@ def leader_percentage(leader: np.ndarray, border: np.ndarray) -> tuple[float, fl
 def normalised_area(loop_t: np.ndarray, loop_0: np.ndarray) -> float:
     """|area(loop_t)| / |area(loop_0)| of two border loops (L, 2) um. NaN if the t = 0 area is 0
     (fewer than 3 vertices). Absolute areas, so the loop orientation does not matter."""
-    a0 = abs(_shoelace(loop_0))
-    return abs(_shoelace(loop_t)) / a0 if a0 > 0 else float("nan")
+    a0 = abs(polygon_area(loop_0))
+    return abs(polygon_area(loop_t)) / a0 if a0 > 0 else float("nan")
 
 
 def radial_velocity(xy: np.ndarray, v: np.ndarray, centre, mask: np.ndarray | None = None) -> float:
@@ -332,7 +266,7 @@ def measure_run(ds, t: float = 16.0, band: tuple[float, float] = (50.0, 100.0),
     piv = float(np.mean(np.hypot(vel[bin_sel, 0], vel[bin_sel, 1]))) if bin_sel.any() else float("nan")
 
     n_cells, n_det = int(ft["xy"].shape[0]), int(ft["detached"].sum())
-    area, area0 = abs(_shoelace(loop_t)), abs(_shoelace(loop_0))
+    area, area0 = abs(polygon_area(loop_t)), abs(polygon_area(loop_0))
     return {
         "time_h": ft["time"],
         "n_cells": n_cells,

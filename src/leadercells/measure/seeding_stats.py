@@ -3,9 +3,8 @@
 Sector neighbours (MODEL.md section 2, the paper's rule): around each cell the plane is cut into six
 lab-frame 60-degree sectors [0, 60), [60, 120), ..., [300, 360) degrees (direction from the cell to
 the other cell, measured from +x counter-clockwise); the nearest cell of each sector within ``r_cut``
-(inclusive) is a neighbour. The relation is directed. This is a local implementation
-(``leadercells.geometry.sector_neighbours`` is meant to compute the same thing for the simulator;
-``tests/test_measure.py`` compares the two when both exist).
+is a neighbour. The relation is directed. The search is ``leadercells.geometry.sector_neighbours``,
+the one the simulator uses.
 
 Caveat: cells exactly on a sector boundary (e.g. a perfect lattice whose bonds point at 0, 60, ...
 degrees) are assigned by floating-point rounding; real configurations are not affected.
@@ -14,37 +13,25 @@ degrees) are assigned by floating-point rounding; real configurations are not af
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 from scipy.stats import norm
+
+from .. import geometry
 
 
 def sector_neighbours(xy: np.ndarray, r_cut: float = 35.0, return_distance: bool = False):
     """Nearest cell in each of the six 60-degree lab-frame sectors of every cell, within ``r_cut`` um.
 
     ``xy`` (N, 2) um. Returns ``idx`` (N, 6) int64, the neighbour index per sector (-1 for an empty
-    sector), and with ``return_distance`` also ``dist`` (N, 6) float64 um (NaN where empty).
-    Vectorised: cKDTree.query_pairs gives all pairs within r_cut, both directions are kept, and a
-    lexsort on (cell, sector, distance) picks the nearest per (cell, sector); no loop over cells.
+    sector), and with ``return_distance`` also ``dist`` (N, 6) float64 um (NaN where empty). The
+    search is the simulator's own (``leadercells.geometry.sector_neighbours``, base layer).
     """
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    n = xy.shape[0]
-    idx = np.full((n, 6), -1, dtype=np.int64)
-    dist = np.full((n, 6), np.nan)
-    pairs = cKDTree(xy).query_pairs(r_cut, output_type="ndarray") if n > 1 else np.empty((0, 2), int)
-    if pairs.shape[0]:
-        i = np.concatenate([pairs[:, 0], pairs[:, 1]])
-        j = np.concatenate([pairs[:, 1], pairs[:, 0]])
-        d = xy[j] - xy[i]
-        r = np.hypot(d[:, 0], d[:, 1])
-        angle = np.mod(np.arctan2(d[:, 1], d[:, 0]), 2 * np.pi)
-        sector = np.minimum((angle // (np.pi / 3)).astype(np.int64), 5)
-        order = np.lexsort((r, sector, i))          # by cell, then sector, then distance
-        i, j, r, sector = i[order], j[order], r[order], sector[order]
-        first = np.ones(i.size, dtype=bool)
-        first[1:] = (i[1:] != i[:-1]) | (sector[1:] != sector[:-1])
-        idx[i[first], sector[first]] = j[first]
-        dist[i[first], sector[first]] = r[first]
-    return (idx, dist) if return_distance else idx
+    idx = geometry.sector_neighbours(xy, r_cut).astype(np.int64)
+    if not return_distance:
+        return idx
+    has = idx >= 0
+    d = xy[np.where(has, idx, 0)] - xy[:, None, :]
+    return idx, np.where(has, np.hypot(d[..., 0], d[..., 1]), np.nan)
 
 
 def neighbour_angles(xy: np.ndarray, idx: np.ndarray) -> np.ndarray:
