@@ -9,7 +9,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 import leadercells
-from leadercells.experiments import validate_experiments
+from leadercells.experiments import expand_experiments, validate_experiments
 
 min_version("9.0")
 
@@ -38,6 +38,8 @@ include: "workflow/rules/figures.smk"
 rule all:
     default_target: True
     input:
+        # the run files are results too: deleting one re-creates it and what depends on it
+        [run.path for run in expand_experiments(config)],
         expand(
             "results/{experiment}/{table}",
             experiment=EXPERIMENTS,

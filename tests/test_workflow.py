@@ -24,6 +24,7 @@ if not callable(getattr(leadercells, "simulate", None)):
                 allow_module_level=True)
 
 from leadercells.experiments import expand_experiments, meta_columns  # noqa: E402
+from leadercells.measure.observables import MEASUREMENTS  # noqa: E402
 
 
 def workdir(tmp_path: Path, config: dict | None = None) -> Path:
@@ -162,7 +163,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
         assert summary["n_cells"].min() >= 100, exp
         stats = pd.read_csv(work / "results" / exp / "stats.csv")
         assert {"measurement", "test", "p"} <= set(stats.columns)
-        assert measured <= set(stats["measurement"]), exp
+        assert set(stats["measurement"]) == set(MEASUREMENTS), exp
         assert _is_png(work / "results" / exp / "boxplot.png")
 
     figures = work / "results" / "figures"

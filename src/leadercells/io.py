@@ -22,6 +22,15 @@ def encoding_for(ds: xr.Dataset) -> dict:
     return enc
 
 
+def publish(tmp: str, path: str | os.PathLike) -> None:
+    """Rename a finished temporary file onto `path` with the permissions of a new file (umask),
+    not mkstemp's 0600."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, path)
+
+
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     """Write `ds` to `path` atomically: a temporary file in the same folder, then rename."""
     path = Path(path)
@@ -30,7 +39,7 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     os.close(fd)
     try:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding_for(ds))
-        os.replace(tmp, path)
+        publish(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)

@@ -21,6 +21,8 @@ import matplotlib.figure  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from ..io import publish  # noqa: E402
+
 DPI = 200
 
 MODEL_COLOR = "black"
@@ -105,7 +107,7 @@ def _atomic(path: str, write) -> str:
     os.close(fd)
     try:
         write(tmp)
-        os.replace(tmp, path)
+        publish(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.remove(tmp)
