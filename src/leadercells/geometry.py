@@ -29,7 +29,7 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
 
     xy: (N, 2) um. pairs: optional (P, 2) candidate pairs (a superset of the pairs within r_cut,
     e.g. a Verlet list). Returns (N, 6) int array, column s = sector [60 s, 60 (s+1)) degrees of the
-    direction from i to j, -1 where the sector is empty. Ties go to the higher pair index.
+    direction from i to j, -1 where the sector is empty (exact distance ties: the last write wins).
     """
     n = len(xy)
     out = np.full(n * N_SECTORS, -1, dtype=np.intp)
@@ -40,18 +40,19 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     px, py = xy[:, 0], xy[:, 1]
     a, b = pairs[:, 0], pairs[:, 1]
     dx, dy = px[b] - px[a], py[b] - py[a]           # from a to b; b to a is the opposite sector
-    r = np.sqrt(dx * dx + dy * dy)
-    keep = (r < r_cut) & (a != b)
-    a, b, r = a[keep], b[keep], r[keep]
-    s_ab = np.floor(np.arctan2(dy[keep], dx[keep]) * (3.0 / np.pi)).astype(np.intp) % N_SECTORS
-    i = np.concatenate([a, b])
-    j = np.concatenate([b, a])
-    key = i * N_SECTORS + np.concatenate([s_ab, (s_ab + 3) % N_SECTORS])
-    r = np.concatenate([r, r])
+    r2 = dx * dx + dy * dy
+    keep = np.flatnonzero((r2 < r_cut * r_cut) & (a != b))
+    a, b, r2, dx, dy = a[keep], b[keep], r2[keep], dx[keep], dy[keep]
+    s_ab = np.floor(np.arctan2(dy, dx) * (3.0 / np.pi)).astype(np.intp) % N_SECTORS
+    key_ab = a * N_SECTORS + s_ab                    # sector of b seen from a
+    key_ba = b * N_SECTORS + (s_ab + 3) % N_SECTORS  # sector of a seen from b
     best = np.full(n * N_SECTORS, np.inf)
-    np.minimum.at(best, key, r)
-    win = r == best[key]
-    out[key[win]] = j[win]
+    np.minimum.at(best, key_ab, r2)
+    np.minimum.at(best, key_ba, r2)
+    win = r2 == best[key_ab]
+    out[key_ab[win]] = b[win]
+    win = r2 == best[key_ba]
+    out[key_ba[win]] = a[win]
     return out.reshape(n, N_SECTORS)
 
 
