@@ -10,6 +10,7 @@ from snakemake.utils import min_version, validate
 
 import leadercells
 from leadercells.experiments import expand_experiments, validate_experiments
+from leadercells.numerics import validate_numerics
 
 min_version("9.0")
 
@@ -22,6 +23,8 @@ configfile: "config/config.yaml"
 validate(config, "workflow/schemas/config.schema.yaml")
 try:
     validate_experiments(config)
+    if "numerics" in config:  # the numerics study (docs/numerics.md)
+        validate_numerics(config)
 except leadercells.ConfigError as err:
     raise WorkflowError(f"config: {err}") from None
 
@@ -33,6 +36,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/numerics.smk"
 
 
 rule all:
@@ -46,3 +50,4 @@ rule all:
             table=["summary.csv", "stats.csv", "boxplot.png"],
         ),
         FIGURE_TARGETS,
+        NUMERICS_TARGETS,

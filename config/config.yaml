@@ -74,3 +74,46 @@ experiments:
     record: snapshots
     set: {Fmax: 1900.0}
     grid: {Fcable: [100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0, 900.0]}
+
+# The numerics study (docs/numerics.md): speed against accuracy of the time step, the integrator
+# and the step shortcuts, planned like the experiments; outputs in results/numerics/ and
+# results/figures/{speed_accuracy,stability}.png. Time steps are hours, as numbers or fractions
+# 'a/b'. On the dt ladders the border and density refresh intervals are held at the model's
+# physical interval (border_interval x dt = 5 min), converted to whole steps.
+numerics:
+  schemes: [exponential, euler_maruyama, heun]
+  reference_scheme: exponential
+  pathwise:                    # same seeding and the same OU noise path for every run; division off
+    substrates: [9.4kPa, 21kPa, 33kPa]
+    seeds: 1
+    window: 1.0                # h
+    dt:                        # h, per scheme; the smallest is the reference dt and the noise grid
+      exponential: [1/1200, 1/600, 1/300, 1/120, 1/60, 1/40, 1/30, 1/24, 1/12, 1/6, 1/5]
+      euler_maruyama: &explicit [1/600, 1/300, 1/120, 1/60, 1/40, 1/30, 1/24, 1/12, 1/6, 1/5]
+      heun: *explicit
+    full_scene: {border_interval: 1, density_interval: 1, density_method: pairs}   # the no-shortcut reference
+    jump_um: 1.0               # a cell off by more than this counts as a jump (n_jump)
+    shortcuts:                 # variants of the defaults at model.dt, model.integrator
+      - {border_interval: 1}
+      - {border_interval: 20}
+      - {density_interval: 1}
+      - {density_interval: 20}
+      - {density_method: pairs}
+      - {neighbour_skin: 0.0}
+      - {bending: false}
+  statistical:                 # measurements at analysis.measure_time over seeds vs a reference ensemble
+    substrate: 33kPa
+    seeds: 6
+    seeds_per_job: 6
+    hours: 16.0
+    reference_dt: 1/240
+    dt: {exponential: [1/60, 1/24, 1/12, 1/6], euler_maruyama: [1/60], heun: [1/60]}
+    shortcuts:                 # the pathwise runs show density_interval 20, neighbour_skin 0 and bending off change nothing
+      - {border_interval: 1}
+      - {border_interval: 20}
+      - {density_interval: 1}
+      - {density_method: pairs}
+    measurements: [leader_pct_border, normalised_area, radial_velocity, piv_velocity, n_cells, detached_pct]
+    significance: 0.05         # Bonferroni over the measurements
+  order_fit: {min_ratio: 4, max_dt: 1/24}    # dt range of the observed-order fits (x smallest dt, h)
+  step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # benchmarks/step_cost.py

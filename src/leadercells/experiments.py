@@ -49,7 +49,7 @@ RECORD_MODES = ("full", "snapshots")
 _SAFE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 _SAFE_LEVEL = re.compile(r"^[A-Za-z0-9.+_-]+$")
 #: results/<name>/ folders the workflow uses for other stages.
-RESERVED_NAMES = ("figures", "logs", "benchmarks")
+RESERVED_NAMES = ("figures", "logs", "benchmarks", "numerics")
 
 
 @dataclass(frozen=True)

@@ -165,7 +165,7 @@ def resolve_overrides(base: Params, overrides: Mapping[str, Any], where: str = "
 
 # --- config files --------------------------------------------------------------------------------
 
-TOP_KEYS = ("model", "substrates", "analysis", "experiments")
+TOP_KEYS = ("model", "substrates", "analysis", "experiments", "numerics")
 
 
 def load_config(path: str | Path | Mapping | None = None) -> dict:

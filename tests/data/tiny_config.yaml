@@ -34,3 +34,23 @@ experiments:
     record: snapshots
     set: {Fmax: 1900.0}
     grid: {Fcable: [100.0, 900.0]}
+
+# The numerics study in miniature (merged key by key into the default block): one substrate, a
+# 0.25 h pathwise window on five time steps, 2 seeds of 2 h for the statistics, one shortcut.
+numerics:
+  pathwise:
+    substrates: [33kPa]
+    seeds: 1
+    window: 0.25
+    dt: [1/600, 1/120, 1/60, 1/24, 1/12]
+    shortcuts: [{border_interval: 20}]
+  statistical:
+    substrate: 33kPa
+    seeds: 2
+    seeds_per_job: 2
+    hours: 2.0
+    reference_dt: 1/120
+    dt: {exponential: [1/60, 1/12], euler_maruyama: [1/24], heun: []}
+    shortcuts: [{border_interval: 20}]
+  order_fit: {min_ratio: 2}
+  step_cost: {sizes: [100], repeats: 1, steps: 5}

@@ -53,7 +53,104 @@ properties:
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties: {$ref: "#/$defs/experiment"}
 
+  numerics:
+    description: "The numerics study (docs/numerics.md; leadercells.numerics.study_plan). Time steps in h: numbers or fractions 'a/b'."
+    type: object
+    additionalProperties: false
+    required: [pathwise, statistical]
+    properties:
+      schemes:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/$defs/scheme"}
+      reference_scheme: {$ref: "#/$defs/scheme"}
+      pathwise:
+        description: Shared-noise runs over a short window, division off, against the finest dt.
+        type: object
+        additionalProperties: false
+        required: [substrates, seeds, window, dt]
+        properties:
+          substrates:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {$ref: "#/$defs/name"}
+          seeds: {type: integer, minimum: 1}
+          window: {$ref: "#/$defs/timestep"}
+          dt:
+            description: "One list for every scheme, or scheme -> list."
+            oneOf:
+              - {type: array, minItems: 1, items: {$ref: "#/$defs/timestep"}}
+              - type: object
+                minProperties: 1
+                propertyNames: {$ref: "#/$defs/scheme"}
+                additionalProperties: {type: array, items: {$ref: "#/$defs/timestep"}}
+          full_scene: {$ref: "#/$defs/shortcut"}
+          jump_um: {$ref: "#/$defs/positive"}
+          shortcuts: {type: array, items: {$ref: "#/$defs/shortcut"}}
+      statistical:
+        description: Measurements over seeds against a reference ensemble.
+        type: object
+        additionalProperties: false
+        required: [substrate, seeds, reference_dt]
+        properties:
+          substrate: {$ref: "#/$defs/name"}
+          seeds: {type: integer, minimum: 2}
+          seeds_per_job: {type: integer, minimum: 1}
+          hours: {$ref: "#/$defs/positive"}
+          reference_dt: {$ref: "#/$defs/timestep"}
+          dt:
+            description: "One list for every scheme, or scheme -> list (may be empty)."
+            oneOf:
+              - {type: array, items: {$ref: "#/$defs/timestep"}}
+              - type: object
+                propertyNames: {$ref: "#/$defs/scheme"}
+                additionalProperties:
+                  oneOf:
+                    - type: "null"
+                    - {type: array, items: {$ref: "#/$defs/timestep"}}
+          shortcuts: {type: array, items: {$ref: "#/$defs/shortcut"}}
+          measurements:
+            type: array
+            minItems: 1
+            items: {enum: [leader_pct_border, leader_pct_all, normalised_area, radial_velocity,
+                           piv_velocity, n_cells, n_detached, detached_pct, n_border, n_leaders]}
+          significance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      order_fit:
+        type: object
+        additionalProperties: false
+        properties:
+          min_ratio: {$ref: "#/$defs/positive"}
+          max_dt: {$ref: "#/$defs/timestep"}
+      step_cost:
+        type: object
+        additionalProperties: false
+        properties:
+          sizes: {type: array, minItems: 1, items: {type: integer, minimum: 2}}
+          repeats: {type: integer, minimum: 1}
+          steps: {type: integer, minimum: 1}
+
 $defs:
+  scheme: {enum: [exponential, euler_maruyama, heun]}
+  timestep:
+    description: "h: a number > 0 or a fraction such as '1/60'"
+    oneOf:
+      - {type: number, exclusiveMinimum: 0}
+      - {type: string, pattern: "^[0-9]+(\\.[0-9]*)?/[0-9]+(\\.[0-9]*)?$"}
+  shortcut:
+    description: Step shortcuts (model knobs) of a numerics variant.
+    type: object
+    additionalProperties: false
+    minProperties: 1
+    properties:
+      border_interval: {type: integer, minimum: 1}
+      density_interval: {type: integer, minimum: 1}
+      density_method: {enum: [grid, pairs]}
+      density_grid: {$ref: "#/$defs/positive"}
+      neighbour_skin: {$ref: "#/$defs/nonnegative"}
+      bending: {type: boolean}
+
   name:
     description: Used in file and directory names.
     type: string

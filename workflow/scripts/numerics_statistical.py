@@ -1,0 +1,14 @@
+"""Rule numerics_statistical: the seeds of one statistical setting, simulated and measured."""
+import json
+
+from leadercells.numerics import run_statistical_job, study_plan
+from wfutil import atomic, logged, write_csv
+
+with logged(snakemake.log[0]):
+    plan = study_plan(snakemake.config)
+    job = plan.stat_job(snakemake.wildcards.njob)
+    rows, traces = run_statistical_job(snakemake.config, job, plan,
+                                       log=lambda msg: print(msg, flush=True))
+    write_csv(rows, snakemake.output.rows)
+    with atomic(snakemake.output.traces) as tmp, open(tmp, "w") as fh:
+        json.dump(traces, fh)
