@@ -108,7 +108,9 @@ class _Clock:
 
 @dataclass
 class _Recorder:
-    frame_steps: set
+    """Frames (per-cell fields), per-time summaries and the lineage, gathered during the run."""
+
+    params: Params
     frames: list = field(default_factory=list)
     summary: list = field(default_factory=list)
     lineage_parent: list = field(default_factory=list)  # in id order: parents of ids
@@ -123,7 +125,7 @@ class _Recorder:
         Hc = np.full(n, np.nan, dtype=np.float32)
         Hc[loop] = H
         lead = np.zeros(n, dtype=np.int8)
-        lead[loop] = H < -self.p_Hmax
+        lead[loop] = border_mod.leaders(H, self.params)
         self.frames.append(dict(t=t, ids=st.ids.copy(), x=st.x.astype(np.float32),
                                 v=st.v.astype(np.float32), border=border, rank=rank,
                                 leader=lead, detached=detached.astype(np.int8), H=Hc,
@@ -185,8 +187,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     max_disp_allowed = p.max_step_fraction * spacing
     step_fn = integrators.SCHEMES[p.integrator]
 
-    rec = _Recorder(frame_steps)
-    rec.p_Hmax = p.Hmax
+    rec = _Recorder(p)
     rec.lineage_parent.append(st.parent.copy())
     rec.lineage_birth.append(st.birth.copy())
     cache = None
@@ -212,7 +213,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         if step in frame_steps:
             rec.frame(t, st, rho, brd.loop, geo.H, brd.detached)
         if step % every == 0:
-            lead = int(np.sum(geo.H < -p.Hmax))
+            lead = int(border_mod.leaders(geo.H, p).sum())
             rec.summary.append((t, st.n, len(brd.loop), lead, int(brd.detached.sum()), max_disp,
                                 float(np.hypot(*st.v.T).mean()), clipped))
             max_disp, clipped = 0.0, 0
