@@ -74,11 +74,7 @@ def _ccw_triangles(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def delaunay_edges(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Unique undirected Delaunay edges (E, 2) and the triangles (T, 3) oriented counter-clockwise."""
-    tri = Delaunay(xy).simplices.astype(np.intp)
-    a, b, c = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
-    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-    flip = cross < 0
-    tri[flip, 1], tri[flip, 2] = tri[flip, 2].copy(), tri[flip, 1].copy()
+    tri, _ = _ccw_triangles(xy)
     u = np.concatenate([tri[:, 0], tri[:, 1], tri[:, 2]])
     w = np.concatenate([tri[:, 1], tri[:, 2], tri[:, 0]])
     n = len(xy)

@@ -8,9 +8,6 @@ from pathlib import Path
 
 import xarray as xr
 
-FIELDS_FLOAT = ("x", "y", "vx", "vy", "H", "density")
-
-
 def encoding_for(ds: xr.Dataset) -> dict:
     """zlib compression for every variable; float32 fields stay float32."""
     enc = {}
