@@ -27,6 +27,7 @@ model:
   density_grid: 8.0            # um, grid spacing for density_method: grid
   density_interval: 5          # steps between density refreshes
   border_interval: 5           # steps between border (alpha-shape) refreshes
+  border_method: band          # band (triangulate the cells near an edge) | full
   neighbour_skin: 5.0          # um, Verlet skin for reusing the candidate pair list (0 = rebuild each step)
   seed_min_distance: 0.75      # RSA minimum distance as a fraction of the hexagonal spacing
   seed_relax_time: 0.0         # h of relaxation under F_int and friction after seeding
@@ -91,11 +92,13 @@ numerics:
       exponential: [1/1200, 1/600, 1/300, 1/120, 1/60, 1/40, 1/30, 1/24, 1/12, 1/6, 1/5]
       euler_maruyama: &explicit [1/600, 1/300, 1/120, 1/60, 1/40, 1/30, 1/24, 1/12, 1/6, 1/5]
       heun: *explicit
-    full_scene: {border_interval: 1, density_interval: 1, density_method: pairs}   # the no-shortcut reference
+    full_scene: {border_interval: 1, border_method: full, density_interval: 1, density_method: pairs}   # the no-shortcut reference
     jump_um: 1.0               # a cell off by more than this counts as a jump (n_jump)
     shortcuts:                 # variants of the defaults at model.dt, model.integrator
       - {border_interval: 1}
+      - {border_interval: 10}
       - {border_interval: 20}
+      - {border_method: full}
       - {density_interval: 1}
       - {density_interval: 20}
       - {density_method: pairs}
@@ -110,6 +113,7 @@ numerics:
     dt: {exponential: [1/60, 1/24, 1/12, 1/6], euler_maruyama: [1/60], heun: [1/60]}
     shortcuts:                 # the pathwise runs show density_interval 20, neighbour_skin 0 and bending off change nothing
       - {border_interval: 1}
+      - {border_interval: 10}
       - {border_interval: 20}
       - {density_interval: 1}
       - {density_method: pairs}

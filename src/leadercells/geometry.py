@@ -8,7 +8,7 @@ All functions take plain arrays; positions in um. No Python loop over cells or l
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_matrix
+from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import Delaunay, cKDTree
 
@@ -24,36 +24,52 @@ def candidate_pairs(xy: np.ndarray, radius: float) -> np.ndarray:
     return cKDTree(xy).query_pairs(radius, output_type="ndarray")
 
 
+# sector of b seen from a, and of a seen from b, by floor(atan2(dy, dx) 3/pi) + 3 in 0..6
+_SECTOR_AB = np.array([3, 4, 5, 0, 1, 2, 3], dtype=np.intp)
+_SECTOR_BA = np.array([0, 1, 2, 3, 4, 5, 0], dtype=np.intp)
+
+
 def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = None) -> np.ndarray:
     """Nearest cell in each lab-frame 60-degree sector within `r_cut`.
 
-    xy: (N, 2) um. pairs: optional (P, 2) candidate pairs (a superset of the pairs within r_cut,
-    e.g. a Verlet list). Returns (N, 6) int array, column s = sector [60 s, 60 (s+1)) degrees of the
+    xy: (N, 2) um. pairs: optional (P, 2) candidate pairs i != j (a superset of the pairs within
+    r_cut, e.g. a Verlet list; column-contiguous, as `neighbours.NeighbourList` stores them, is
+    fastest). Returns (N, 6) int array, column s = sector [60 s, 60 (s+1)) degrees of the
     direction from i to j, -1 where the sector is empty (exact distance ties: the last write wins).
+    Candidates at r_cut or beyond go to a discard slot 6N instead of being compacted away.
     """
     n = len(xy)
-    out = np.full(n * N_SECTORS, -1, dtype=np.intp)
     if pairs is None:
         pairs = candidate_pairs(xy, r_cut)
     if len(pairs) == 0:
-        return out.reshape(n, N_SECTORS)
+        return np.full((n, N_SECTORS), -1, dtype=np.intp)
     px, py = xy[:, 0], xy[:, 1]
     a, b = pairs[:, 0], pairs[:, 1]
-    dx, dy = px[b] - px[a], py[b] - py[a]           # from a to b; b to a is the opposite sector
-    r2 = dx * dx + dy * dy
-    keep = np.flatnonzero((r2 < r_cut * r_cut) & (a != b))
-    a, b, r2, dx, dy = a[keep], b[keep], r2[keep], dx[keep], dy[keep]
-    s_ab = np.floor(np.arctan2(dy, dx) * (3.0 / np.pi)).astype(np.intp) % N_SECTORS
-    key_ab = a * N_SECTORS + s_ab                    # sector of b seen from a
-    key_ba = b * N_SECTORS + (s_ab + 3) % N_SECTORS  # sector of a seen from b
-    best = np.full(n * N_SECTORS, np.inf)
+    dx = px[b]
+    dx -= px[a]                                      # from a to b; b to a is the opposite sector
+    dy = py[b]
+    dy -= py[a]
+    r2 = dx * dx
+    r2 += dy * dy
+    octant = np.floor(np.arctan2(dy, dx) * (3.0 / np.pi)).astype(np.intp)
+    octant += 3
+    far = r2 >= r_cut * r_cut
+    discard = n * N_SECTORS
+    key_ab = a * N_SECTORS                           # slot (a, sector of b seen from a)
+    key_ab += _SECTOR_AB[octant]
+    key_ab[far] = discard
+    key_ba = b * N_SECTORS                           # slot (b, sector of a seen from b)
+    key_ba += _SECTOR_BA[octant]
+    key_ba[far] = discard
+    best = np.full(discard + 1, np.inf)
     np.minimum.at(best, key_ab, r2)
     np.minimum.at(best, key_ba, r2)
-    win = r2 == best[key_ab]
+    out = np.full(discard + 1, -1, dtype=np.intp)
+    win = np.flatnonzero(r2 == best[key_ab])
     out[key_ab[win]] = b[win]
-    win = r2 == best[key_ba]
+    win = np.flatnonzero(r2 == best[key_ba])
     out[key_ba[win]] = a[win]
-    return out.reshape(n, N_SECTORS)
+    return out[:discard].reshape(n, N_SECTORS)
 
 
 def _ccw_triangles(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -99,7 +115,7 @@ def padded_lists(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:
 
 # --- the border loop -----------------------------------------------------------------------------
 
-def alpha_shape_loops(xy: np.ndarray, edge_max: float):
+def alpha_shape_loops(xy: np.ndarray, edge_max: float, labels: np.ndarray | None = None):
     """Boundary loops of the alpha shape and the sheet's connected components.
 
     Delaunay triangles with an edge longer than `edge_max` (um) are dropped; the directed edges of
@@ -107,11 +123,13 @@ def alpha_shape_loops(xy: np.ndarray, edge_max: float):
     keeps the sheet on its left: outer loops run counter-clockwise, holes clockwise.
     Returns (loops, labels): loops is a list of (L,) index arrays in traversal order, sorted by
     decreasing signed area (the first is the outer border of the largest piece); labels (N,) are
-    connected-component labels over Delaunay edges no longer than edge_max.
+    connected-component labels over Delaunay edges no longer than edge_max (the components of
+    "closer than edge_max", since the Delaunay graph holds the Euclidean minimum spanning tree).
+    Pass `labels` when they are known (e.g. from `neighbour_components`) to skip that work.
     """
     n = len(xy)
     if n < 3:
-        return [], np.arange(n)
+        return [], (np.arange(n) if labels is None else labels)
     tri, nbr = _ccw_triangles(xy)
     # directed edge k of triangle t runs tri[t, k+1] -> tri[t, k+2], opposite vertex k, across
     # from triangle nbr[t, k]
@@ -119,15 +137,15 @@ def alpha_shape_loops(xy: np.ndarray, edge_max: float):
     dst = tri[:, [2, 0, 1]]
     px, py = xy[:, 0], xy[:, 1]
     short = np.hypot(px[dst] - px[src], py[dst] - py[src]) <= edge_max     # (T, 3)
-    graph = coo_matrix((np.ones(int(short.sum())), (src[short], dst[short])), shape=(n, n))
-    _, labels = connected_components(graph, directed=False)
+    if labels is None:
+        graph = coo_matrix((np.ones(int(short.sum())), (src[short], dst[short])), shape=(n, n))
+        _, labels = connected_components(graph, directed=False)
     kept = short.all(axis=1)
     if not kept.any():
         return [], labels
     across_kept = np.where(nbr >= 0, kept[np.maximum(nbr, 0)], False)
     bnd = kept[:, None] & ~across_kept
     src, dst = src[bnd], dst[bnd]
-    m = len(src)
     # successor edge of edge e = (a -> b): the boundary edge leaving b
     order = np.argsort(src, kind="stable")
     out_count = np.bincount(src, minlength=n)
@@ -140,39 +158,61 @@ def alpha_shape_loops(xy: np.ndarray, edge_max: float):
         back = np.arctan2(*(xy[src[e]] - xy[b])[::-1])
         ahead = np.arctan2(xy[dst[cand], 1] - xy[b, 1], xy[dst[cand], 0] - xy[b, 0])
         succ[e] = cand[np.argmin((back - ahead) % (2 * np.pi))]
-    cyc_graph = coo_matrix((np.ones(m), (np.arange(m), succ)), shape=(m, m))
-    ncyc, cyc = connected_components(cyc_graph, directed=True, connection="strong")
-    loops = []
-    for c in range(ncyc):  # one iteration per loop (a handful), not per cell
-        members = np.flatnonzero(cyc == c)
-        if len(members) < 3:
-            continue
-        loops.append(src[_cycle_order(members, succ)])
+    loops = [src[c] for c in cycles(succ) if len(c) >= 3]
     loops.sort(key=lambda lp: -polygon_area(xy[lp]))
     return loops, labels
 
 
-def _cycle_order(members: np.ndarray, succ: np.ndarray) -> np.ndarray:
-    """Edges of one permutation cycle in traversal order from members[0].
+def cycles(succ: np.ndarray) -> list[np.ndarray]:
+    """The cycles of a permutation `succ` (M,), each as an array of its elements in order.
 
-    Wyllie list ranking by pointer jumping: rank[e] = steps from the start, in log2(L) vector
-    passes (no loop over edges).
+    Every element is labelled with the smallest element of its cycle and ranked by its distance
+    from it, both by pointer jumping in log2(M) vector passes (no loop over elements); each cycle
+    starts at its smallest element, and cycles come in order of that element.
     """
-    m = len(members)
-    local = np.full(len(succ), -1, dtype=np.intp)
-    local[members] = np.arange(m)
-    nxt = local[succ[members]]
-    ptr = np.empty(m, dtype=np.intp)
-    ptr[nxt] = np.arange(m)          # predecessor
-    ptr[0] = 0                       # cut the cycle at the start
-    rank = np.ones(m, dtype=np.intp)
-    rank[0] = 0
-    for _ in range(int(np.ceil(np.log2(max(m, 2))))):
-        rank = rank + rank[ptr]
+    m = len(succ)
+    if m == 0:
+        return []
+    passes = int(np.ceil(np.log2(max(m, 2))))
+    head = np.arange(m)
+    ptr = succ.copy()
+    for _ in range(passes):                    # head = min over the next 2^k elements
+        np.minimum(head, head[ptr], out=head)
         ptr = ptr[ptr]
-    out = np.empty(m, dtype=np.intp)
-    out[rank] = members
-    return out
+    pred = np.empty(m, dtype=np.intp)
+    pred[succ] = np.arange(m)
+    start = head == np.arange(m)
+    pred[start] = np.flatnonzero(start)        # cut each cycle before its smallest element
+    rank = (~start).astype(np.intp)
+    for _ in range(passes):
+        rank += rank[pred]
+        pred = pred[pred]
+    order = np.lexsort((rank, head))
+    bounds = np.flatnonzero(np.diff(head[order])) + 1
+    return np.split(order, bounds)
+
+
+def neighbour_components(neighbours: np.ndarray, xy: np.ndarray | None = None,
+                         edge_max: float | None = None) -> np.ndarray:
+    """(N,) connected-component labels of the graph of a padded (N, K) neighbour array.
+
+    With xy (N, 2) and edge_max (um), only neighbour edges no longer than edge_max count. For the
+    sector neighbours within r_cut and edge_max <= r_cut these are the components of "closer than
+    edge_max": a cell j within d of i lies in some 60-degree sector of i, whose nearest cell k is
+    no farther than j and strictly closer to j, so a chain of sector edges no longer than d joins
+    them.
+    """
+    n = len(neighbours)
+    valid = neighbours >= 0
+    if xy is not None and edge_max is not None:
+        j = np.where(valid, neighbours, np.arange(n)[:, None])
+        d2 = ((xy[:, None, :] - xy[j]) ** 2).sum(axis=2)
+        valid &= d2 <= edge_max * edge_max
+    indptr = np.zeros(n + 1, dtype=np.intp)
+    np.cumsum(valid.sum(axis=1), out=indptr[1:])
+    graph = csr_matrix((np.ones(int(indptr[-1]), dtype=np.int8), neighbours[valid], indptr),
+                       shape=(n, n))
+    return connected_components(graph, directed=True, connection="weak")[1]
 
 
 # --- curvature, normals, polygons ----------------------------------------------------------------

@@ -93,8 +93,8 @@ __all__ = [
 
 SCHEMES = ("exponential", "euler_maruyama", "heun")
 #: The step shortcuts the study varies (model knobs); the table has one column each.
-SHORTCUT_KEYS = ("border_interval", "density_interval", "density_method", "density_grid",
-                 "neighbour_skin", "bending")
+SHORTCUT_KEYS = ("border_interval", "border_method", "density_interval", "density_method",
+                 "density_grid", "neighbour_skin", "bending")
 #: Knobs that hold a physical interval in steps: converted on the dt ladders.
 INTERVAL_KEYS = ("border_interval", "density_interval")
 #: spawn key of the numerics noise stream (disjoint from the simulator's (substrate, stream, i)).

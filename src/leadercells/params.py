@@ -30,6 +30,7 @@ _CHOICES = {
     "division_clock": ("poisson",),
     "integrator": ("exponential", "euler_maruyama", "heun"),
     "density_method": ("grid", "pairs"),
+    "border_method": ("band", "full"),
 }
 
 
@@ -91,6 +92,7 @@ class Params:
     density_grid: float = _f(8.0, "um, grid spacing of density_method grid", 0.0, True)
     density_interval: int = _f(5, "steps between density refreshes", 1)
     border_interval: int = _f(5, "steps between alpha-shape border refreshes", 1)
+    border_method: str = _f("band", "band (triangulate the cells near an edge) | full")
     neighbour_skin: float = _f(5.0, "um, Verlet skin of the candidate pair list", 0.0)
     seed_min_distance: float = _f(0.75, "RSA minimum distance / hexagonal spacing", 0.0, True, 0.9)
     seed_relax_time: float = _f(0.0, "h, relaxation under F_int and friction after seeding", 0.0)

@@ -195,6 +195,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     rho = None
     max_disp = 0.0
     clipped = 0
+    band_fallbacks = 0
     clock = _Clock()
     speed_trace = []
     t0 = _time.perf_counter()
@@ -203,8 +204,11 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         t = step * p.dt
         st.t = t
         clock.start()
+        nb, cache = find_neighbours(st.x, p, cache)
+        clock.lap("neighbours")
         if brd is None or step % p.border_interval == 0:
-            brd = border_mod.detect_border(st.x, p)
+            brd = border_mod.detect_border(st.x, p, nb)
+            band_fallbacks += brd.method != "band" and border_mod.band_applies(p)
         geo = border_mod.border_geometry(st.x, brd.loop, p)
         clock.lap("border")
         if rho is None or step % p.density_interval == 0:
@@ -221,8 +225,6 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         if step == n_steps:
             break
 
-        nb, cache = find_neighbours(st.x, p, cache)
-        clock.lap("neighbours")
         sigma, n_clip = forces.noise_amplitude(rho, p)
         clipped += n_clip
         if noise_xi is None:
@@ -276,6 +278,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     ds = _to_dataset(rec, st, p, substrate, seed, stream, record_mode, n_steps, wall)
     ds.attrs.update({f"cost_{k}_s": v for k, v in clock.total.items()})
     ds.attrs["neighbour_rebuilds"] = 0 if cache is None else cache.rebuilds
+    ds.attrs["border_band_fallbacks"] = int(band_fallbacks)
     return ds
 
 

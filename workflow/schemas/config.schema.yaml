@@ -145,6 +145,7 @@ $defs:
     minProperties: 1
     properties:
       border_interval: {type: integer, minimum: 1}
+      border_method: {enum: [band, full]}
       density_interval: {type: integer, minimum: 1}
       density_method: {enum: [grid, pairs]}
       density_grid: {$ref: "#/$defs/positive"}
@@ -244,6 +245,7 @@ $defs:
       density_grid: {$ref: "#/$defs/positive", description: "um"}
       density_interval: {type: integer, minimum: 1}
       border_interval: {type: integer, minimum: 1}
+      border_method: {enum: [band, full]}
       neighbour_skin: {$ref: "#/$defs/nonnegative", description: "um"}
       seed_min_distance: {$ref: "#/$defs/positive"}
       seed_relax_time: {$ref: "#/$defs/nonnegative", description: "h"}

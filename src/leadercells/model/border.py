@@ -12,26 +12,79 @@ from ..params import Params
 
 @dataclass
 class Border:
-    """loop: (L,) cell indices of the outer border, counter-clockwise. detached: (N,) bool."""
+    """loop: (L,) cell indices of the outer border, counter-clockwise. detached: (N,) bool.
+
+    method: "band" or "full", the triangulation that found the loop (see `detect_border`).
+    """
 
     loop: np.ndarray
     detached: np.ndarray
+    method: str = "full"
 
 
-def detect_border(x: np.ndarray, p: Params) -> Border:
-    """Alpha-shape border of the largest connected piece; cells outside that piece are detached."""
+BAND_RINGS = 2
+
+
+def border_band(neighbours: np.ndarray, rings: int = BAND_RINGS) -> tuple[np.ndarray, np.ndarray]:
+    """Cells near an edge of the sheet: (band (N,) bool, frontier (N,) bool).
+
+    Edge cells are those with an empty sector (no cell within r_cut in some 60-degree sector);
+    the band adds `rings` rings of their sector neighbours; the frontier is the last ring added.
+    """
+    band = (neighbours < 0).any(axis=1)
+    frontier = band
+    for _ in range(rings):
+        near = neighbours[band]
+        grown = band.copy()
+        grown[near[near >= 0]] = True
+        frontier = grown & ~band
+        band = grown
+    return band, frontier
+
+
+def band_applies(p: Params) -> bool:
+    """The band triangulation needs sector neighbours and border_edge_max <= r_cut."""
+    return (p.border_method == "band" and p.neighbours == "sectors" and not p.symmetric
+            and p.border_edge_max <= p.r_cut)
+
+
+def detect_border(x: np.ndarray, p: Params, neighbours: np.ndarray | None = None) -> Border:
+    """Alpha-shape border of the largest connected piece; cells outside that piece are detached.
+
+    x: (N, 2) um. With border_method "band" and the current sector `neighbours` (N, 6), only the
+    band of cells near an edge (`border_band`) is triangulated and the pieces come from the
+    sector graph (`geometry.neighbour_components`); a band whose outer loop reaches its frontier
+    (too thin to hold the true border) falls back to the full triangulation, as does any setting
+    where the band does not apply (`band_applies`). Both give the same loop (tests/test_border.py).
+    """
     n = len(x)
-    loops, labels = geometry.alpha_shape_loops(x, p.border_edge_max)
     if n == 0:
         return Border(np.empty(0, dtype=np.intp), np.zeros(0, dtype=bool))
-    main = np.argmax(np.bincount(labels))
-    detached = labels != main
-    loop = np.empty(0, dtype=np.intp)
-    for lp in loops:  # sorted by area: the first loop lying on the main piece
+    if neighbours is not None and band_applies(p):
+        edge_max = p.border_edge_max if p.border_edge_max < p.r_cut else None
+        labels = geometry.neighbour_components(neighbours, x, edge_max)
+        band, frontier = border_band(neighbours, BAND_RINGS)
+        idx = np.flatnonzero(band)
+        loops, _ = geometry.alpha_shape_loops(x[idx], p.border_edge_max, labels[idx])
+        loop = _main_loop([idx[lp] for lp in loops], labels)
+        if len(loop) and not frontier[loop].any():
+            return Border(loop, labels != _main_label(labels), "band")
+    loops, labels = geometry.alpha_shape_loops(x, p.border_edge_max)
+    return Border(_main_loop(loops, labels), labels != _main_label(labels), "full")
+
+
+def _main_label(labels: np.ndarray) -> int:
+    return int(np.argmax(np.bincount(labels)))
+
+
+def _main_loop(loops: list, labels: np.ndarray) -> np.ndarray:
+    """The first loop (loops are sorted by area) lying on the largest piece, started at its
+    smallest cell index (so the loop does not depend on how the triangulation numbered edges)."""
+    main = _main_label(labels)
+    for lp in loops:
         if labels[lp[0]] == main:
-            loop = lp
-            break
-    return Border(loop, detached)
+            return np.roll(lp, -int(np.argmin(lp)))
+    return np.empty(0, dtype=np.intp)
 
 
 @dataclass

@@ -18,7 +18,7 @@ from ..params import Params
 
 @dataclass
 class NeighbourList:
-    """Cached candidate pairs (P, 2) and the positions (N, 2) they were built at."""
+    """Cached candidate pairs (P, 2), column-contiguous, and the positions (N, 2) they were built at."""
 
     pairs: np.ndarray
     x_built: np.ndarray
@@ -60,7 +60,7 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
         tree = cKDTree(x)
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
             np.empty((0, 2), dtype=np.intp)
-        cache = NeighbourList(pairs, x.copy(), rebuilds + 1, tree)
+        cache = NeighbourList(np.asfortranarray(pairs), x.copy(), rebuilds + 1, tree)
     nb = sector_neighbours(x, p.r_cut, cache.pairs)
     if p.symmetric:
         nb = symmetrise(nb)
@@ -90,4 +90,4 @@ def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.
     mine = np.repeat(new, lens)
     ok = mine != other                               # the tree still holds a mother's old place
     pairs = np.concatenate([cache.pairs, np.stack([mine[ok], other[ok]], axis=1), new[among]])
-    return NeighbourList(pairs, x_built, cache.rebuilds, cache.tree)
+    return NeighbourList(np.asfortranarray(pairs), x_built, cache.rebuilds, cache.tree)
