@@ -36,7 +36,6 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     r_cut, e.g. a Verlet list; column-contiguous, as `neighbours.NeighbourList` stores them, is
     fastest). Returns (N, 6) int array, column s = sector [60 s, 60 (s+1)) degrees of the
     direction from i to j, -1 where the sector is empty (exact distance ties: the last write wins).
-    Candidates at r_cut or beyond go to a discard slot 6N instead of being compacted away.
     """
     n = len(xy)
     if pairs is None:
@@ -51,25 +50,25 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     dy -= py[a]
     r2 = dx * dx
     r2 += dy * dy
-    octant = np.floor(np.arctan2(dy, dx) * (3.0 / np.pi)).astype(np.intp)
+    turn = np.arctan2(dy, dx)
+    turn *= 3.0 / np.pi
+    octant = np.floor(turn, out=turn).astype(np.intp)
     octant += 3
-    far = r2 >= r_cut * r_cut
-    discard = n * N_SECTORS
     key_ab = a * N_SECTORS                           # slot (a, sector of b seen from a)
     key_ab += _SECTOR_AB[octant]
-    key_ab[far] = discard
     key_ba = b * N_SECTORS                           # slot (b, sector of a seen from b)
     key_ba += _SECTOR_BA[octant]
-    key_ba[far] = discard
-    best = np.full(discard + 1, np.inf)
+    # start every slot at the largest double below r_cut^2: a candidate at or beyond r_cut can
+    # then never equal its slot's minimum, and one just inside still wins an otherwise empty slot
+    best = np.full(n * N_SECTORS, np.nextafter(r_cut * r_cut, 0.0))
     np.minimum.at(best, key_ab, r2)
     np.minimum.at(best, key_ba, r2)
-    out = np.full(discard + 1, -1, dtype=np.intp)
+    out = np.full(n * N_SECTORS, -1, dtype=np.intp)
     win = np.flatnonzero(r2 == best[key_ab])
     out[key_ab[win]] = b[win]
     win = np.flatnonzero(r2 == best[key_ba])
     out[key_ba[win]] = a[win]
-    return out[:discard].reshape(n, N_SECTORS)
+    return out.reshape(n, N_SECTORS)
 
 
 def _ccw_triangles(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -208,14 +207,29 @@ def neighbour_components(neighbours: np.ndarray, xy: np.ndarray | None = None,
         j = np.where(valid, neighbours, np.arange(n)[:, None])
         d2 = ((xy[:, None, :] - xy[j]) ** 2).sum(axis=2)
         valid &= d2 <= edge_max * edge_max
-    indptr = np.zeros(n + 1, dtype=np.intp)
+    indptr = np.zeros(n + 1, dtype=np.int32)        # the dtypes csgraph uses: no conversion
     np.cumsum(valid.sum(axis=1), out=indptr[1:])
-    graph = csr_matrix((np.ones(int(indptr[-1]), dtype=np.int8), neighbours[valid], indptr),
+    graph = csr_matrix((np.ones(int(indptr[-1])), neighbours[valid].astype(np.int32), indptr),
                        shape=(n, n))
-    return connected_components(graph, directed=True, connection="weak")[1]
+    return connected_components(graph, directed=False)[1]
 
 
 # --- curvature, normals, polygons ----------------------------------------------------------------
+
+def _roll(a: np.ndarray, k: int) -> np.ndarray:
+    """np.roll(a, k, axis=0) for a closed loop (a copy; cheaper than np.roll on short arrays)."""
+    k %= len(a)
+    return np.concatenate((a[-k:], a[:-k])) if k else a.copy()
+
+
+def _norm(u: np.ndarray) -> np.ndarray:
+    return np.hypot(u[:, 0], u[:, 1])
+
+
+def _ratio(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """num / den where den > 0, else 0."""
+    return np.divide(num, den, out=np.zeros_like(num), where=den > 0)
+
 
 def circle_curvature(loop_xy: np.ndarray, k: int = 1) -> np.ndarray:
     """Signed curvature (1/um) from the circle through (i-k, i, i+k) of a closed loop.
@@ -223,14 +237,11 @@ def circle_curvature(loop_xy: np.ndarray, k: int = 1) -> np.ndarray:
     loop_xy: (L, 2) counter-clockwise. Convex (left) turns are negative: a circle of radius R gives
     -1/R at every vertex; a notch (right turn) is positive. Degenerate triples give 0.
     """
-    a = np.roll(loop_xy, k, axis=0)
-    c = np.roll(loop_xy, -k, axis=0)
+    a = _roll(loop_xy, k)
+    c = _roll(loop_xy, -k)
     u, w = loop_xy - a, c - loop_xy
     cross = u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
-    denom = np.hypot(*u.T) * np.hypot(*w.T) * np.hypot(*(c - a).T)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h = np.where(denom > 0, -2.0 * cross / denom, 0.0)
-    return h
+    return _ratio(-2.0 * cross, _norm(u) * _norm(w) * _norm(c - a))
 
 
 def tangent_curvature(loop_xy: np.ndarray) -> np.ndarray:
@@ -239,13 +250,11 @@ def tangent_curvature(loop_xy: np.ndarray) -> np.ndarray:
     The tangent at i is the direction of x_{i+1} - x_{i-1}; H_i = -(angle from t_{i-1} to t_{i+1})
     / (|x_i - x_{i-1}| + |x_{i+1} - x_i|). Sign convention as `circle_curvature`.
     """
-    t = np.roll(loop_xy, -1, axis=0) - np.roll(loop_xy, 1, axis=0)
-    tp, tn = np.roll(t, 1, axis=0), np.roll(t, -1, axis=0)
+    t = _roll(loop_xy, -1) - _roll(loop_xy, 1)
+    tp, tn = _roll(t, 1), _roll(t, -1)
     turn = np.arctan2(tp[:, 0] * tn[:, 1] - tp[:, 1] * tn[:, 0], (tp * tn).sum(axis=1))
-    seg = np.hypot(*(loop_xy - np.roll(loop_xy, 1, axis=0)).T)
-    arc = seg + np.roll(seg, -1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(arc > 0, -turn / arc, 0.0)
+    seg = _norm(loop_xy - _roll(loop_xy, 1))
+    return _ratio(-turn, seg + _roll(seg, -1))
 
 
 def smooth_circular(values: np.ndarray, width: int) -> np.ndarray:
@@ -260,21 +269,18 @@ def smooth_circular(values: np.ndarray, width: int) -> np.ndarray:
 
 def outward_normals(loop_xy: np.ndarray) -> np.ndarray:
     """(L, 2) outward unit normals of a counter-clockwise loop from the tangent x_{i+1} - x_{i-1}."""
-    t = np.roll(loop_xy, -1, axis=0) - np.roll(loop_xy, 1, axis=0)
-    norm = np.hypot(*t.T)
+    t = _roll(loop_xy, -1) - _roll(loop_xy, 1)
+    norm = _norm(t)
     norm[norm == 0] = 1.0
-    return np.stack([t[:, 1], -t[:, 0]], axis=1) / norm[:, None]
+    return np.stack([t[:, 1] / norm, -t[:, 0] / norm], axis=1)
 
 
 def second_derivative_along(values: np.ndarray, loop_xy: np.ndarray) -> np.ndarray:
     """d2(values)/ds2 along a closed loop by non-uniform central differences (s = arc length, um)."""
-    hm = np.hypot(*(loop_xy - np.roll(loop_xy, 1, axis=0)).T)
-    hp = np.roll(hm, -1)
-    vm, vp = np.roll(values, 1), np.roll(values, -1)
-    denom = hm * hp * (hm + hp)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        d2 = 2.0 * (hm * vp - (hm + hp) * values + hp * vm) / denom
-    return np.where(denom > 0, d2, 0.0)
+    hm = _norm(loop_xy - _roll(loop_xy, 1))
+    hp = _roll(hm, -1)
+    vm, vp = _roll(values, 1), _roll(values, -1)
+    return _ratio(2.0 * (hm * vp - (hm + hp) * values + hp * vm), hm * hp * (hm + hp))
 
 
 def polygon_area(loop_xy: np.ndarray) -> float:

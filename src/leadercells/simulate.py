@@ -235,20 +235,24 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         else:
             xi = noise_xi[step]
         eta_next = ou_update(st.eta, p.dt, p.tau, xi)
-        c, R = forces.total_force(st.x, st.v, st.eta, nb, sigma, brd.loop, geo.normals, geo.H,
+        nh = forces.neighbourhood(nb)
+        c, R = forces.total_force(st.x, st.v, st.eta, nh, sigma, brd.loop, geo.normals, geo.H,
                                   geo.d2H, p)
 
-        def rest_fn(x, v, nb=nb, sigma=sigma, eta=eta_next, geo=geo, loop=brd.loop):
-            return forces.total_force(x, v, eta, nb, sigma, loop, geo.normals, geo.H, geo.d2H,
+        def rest_fn(x, v, nh=nh, sigma=sigma, eta=eta_next, geo=geo, loop=brd.loop):
+            return forces.total_force(x, v, eta, nh, sigma, loop, geo.normals, geo.H, geo.d2H,
                                       p)[1]
 
         clock.lap("forces")
         x_new, v_new = step_fn(st.x, st.v, c, R, p.dt, rest_fn)
-        disp = np.hypot(*(x_new - st.x).T).max(initial=0.0)
-        if not (np.isfinite(x_new).all() and np.isfinite(v_new).all()) or disp > max_disp_allowed:
+        dx = x_new - st.x
+        disp = float(np.sqrt(np.max(dx[:, 0] ** 2 + dx[:, 1] ** 2, initial=0.0)))
+        vmax = float(np.sqrt(np.max(v_new[:, 0] ** 2 + v_new[:, 1] ** 2, initial=0.0)))
+        # NaN propagates through max and fails both comparisons; an infinite v makes x infinite
+        if not (disp <= max_disp_allowed and vmax < np.inf):
             _raise_instability(p, step, t, disp, max_disp_allowed, spacing, v_new, speed_trace)
         max_disp = max(max_disp, disp)
-        speed_trace.append((t + p.dt, float(np.sqrt((v_new ** 2).sum(axis=1).max(initial=0.0)))))
+        speed_trace.append((t + p.dt, vmax))
         st.x, st.v, st.eta = x_new, v_new, eta_next
         st.t = t + p.dt
         clock.lap("integrator")

@@ -6,6 +6,8 @@ Units: positions um, velocities um/h, accelerations (called forces, as in the pa
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..params import Params
@@ -18,8 +20,8 @@ def interaction_magnitude(r: np.ndarray, p: Params) -> np.ndarray:
     """
     r = np.asarray(r, dtype=float)
     f = p.U0 * r * np.exp(-(r / p.A0) ** 2) + p.U2 * np.exp(-r / p.A2)
-    f = f + p.u1_sign * p.U1 * np.clip(r - p.A1, 0.0, None)
-    f = f - p.U3 * np.clip(r - p.A3, 0.0, None) ** 2
+    f += p.u1_sign * p.U1 * np.maximum(r - p.A1, 0.0)
+    f -= p.U3 * np.maximum(r - p.A3, 0.0) ** 2
     return f
 
 
@@ -36,41 +38,71 @@ def equilibrium_distance(p: Params) -> float:
     return float(brentq(lambda s: float(interaction_magnitude(s, p)), r[k], r[k + 1]))
 
 
-def interaction_force(x: np.ndarray, neighbours: np.ndarray, p: Params) -> np.ndarray:
-    """Sum over neighbours of F_int(r_ij) e_ij (Eq 2), (N, 2) um/h^2."""
-    valid = neighbours >= 0
-    j = np.where(valid, neighbours, np.arange(len(x))[:, None])  # padding points at i itself
-    dx = x[:, 0:1] - x[:, 0][j]                                 # (N, K), from j to i
-    dy = x[:, 1:2] - x[:, 1][j]
+@dataclass(frozen=True)
+class Neighbourhood:
+    """A padded neighbour array (N, K) prepared once per step for every force that reads it.
+
+    Slot-major, so that sums over neighbours run over the first axis (elementwise, fast):
+    j: (K, N) neighbour indices with each padding slot pointing at the cell itself; valid: (K, N)
+    bool; count: (N,) number of neighbours N_i. Gathers through j need no masking for sums whose
+    self terms are removed (see `neighbour_mean_velocity`).
+    """
+
+    j: np.ndarray
+    valid: np.ndarray
+    count: np.ndarray
+
+
+def neighbourhood(neighbours) -> Neighbourhood:
+    """The `Neighbourhood` of an (N, K) neighbour array padded with -1 (returned as is if given)."""
+    if isinstance(neighbours, Neighbourhood):
+        return neighbours
+    nbT = np.ascontiguousarray(neighbours.T)
+    valid = nbT >= 0
+    j = np.where(valid, nbT, np.arange(len(neighbours)))
+    return Neighbourhood(j, valid, valid.sum(axis=0))
+
+
+def interaction_force(x: np.ndarray, neighbours, p: Params) -> np.ndarray:
+    """Sum over neighbours of F_int(r_ij) e_ij (Eq 2), (N, 2) um/h^2.
+
+    neighbours: (N, K) padded with -1, or its `Neighbourhood`.
+    """
+    nh = neighbourhood(neighbours)
+    px, py = x[:, 0], x[:, 1]
+    dx = px - px[nh.j]                                           # (K, N), from j to i
+    dy = py - py[nh.j]
     r = np.sqrt(dx * dx + dy * dy)
-    ok = valid & (r > 0)
+    ok = nh.valid & (r > 0)                                      # padding sits at r = 0
     safe = np.where(ok, r, 1.0)
-    w = np.where(ok, interaction_magnitude(safe, p) / safe, 0.0)
-    return np.stack([(w * dx).sum(axis=1), (w * dy).sum(axis=1)], axis=1)
+    w = interaction_magnitude(safe, p) / safe
+    w *= ok
+    return np.stack([(w * dx).sum(axis=0), (w * dy).sum(axis=0)], axis=1)
 
 
-def neighbour_count(neighbours: np.ndarray) -> np.ndarray:
+def neighbour_count(neighbours) -> np.ndarray:
     """(N,) number of neighbours N_i."""
-    return (neighbours >= 0).sum(axis=1)
+    return neighbourhood(neighbours).count
 
 
-def neighbour_mean_velocity(v: np.ndarray, neighbours: np.ndarray) -> np.ndarray:
+def neighbour_mean_velocity(v: np.ndarray, neighbours) -> np.ndarray:
     """(N, 2) mean velocity of each cell's neighbours (0 where it has none), um/h."""
-    valid = neighbours >= 0
-    j = np.where(valid, neighbours, 0)
-    n = np.maximum(valid.sum(axis=1), 1)
-    sx = np.where(valid, v[:, 0][j], 0.0).sum(axis=1)
-    sy = np.where(valid, v[:, 1][j], 0.0).sum(axis=1)
-    return np.stack([sx / n, sy / n], axis=1)
+    nh = neighbourhood(neighbours)
+    k = nh.j.shape[0]
+    pad = (k - nh.count)[:, None]                                # self terms in the gathered sum
+    s = np.stack([v[:, 0][nh.j].sum(axis=0), v[:, 1][nh.j].sum(axis=0)], axis=1) - pad * v
+    s /= np.maximum(nh.count, 1)[:, None]
+    s[nh.count == 0] = 0.0
+    return s
 
 
-def alignment(v: np.ndarray, neighbours: np.ndarray, p: Params) -> np.ndarray:
+def alignment(v: np.ndarray, neighbours, p: Params) -> np.ndarray:
     """Vicsek alignment (beta/N_i) sum_j (v_j - v_i), (N, 2) um/h^2."""
     has = (neighbour_count(neighbours) > 0)[:, None]
     return p.beta * has * (neighbour_mean_velocity(v, neighbours) - v)
 
 
-def linear_rate(neighbours: np.ndarray, p: Params) -> np.ndarray:
+def linear_rate(neighbours, p: Params) -> np.ndarray:
     """(N,) rate c_i (1/h) of the part of Eq 1 linear in v_i: friction + alignment self-term.
 
     dv_i/dt = -c_i v_i + beta <v_j> + ..., with c_i = alpha + beta [N_i > 0].
@@ -118,28 +150,35 @@ def bending_force(H: np.ndarray, d2H_ds2: np.ndarray, p: Params) -> np.ndarray:
 def contour_force(n: int, loop: np.ndarray, normals: np.ndarray, H: np.ndarray,
                   d2H: np.ndarray, p: Params) -> np.ndarray:
     """(N, 2) sum of Eq 6, cable and Eq 5 forces placed on the border cells along n_i."""
-    out = np.zeros((n, 2))
     if len(loop) == 0:
-        return out
+        return np.zeros((n, 2))
     mag = border_force(H, p) + cable_force(H, p) + bending_force(H, d2H, p)
-    np.add.at(out, loop, mag[:, None] * normals)
-    return out
+    # bincount, not a fancy +=: a pinch cell visited twice by the loop gets both terms
+    return np.stack([np.bincount(loop, mag * normals[:, 0], n),
+                     np.bincount(loop, mag * normals[:, 1], n)], axis=1)
 
 
 def deterministic_rest(x, v, neighbours, contour, p: Params) -> np.ndarray:
-    """Everything in dv/dt except -c_i v_i and the noise: beta <v_j> + F_int + contour, (N, 2)."""
-    has = (neighbour_count(neighbours) > 0)[:, None]
-    return p.beta * has * neighbour_mean_velocity(v, neighbours) \
-        + interaction_force(x, neighbours, p) + contour
+    """Everything in dv/dt except -c_i v_i and the noise: beta <v_j> + F_int + contour, (N, 2).
+
+    beta <v_j> is 0 for a cell without neighbours, as <v_j> is.
+    """
+    nh = neighbourhood(neighbours)
+    out = interaction_force(x, nh, p)
+    out += p.beta * neighbour_mean_velocity(v, nh)
+    out += contour
+    return out
 
 
 def total_force(x, v, eta, neighbours, sigma, loop, normals, H, d2H, p: Params):
     """Eq 1 summed in one place, split for the integrators: dv/dt = -c v + R.
 
+    neighbours: (N, K) padded with -1, or its `Neighbourhood` (prepared once per step).
     Returns c (N,) 1/h (friction + alignment self-term) and R (N, 2) um/h^2: alignment's
     neighbour mean, F_int (Eq 2), the contour forces on border cells (Eq 5, Eq 6, cable) and the
     noise sigma(rho) eta (Eq 3-4).
     """
-    contour = contour_force(len(x), loop, normals, H, d2H, p)
-    R = deterministic_rest(x, v, neighbours, contour, p) + sigma[:, None] * eta
-    return linear_rate(neighbours, p), R
+    nh = neighbourhood(neighbours)
+    R = deterministic_rest(x, v, nh, contour_force(len(x), loop, normals, H, d2H, p), p)
+    R += sigma[:, None] * eta
+    return linear_rate(nh, p), R

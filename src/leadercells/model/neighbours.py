@@ -54,8 +54,12 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
                           np.concatenate([e[:, 1], e[:, 0]]), n)
         return nb, None
     skin = p.neighbour_skin
-    if (cache is None or len(cache.x_built) != n or skin <= 0 or
-            np.max(((x - cache.x_built) ** 2).sum(axis=1), initial=0.0) > 0.25 * skin * skin):
+    if cache is None or len(cache.x_built) != n or skin <= 0:
+        drift2 = np.inf
+    else:
+        d = x - cache.x_built
+        drift2 = np.max(d[:, 0] ** 2 + d[:, 1] ** 2, initial=0.0)
+    if not drift2 <= 0.25 * skin * skin:                  # moved more than skin/2 (or NaN)
         rebuilds = 0 if cache is None else cache.rebuilds
         tree = cKDTree(x)
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
