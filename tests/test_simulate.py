@@ -146,3 +146,29 @@ def test_neighbour_list_reuse_with_a_skin_is_exact():
     assert int(b.n_cells[-1]) > 444                                   # divisions happened
     np.testing.assert_array_equal(a.x.values, b.x.values)
     np.testing.assert_array_equal(a.vy.values, b.vy.values)
+
+
+def test_verlet_list_holds_every_close_pair_through_repeated_divisions():
+    # successive divisions without a rebuild: the second event's daughters must find the first
+    # event's daughters (absent from the stored tree) and the moved mothers (stale in it)
+    from leadercells.geometry import candidate_pairs
+    from leadercells.model.neighbours import extend_for_division, find_neighbours
+    from leadercells.state import State
+
+    p = lc.resolve_params(CONFIG, "21kPa", {"neighbour_skin": 6.0})
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0, 300, (300, 2))
+    n = len(x)
+    st = State(x=x, v=np.zeros((n, 2)), eta=np.zeros((n, 2)), ids=np.arange(n),
+               parent=np.full(n, -1), birth=np.zeros(n), t=0.0, next_id=n)
+    _, cache = find_neighbours(st.x, p, None)
+    radius = p.r_cut + p.neighbour_skin
+    for event in range(6):
+        near = np.argsort(np.hypot(*(st.x - st.x[-1]).T))[:3]     # next to the newest cell
+        mothers = np.unique(near)
+        n_before = st.n
+        st = divide(st, mothers, p, rng)
+        cache = extend_for_division(cache, st.x, mothers, n_before, radius)
+        have = {tuple(sorted(pr)) for pr in cache.pairs.tolist()}
+        need = {tuple(pr) for pr in candidate_pairs(st.x, p.r_cut).tolist()}
+        assert need <= have, f"event {event}: {len(need - have)} close pairs missing"

@@ -7,23 +7,52 @@ choice itself is redone every step from current positions.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..geometry import candidate_pairs, delaunay_edges, padded_lists, sector_neighbours
+from ..geometry import delaunay_edges, padded_lists, sector_neighbours
 from ..params import Params
 
 
 @dataclass
 class NeighbourList:
-    """Cached candidate pairs (P, 2), column-contiguous, and the positions (N, 2) they were built at."""
+    """Cached candidate pairs and the positions (N, 2) they were built at.
 
-    pairs: np.ndarray
+    The pairs live in the first `size` rows of a column-contiguous buffer (capacity, 2) with room
+    to grow, so a division appends its daughters' pairs without copying the list; `pairs` is
+    that (P, 2) view. `tree` holds the positions of the last rebuild; `stale` (S,) lists the cells
+    it misses or holds at an outdated place (daughters and mothers of divisions since then).
+    """
+
+    buffer: np.ndarray
+    size: int
     x_built: np.ndarray
     rebuilds: int = 0
     tree: object = None
+    stale: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.intp))
+
+    @property
+    def pairs(self) -> np.ndarray:
+        return self.buffer[:self.size]
+
+    @classmethod
+    def build(cls, pairs: np.ndarray, x_built: np.ndarray, rebuilds: int, tree) -> "NeighbourList":
+        buffer = np.empty((len(pairs) + len(pairs) // 8 + 64, 2), dtype=np.intp, order="F")
+        buffer[:len(pairs)] = pairs
+        return cls(buffer, len(pairs), x_built, rebuilds, tree)
+
+    def append(self, more: np.ndarray, x_built: np.ndarray) -> "NeighbourList":
+        """The list with pairs `more` (M, 2) added, at build positions x_built (N', 2); this
+        list's buffer is reused (and so shared) when it has room."""
+        need = self.size + len(more)
+        buffer = self.buffer
+        if need > len(buffer):
+            buffer = np.empty((2 * need, 2), dtype=np.intp, order="F")
+            buffer[:self.size] = self.pairs
+        buffer[self.size:need] = more
+        return NeighbourList(buffer, need, x_built, self.rebuilds, self.tree, self.stale)
 
 
 def symmetrise(nb: np.ndarray) -> np.ndarray:
@@ -64,7 +93,7 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
         tree = cKDTree(x)
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
             np.empty((0, 2), dtype=np.intp)
-        cache = NeighbourList(np.asfortranarray(pairs), x.copy(), rebuilds + 1, tree)
+        cache = NeighbourList.build(pairs, x.copy(), rebuilds + 1, tree)
     nb = sector_neighbours(x, p.r_cut, cache.pairs)
     if p.symmetric:
         nb = symmetrise(nb)
@@ -76,8 +105,9 @@ def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.
     """Keep a Verlet list valid after `division.divide` (daughter A at index m, B appended).
 
     Both daughters get their birth position as build position; their pairs are found by querying
-    the stored tree of build positions within `radius` (r_cut + skin), and among the new cells
-    directly, so the Verlet guarantee holds without a rebuild.
+    the stored tree of build positions within `radius` (r_cut + skin), and directly against every
+    cell the tree misses or holds at an old place (this and earlier divisions' daughters since
+    the rebuild, `NeighbourList.stale`), so the Verlet guarantee holds without a rebuild.
     x: (N, 2) positions after division.
     """
     if cache is None or len(mothers) == 0:
@@ -90,8 +120,15 @@ def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.
     hits = cache.tree.query_ball_point(x_built[new], radius, return_sorted=False)
     lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
     other = np.fromiter((j for h in hits for j in h), dtype=np.intp, count=int(lens.sum()))
-    among = candidate_pairs(x_built[new], radius)    # new-new pairs (tree entries are stale)
     mine = np.repeat(new, lens)
     ok = mine != other                               # the tree still holds a mother's old place
-    pairs = np.concatenate([cache.pairs, np.stack([mine[ok], other[ok]], axis=1), new[among]])
-    return NeighbourList(np.asfortranarray(pairs), x_built, cache.rebuilds, cache.tree)
+    stale = np.union1d(cache.stale, new)
+    d = x_built[new][:, None, :] - x_built[stale][None, :, :]      # (2k, S), S: a few per step
+    i, j = np.nonzero((d ** 2).sum(axis=2) < radius * radius)
+    i, j = new[i], stale[j]
+    keep = i != j
+    more = np.concatenate([np.stack([mine[ok], other[ok]], axis=1),
+                           np.stack([i[keep], j[keep]], axis=1)])
+    out = cache.append(more, x_built)
+    out.stale = stale
+    return out
