@@ -25,7 +25,7 @@ model:
   max_step_fraction: 0.5       # guard: largest per-step displacement / equilibrium spacing
   density_method: grid         # grid | pairs
   density_grid: 8.0            # um, grid spacing for density_method: grid
-  density_interval: 5          # steps between density refreshes
+  density_interval: 20         # steps between density refreshes (the numerics study: consistent, cheapest)
   border_interval: 5           # steps between border (alpha-shape) refreshes
   border_method: band          # band (triangulate the cells near an edge) | full
   neighbour_skin: 5.0          # um, Verlet skin for reusing the candidate pair list (0 = rebuild each step)
@@ -100,7 +100,7 @@ numerics:
       - {border_interval: 20}
       - {border_method: full}
       - {density_interval: 1}
-      - {density_interval: 20}
+      - {density_interval: 5}
       - {density_method: pairs}
       - {neighbour_skin: 0.0}
       - {bending: false}
@@ -111,11 +111,12 @@ numerics:
     hours: 16.0
     reference_dt: 1/240
     dt: {exponential: [1/60, 1/24, 1/12, 1/6], euler_maruyama: [1/60], heun: [1/60]}
-    shortcuts:                 # the pathwise runs show density_interval 20, neighbour_skin 0 and bending off change nothing
+    shortcuts:                 # the pathwise runs show border_method full, neighbour_skin 0 and bending off change nothing
       - {border_interval: 1}
       - {border_interval: 10}
       - {border_interval: 20}
       - {density_interval: 1}
+      - {density_interval: 5}
       - {density_method: pairs}
     measurements: [leader_pct_border, normalised_area, radial_velocity, piv_velocity, n_cells, detached_pct]
     significance: 0.05         # Bonferroni over the measurements

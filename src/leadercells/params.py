@@ -90,7 +90,7 @@ class Params:
     max_step_fraction: float = _f(0.5, "guard: max per-step displacement / spacing", 0.0, True)
     density_method: str = _f("grid", "grid (CIC + Gaussian filter) | pairs (exact sum)")
     density_grid: float = _f(8.0, "um, grid spacing of density_method grid", 0.0, True)
-    density_interval: int = _f(5, "steps between density refreshes", 1)
+    density_interval: int = _f(20, "steps between density refreshes", 1)
     border_interval: int = _f(5, "steps between alpha-shape border refreshes", 1)
     border_method: str = _f("band", "band (triangulate the cells near an edge) | full")
     neighbour_skin: float = _f(5.0, "um, Verlet skin of the candidate pair list", 0.0)
