@@ -43,16 +43,16 @@ class NeighbourList:
         buffer[:len(pairs)] = pairs
         return cls(buffer, len(pairs), x_built, rebuilds, tree)
 
-    def append(self, more: np.ndarray, x_built: np.ndarray) -> "NeighbourList":
-        """The list with pairs `more` (M, 2) added, at build positions x_built (N', 2); this
-        list's buffer is reused (and so shared) when it has room."""
+    def append(self, more: np.ndarray, x_built: np.ndarray, stale: np.ndarray) -> "NeighbourList":
+        """The list with pairs `more` (M, 2) added, at build positions x_built (N', 2) and stale
+        cells `stale`; this list's buffer is reused (and so shared) when it has room."""
         need = self.size + len(more)
         buffer = self.buffer
         if need > len(buffer):
             buffer = np.empty((2 * need, 2), dtype=np.intp, order="F")
             buffer[:self.size] = self.pairs
         buffer[self.size:need] = more
-        return NeighbourList(buffer, need, x_built, self.rebuilds, self.tree, self.stale)
+        return NeighbourList(buffer, need, x_built, self.rebuilds, self.tree, stale)
 
 
 def symmetrise(nb: np.ndarray) -> np.ndarray:
@@ -129,6 +129,4 @@ def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.
     keep = i != j
     more = np.concatenate([np.stack([mine[ok], other[ok]], axis=1),
                            np.stack([i[keep], j[keep]], axis=1)])
-    out = cache.append(more, x_built)
-    out.stale = stale
-    return out
+    return cache.append(more, x_built, stale)
