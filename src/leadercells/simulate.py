@@ -204,9 +204,11 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         t = step * p.dt
         st.t = t
         clock.start()
-        nb, cache = find_neighbours(st.x, p, cache)
+        detect = brd is None or step % p.border_interval == 0
+        if step < n_steps or detect:        # the forces need them, and the band border
+            nb, cache = find_neighbours(st.x, p, cache)
         clock.lap("neighbours")
-        if brd is None or step % p.border_interval == 0:
+        if detect:
             brd = border_mod.detect_border(st.x, p, nb)
             band_fallbacks += brd.method != "band" and border_mod.band_applies(p)
         geo = border_mod.border_geometry(st.x, brd.loop, p)
