@@ -66,21 +66,23 @@ def detect_border(x: np.ndarray, p: Params, neighbours: np.ndarray | None = None
         band, frontier = border_band(neighbours, BAND_RINGS)
         idx = np.flatnonzero(band)
         loops, _ = geometry.alpha_shape_loops(x[idx], p.border_edge_max, labels[idx])
-        loop = _main_loop([idx[lp] for lp in loops], labels)
+        main = _main_label(labels)
+        loop = _main_loop([idx[lp] for lp in loops], labels, main)
         if len(loop) and not frontier[loop].any():
-            return Border(loop, labels != _main_label(labels), "band")
+            return Border(loop, labels != main, "band")
     loops, labels = geometry.alpha_shape_loops(x, p.border_edge_max)
-    return Border(_main_loop(loops, labels), labels != _main_label(labels), "full")
+    main = _main_label(labels)
+    return Border(_main_loop(loops, labels, main), labels != main, "full")
 
 
 def _main_label(labels: np.ndarray) -> int:
+    """The label of the largest piece."""
     return int(np.argmax(np.bincount(labels)))
 
 
-def _main_loop(loops: list, labels: np.ndarray) -> np.ndarray:
-    """The first loop (loops are sorted by area) lying on the largest piece, started at its
-    smallest cell index (so the loop does not depend on how the triangulation numbered edges)."""
-    main = _main_label(labels)
+def _main_loop(loops: list, labels: np.ndarray, main: int) -> np.ndarray:
+    """The first loop (loops are sorted by area) lying on piece `main`, started at its smallest
+    cell index (so the loop does not depend on how the triangulation numbered edges)."""
     for lp in loops:
         if labels[lp[0]] == main:
             return np.roll(lp, -int(np.argmin(lp)))
