@@ -1,11 +1,15 @@
 # leadercells default configuration. Every key is documented in config/README.md.
+# The model, substrates and analysis blocks are also shipped with the package
+# (src/leadercells/data/config.yaml, the defaults of `leadercells simulate` without --config);
+# keep the two equal (tests/test_params.py checks it).
 # Units: um, h. Values are parsed with yaml.safe_load and type-checked; never evaluated.
 
-# Model knobs shared by every substrate (../shared/MODEL.md gaps). A substrate block or an
-# experiment's `set:`/`grid:` may override any of them.
+# Model knobs shared by every substrate: the choices the paper leaves open (docs/model.md). A
+# substrate block or an experiment's `set:`/`grid:` may override any of them. Numbers may be
+# written as fractions 'a/b' (e.g. dt: 1/60); they are parsed, never evaluated.
 model:
   neighbours: sectors          # sectors | delaunay
-  r_cut: 45.0                  # um, neighbour cutoff (MODEL.md default 35; see docs/model.md)
+  r_cut: 45.0                  # um, neighbour cutoff (35 um first; why 45: docs/model.md)
   symmetric: false             # symmetrise the sector-neighbour relation
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells
@@ -47,7 +51,7 @@ substrates:
            Fcable: 800.0, Fmax: 1900.0, Hmax: 0.045, sigma0: 250.0, sigma1: 400.0,
            rho0: 0.004, sigma_G: 35.0}
 
-# Measurements (../shared/MODEL.md section 9).
+# Measurements (docs/model.md section 9).
 analysis:
   measure_time: 16.0           # h
   band: [50.0, 100.0]          # um behind the border

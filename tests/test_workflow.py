@@ -175,3 +175,25 @@ def test_tiny_workflow_end_to_end(tmp_path):
 
     # No temporary file of an atomic write is left behind.
     assert not [p for p in (work / "results").rglob(".*tmp*")]
+
+
+def test_truncated_run_file_fails_the_summary_with_one_line_naming_it(tmp_path):
+    """A run file cut short (a full disk, a killed copy) stops its experiment's summary with a
+    one-line error naming the file, in the job's log and on the terminal, not a netCDF traceback."""
+    cfg = tiny_config()
+    cfg["experiments"] = {"tiny": {"substrate": "33kPa", "seeds": 1, "hours": 2.0,
+                                   "record": "snapshots"}}
+    work = workdir(tmp_path, cfg)
+    (run,) = expand_experiments(cfg)
+    ds = leadercells.simulate(run.substrate, run.seed, hours=0.1, config=cfg, record=[0.0, 0.1])
+    path = leadercells.io.write_dataset(ds, work / run.path)
+    whole = path.read_bytes()
+    path.write_bytes(whole[: len(whole) // 2])
+    result = snakemake(work, "--cores", "1", "results/tiny/summary.csv")
+    assert result.returncode != 0
+    out = result.stdout + result.stderr
+    assert "rule simulate" not in out                    # the file was given, not re-made
+    log = (work / "results" / "logs" / "summary" / "tiny.log").read_text().strip().splitlines()
+    assert len(log) == 1 and run.path in log[0] and "truncated" in log[0], log
+    assert log[0] in out and "Traceback" not in out
+    assert not (work / "results" / "tiny" / "summary.csv").exists()

@@ -6,9 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .params import ConfigError, load_config, parse_set, resolve_params
-
-DEFAULT_CONFIG = "config/config.yaml"
+from .params import ConfigError, load_config, parse_number, parse_set, resolve_params
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -16,19 +14,22 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     s = sub.add_parser(
         "simulate", help="run one monolayer simulation and write it as netCDF",
-        description="Run one simulation of the particle model (../shared/MODEL.md) and write it "
+        description="Run one simulation of the particle model (docs/model.md) and write it "
                     "whole or not at all (temporary file, then rename). Progress on stderr.")
     s.add_argument("--substrate", required=True,
                    help="substrate block of the config: 9.4kPa, 21kPa or 33kPa by default")
     s.add_argument("--seed", type=int, required=True, help="random seed (integer >= 0)")
     s.add_argument("--out", required=True, help="output netCDF path (docs/netcdf.md)")
-    s.add_argument("--config", default=DEFAULT_CONFIG,
-                   help=f"YAML config (default {DEFAULT_CONFIG})")
-    s.add_argument("--hours", type=float, default=20.0, help="simulated time in h (default 20)")
+    s.add_argument("--config", default=None,
+                   help="YAML config, e.g. config/config.yaml of the checkout (default: the "
+                        "parameters shipped with the package, equal to that file's model, "
+                        "substrates and analysis blocks)")
+    s.add_argument("--hours", default="20",
+                   help="simulated time in h, a number or a fraction 'a/b' (default 20)")
     s.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a model parameter or knob, e.g. --set Fmax=2100 "
-                        "--set integrator=euler_maruyama (repeatable; values parsed as YAML "
-                        "scalars and type-checked)")
+                        "--set dt=1/24 --set integrator=euler_maruyama (repeatable; values parsed "
+                        "as YAML scalars and type-checked; numbers may be fractions 'a/b')")
     s.add_argument("--record", default="full",
                    help="'full' (frames every record_interval) or comma-separated frame times "
                         "in h, e.g. 0,15.8333333333,16")
@@ -41,11 +42,7 @@ def _parser() -> argparse.ArgumentParser:
 def _record(text: str):
     if text == "full":
         return "full"
-    try:
-        return [float(t) for t in text.split(",") if t.strip()]
-    except ValueError:
-        raise ConfigError(f"--record: expected 'full' or comma-separated times in h, "
-                          f"got {text!r}") from None
+    return [parse_number(t.strip(), "--record") for t in text.split(",") if t.strip()]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -63,7 +60,8 @@ def main(argv: list[str] | None = None) -> int:
         overrides = parse_set(args.overrides)
         params = resolve_params(cfg, args.substrate, overrides)
         record = _record(args.record)
-        ds = simulate(substrate=args.substrate, seed=args.seed, hours=args.hours,
+        hours = parse_number(args.hours, "--hours")
+        ds = simulate(substrate=args.substrate, seed=args.seed, hours=hours,
                       record=record, stream=args.stream, progress=not args.quiet, params=params)
     except ConfigError as exc:
         print(f"leadercells: error: {exc}", file=sys.stderr)

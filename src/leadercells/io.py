@@ -8,6 +8,11 @@ from pathlib import Path
 
 import xarray as xr
 
+
+class RunFileError(OSError):
+    """A run file that is missing, truncated or not netCDF; the one-line message names the file."""
+
+
 def encoding_for(ds: xr.Dataset) -> dict:
     """zlib compression for every variable; float32 fields stay float32."""
     enc = {}
@@ -45,6 +50,15 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
 
 
 def read_dataset(path: str | os.PathLike) -> xr.Dataset:
-    """Open a run file and load it into memory (the file is closed on return)."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+    """Open a run file and load it into memory (the file is closed on return).
+
+    Raises RunFileError with a one-line message naming `path` when the file is missing, truncated
+    or corrupt (instead of the netCDF library's traceback).
+    """
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return ds.load()
+    except (OSError, ValueError, RuntimeError, KeyError) as err:
+        first = (str(err).strip().splitlines() or [type(err).__name__])[0]
+        raise RunFileError(f"{os.fspath(path)}: not a readable run file (missing, truncated or "
+                           f"corrupt; delete it to re-create it): {first}") from None

@@ -56,7 +56,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .params import ConfigError, resolve_params
+from .params import ConfigError, parse_number, resolve_params
 
 __all__ = [
     "SCHEMES",
@@ -103,27 +103,15 @@ PATHWISE_T0 = 1e12  # h: division off in the pathwise window (fixed cell count)
 MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
                 "n_cells", "detached_pct")
 
-_FRACTION = re.compile(r"^\s*([0-9]+(?:\.[0-9]*)?)\s*/\s*([0-9]+(?:\.[0-9]*)?)\s*$")
-
 
 # ---------------------------------------------------------------------------------------------
 # dt values and labels
 
 
 def parse_dt(value: Any, where: str = "dt") -> float:
-    """A time step (h) from a number or a fraction string such as '1/60' (parsed, not evaluated)."""
-    if isinstance(value, bool):
-        raise ConfigError(f"{where}: expected a number of hours or a fraction 'a/b', got {value!r}")
-    if isinstance(value, (int, float)):
-        dt = float(value)
-    elif isinstance(value, str) and _FRACTION.match(value):
-        a, b = (float(g) for g in _FRACTION.match(value).groups())
-        if b == 0:
-            raise ConfigError(f"{where}: division by zero in {value!r}")
-        dt = a / b
-    else:
-        raise ConfigError(f"{where}: expected a number of hours or a fraction 'a/b', got {value!r}")
-    if not (math.isfinite(dt) and dt > 0):
+    """A time step (h) from a number or a fraction string such as '1/60' (`params.parse_number`)."""
+    dt = parse_number(value, where)
+    if not dt > 0:
         raise ConfigError(f"{where}: expected a time step > 0 h, got {value!r}")
     return dt
 

@@ -10,8 +10,10 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 from dataclasses import dataclass, field, fields
 from pathlib import Path
+from importlib import resources
 from typing import Any, Mapping
 
 import yaml
@@ -19,6 +21,41 @@ import yaml
 
 class ConfigError(ValueError):
     """A bad configuration value or key; the message names the key, expected and given."""
+
+
+# --- numbers as a user types them --------------------------------------------------------------
+
+_FRACTION = re.compile(r"^\s*([0-9]+(?:\.[0-9]*)?)\s*/\s*([0-9]+(?:\.[0-9]*)?)\s*$")
+
+
+def parse_number(value: Any, where: str) -> float:
+    """A finite number from an int, a float or a fraction string 'a/b' such as '1/60'.
+
+    The one parser for numbers a user types (config values, --set, --hours, --record, the
+    numerics block's time steps). 'a' and 'b' are non-negative decimals; the string is matched,
+    never evaluated. Refuses booleans, other strings, b = 0 and non-finite values with a
+    ConfigError naming `where`.
+    """
+    expected = "expected a number or a fraction 'a/b'"
+    if isinstance(value, bool):
+        raise ConfigError(f"{where}: {expected}, got {value!r}")
+    if isinstance(value, (int, float)):
+        out = float(value)
+    elif isinstance(value, str) and _FRACTION.match(value):
+        a, b = (float(g) for g in _FRACTION.match(value).groups())
+        if b == 0:
+            raise ConfigError(f"{where}: {expected} with b != 0, got {value!r}")
+        out = a / b
+    elif isinstance(value, str):
+        try:  # a decimal typed on the command line ('2100', '1e-3'); float() parses, never evaluates
+            out = float(value.strip())
+        except ValueError:
+            raise ConfigError(f"{where}: {expected}, got {value!r}") from None
+    else:
+        raise ConfigError(f"{where}: {expected}, got {value!r}")
+    if not math.isfinite(out):
+        raise ConfigError(f"{where}: expected a finite number, got {value!r}")
+    return out
 
 
 # --- the parameter set -------------------------------------------------------------------------
@@ -132,11 +169,7 @@ def coerce(name: str, value: Any, where: str = "") -> Any:
             raise ConfigError(f"{key}: expected an integer, got {value!r}")
         value = int(value)
     elif kind is float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ConfigError(f"{key}: expected a number, got {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise ConfigError(f"{key}: expected a finite number, got {value!r}")
+        value = parse_number(value, key)
     elif kind is str:
         if not isinstance(value, str) or value not in _CHOICES[name]:
             raise ConfigError(f"{key}: expected one of {', '.join(_CHOICES[name])}, got {value!r}")
@@ -168,23 +201,38 @@ def resolve_overrides(base: Params, overrides: Mapping[str, Any], where: str = "
 # --- config files --------------------------------------------------------------------------------
 
 TOP_KEYS = ("model", "substrates", "analysis", "experiments", "numerics")
+#: The packaged defaults (model, substrates and analysis blocks), read through importlib.resources
+#: so that `leadercells simulate` works from any directory. config/config.yaml repeats these blocks
+#: for the workflow; tests/test_params.py asserts that they are equal.
+DEFAULT_CONFIG = "leadercells/data/config.yaml"
+
+
+def _yaml_mapping(text: str, name: str) -> Any:
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config: expected valid YAML in {name!r}, got a parse error: "
+                          f"{str(exc).splitlines()[0]}") from None
+
+
+def default_config() -> dict:
+    """The packaged default config (a fresh dict on every call)."""
+    text = resources.files("leadercells").joinpath("data", "config.yaml").read_text()
+    return _yaml_mapping(text, DEFAULT_CONFIG)
 
 
 def load_config(path: str | Path | Mapping | None = None) -> dict:
-    """Read and validate a config file (or pass a dict through validation). Returns a dict."""
+    """Read and validate a config file, or the packaged defaults for None (or pass a dict through
+    validation). Returns a dict."""
     if path is None:
-        path = Path("config/config.yaml")
-    if isinstance(path, Mapping):
+        cfg = default_config()
+    elif isinstance(path, Mapping):
         cfg = dict(path)
     else:
         p = Path(path)
         if not p.is_file():
             raise ConfigError(f"config: expected an existing YAML file, got {str(p)!r} (not found)")
-        try:
-            cfg = yaml.safe_load(p.read_text())
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"config: expected valid YAML in {str(p)!r}, got a parse error: "
-                              f"{str(exc).splitlines()[0]}") from None
+        cfg = _yaml_mapping(p.read_text(), str(p))
     if not isinstance(cfg, dict):
         raise ConfigError(f"config: expected a mapping at the top level, got {type(cfg).__name__}")
     unknown = set(cfg) - set(TOP_KEYS)
@@ -221,7 +269,8 @@ def resolve_params(config: Mapping | str | Path | None, substrate: str,
 
 
 def parse_set(items: list[str] | None) -> dict:
-    """Parse `KEY=VALUE` strings (command-line --set) with yaml.safe_load, then type-check."""
+    """Parse `KEY=VALUE` strings (command-line --set) with yaml.safe_load, then type-check
+    (`coerce`: numbers go through `parse_number`, so `dt=1/24` is 1/24 h)."""
     out: dict[str, Any] = {}
     for item in items or []:
         if "=" not in item:

@@ -140,8 +140,8 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
     """Simulate one monolayer and return its Dataset (docs/netcdf.md).
 
     substrate: a key of the config's `substrates:`; seed, stream: the random streams; hours: the
-    simulated time (h); config: a path or dict (default config/config.yaml); overrides: parameter
-    values that win over the config; record: "full" (frames every record_interval) or "snapshots"
+    simulated time (h); config: a path or dict (default: the packaged defaults,
+    `params.default_config`); overrides: parameter values that win over the config; record: "full" (frames every record_interval) or "snapshots"
     is not accepted here - pass the frame times (h) as a list; params: a resolved Params that
     replaces config/overrides; initial: a State to start from instead of the Table 1 seeding
     (its t must be 0); noise_xi: (n_steps, N, 2) standard-normal OU increments to use instead of

@@ -31,7 +31,7 @@ properties:
       unevaluatedProperties: false
 
   analysis:
-    description: Measurements (MODEL.md section 9).
+    description: Measurements (docs/model.md section 9).
     type: object
     additionalProperties: false
     required: [measure_time, band, piv_interval, piv_grid]
@@ -194,7 +194,7 @@ $defs:
           items: {$ref: "#/$defs/level"}
 
   substrate_keys:
-    description: Table 1 seeding and Table 2 parameters (MODEL.md sections 6-7).
+    description: Table 1 seeding and Table 2 parameters (docs/model.md sections 6-7).
     properties:
       diameter: {$ref: "#/$defs/positive", description: "um, seeding disc diameter"}
       n_cells: {type: integer, minimum: 1, description: "seeded cells"}
@@ -220,7 +220,7 @@ $defs:
       sigma_G: {$ref: "#/$defs/positive", description: "um, density kernel width"}
 
   model_keys:
-    description: Model knobs (MODEL.md sections 2-8); config/README.md gives defaults and units.
+    description: Model knobs (docs/model.md sections 2-8); config/README.md gives defaults and units.
     properties:
       neighbours: {enum: [sectors, delaunay]}
       r_cut: {$ref: "#/$defs/positive", description: "um, neighbour cutoff"}
@@ -237,9 +237,9 @@ $defs:
       division_distance: {$ref: "#/$defs/positive", description: "um"}
       division_clock: {enum: [poisson]}
       clip_density_ratio: {type: boolean}
-      dt: {$ref: "#/$defs/positive", description: "h"}
+      dt: {$ref: "#/$defs/timestep"}
       integrator: {enum: [exponential, euler_maruyama, heun]}
-      record_interval: {$ref: "#/$defs/positive", description: "h"}
+      record_interval: {$ref: "#/$defs/timestep"}
       max_step_fraction: {$ref: "#/$defs/positive"}
       density_method: {enum: [grid, pairs]}
       density_grid: {$ref: "#/$defs/positive", description: "um"}

@@ -11,7 +11,7 @@ with logged(snakemake.log[0]):
     runs = experiment_runs(config, snakemake.wildcards.experiment)
     rows = []
     for run, path in zip(runs, snakemake.input.runs, strict=True):
-        ds = lc.io.read_dataset(path)
+        ds = lc.io.read_dataset(path)  # a truncated or corrupt file: one line naming it (RunFileError)
         try:
             values = measure_run(ds, float(analysis["measure_time"]), tuple(analysis["band"]),
                                  float(analysis["piv_interval"]), float(analysis["piv_grid"]))
