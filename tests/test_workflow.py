@@ -197,3 +197,39 @@ def test_truncated_run_file_fails_the_summary_with_one_line_naming_it(tmp_path):
     assert len(log) == 1 and run.path in log[0] and "truncated" in log[0], log
     assert log[0] in out and "Traceback" not in out
     assert not (work / "results" / "tiny" / "summary.csv").exists()
+
+
+def _planned_resources(output: str) -> list[tuple[str, dict]]:
+    """(rule, resources) of every job printed by a dry run."""
+    jobs = []
+    for block in re.split(r"\n(?=\[[^\n]*\]\n(?:local)?rule )", output):
+        m = re.search(r"^(?:local)?rule (\w+):", block, re.M)
+        r = re.search(r"^\s*resources: (.*)$", block, re.M)
+        if m and r:
+            res = dict(kv.split("=", 1) for kv in r.group(1).split(", "))
+            jobs.append((m.group(1), res))
+    return jobs
+
+
+def test_slurm_profile_plans_the_default_run_with_each_rules_resources(tmp_path):
+    """`snakemake -n --workflow-profile workflow/profiles/slurm` (docs/workflow.md, "Cluster")."""
+    import importlib.util
+    if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
+        pytest.skip("snakemake-executor-plugin-slurm is not installed (pip install -e '.[slurm]')")
+    profile = ROOT / "workflow" / "profiles" / "slurm"
+    result = snakemake(workdir(tmp_path), "-n", "--workflow-profile", str(profile))
+    out = result.stdout + result.stderr
+    assert result.returncode == 0, out[-3000:]
+    assert "profiles/slurm" in out
+    counts = planned_jobs(out)
+    assert counts.pop("total") == 166 and counts["simulate"] == 132
+    assert yaml.safe_load((profile / "config.yaml").read_text())["executor"] == "slurm"
+    # the budgets docs/workflow.md derives from the measured costs: (runtime min, mem_mb)
+    measured = {"simulate": (10, 1000), "numerics_pathwise": (10, 1000),
+                "numerics_statistical": (10, 1000)}
+    jobs = _planned_resources(out)
+    assert sorted({rule for rule, _ in jobs}) == sorted(counts)
+    assert len(jobs) == sum(counts.values())
+    for rule, res in jobs:
+        runtime, mem_mb = measured.get(rule, (10, 2000))
+        assert (int(res["runtime"]), int(res["mem_mb"])) == (runtime, mem_mb), (rule, res)

@@ -1,7 +1,11 @@
-# SLURM clusters: pip install snakemake-executor-plugin-slurm, then
-#   snakemake --profile workflow/profiles/slurm
-# Set slurm_account / slurm_partition for your site (docs/workflow.md). One simulation is one
-# single-core job; runtime in minutes, memory in MB.
+# SLURM clusters: pip install -e '.[slurm]' (snakemake-executor-plugin-slurm), then
+#   snakemake --workflow-profile workflow/profiles/slurm \
+#             --default-resources slurm_account=ACCOUNT slurm_partition=PARTITION
+# or uncomment slurm_account / slurm_partition below. Every job is one core (threads: 1);
+# runtime in minutes, memory in MB. The values come from the default pipeline's measured costs
+# (results/benchmarks/ and Snakemake's job records, 2 cores, docs/workflow.md "Cluster"): the
+# longest job took 19 s and the largest used 172 MB, so 10 min and 1000 MB leave a wide margin
+# for slower nodes; scale them with hours x cells for bigger runs.
 executor: slurm
 jobs: 100
 latency-wait: 60
@@ -9,11 +13,17 @@ rerun-incomplete: true
 printshellcmds: true
 keep-going: true
 default-resources:
-  runtime: 30
-  mem_mb: 2000
+  runtime: 10
+  mem_mb: 2000                 # the rules without a benchmark (summary, stats, figures): not measured
   # slurm_account: "my_account"
   # slurm_partition: "my_partition"
 set-resources:
-  simulate:
-    runtime: 120
-    mem_mb: 4000
+  simulate:                    # 132 jobs: median 2.0 s, max 4.7 s, max RSS 164 MB
+    runtime: 10
+    mem_mb: 1000
+  numerics_pathwise:           # 3 jobs: max 19 s, 172 MB
+    runtime: 10
+    mem_mb: 1000
+  numerics_statistical:        # 13 jobs: max 15 s, 152 MB
+    runtime: 10
+    mem_mb: 1000
