@@ -1,7 +1,13 @@
+"""Helpers shared by the tests: the shipped config, quiet overrides, states and lattices."""
+
+import math
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from leadercells.state import State
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"
@@ -17,3 +23,33 @@ def quiet_overrides(**extra):
     base = dict(sigma0=0.0, sigma1=0.0, Fmax=0.0, Fcable=0.0, F0=0.0, bending=False, T0=1e12)
     base.update(extra)
     return base
+
+
+def state_at(x, v=None, t=0.0):
+    """A State of cells at positions x (N, 2) um, velocities v (default 0) um/h, no noise, no
+    parents, born at 0, at time t (h)."""
+    x = np.asarray(x, float)
+    n = len(x)
+    return State(x=x, v=np.zeros((n, 2)) if v is None else np.asarray(v, float),
+                 eta=np.zeros((n, 2)), ids=np.arange(n), parent=np.full(n, -1),
+                 birth=np.zeros(n), t=t, next_id=n)
+
+
+def hex_disc(spacing, radius, rotation_deg=0.0):
+    """(M, 2) um: the points of a hexagonal lattice of `spacing` um (one point at the origin)
+    within `radius` um of the origin, rotated by `rotation_deg` degrees."""
+    n = int(radius / spacing) + 2
+    i, j = np.meshgrid(np.arange(-2 * n, 2 * n + 1), np.arange(-2 * n, 2 * n + 1))
+    pts = np.column_stack([spacing * (i + 0.5 * j).ravel(), spacing * math.sqrt(3) / 2 * j.ravel()])
+    pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= radius + 1e-9]
+    c, s = math.cos(math.radians(rotation_deg)), math.sin(math.radians(rotation_deg))
+    return pts @ np.array([[c, s], [-s, c]])
+
+
+def hex_patch(spacing, n=12):
+    """(n * n, 2) um: n rows of n points of a hexagonal lattice of `spacing` um (odd rows offset
+    by half a spacing), corner at the origin."""
+    a = np.arange(n) * spacing
+    X, Y = np.meshgrid(a, a * np.sqrt(3) / 2)
+    X = X + (np.arange(n)[:, None] % 2) * spacing / 2
+    return np.c_[X.ravel(), Y.ravel()]

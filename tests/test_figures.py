@@ -24,6 +24,8 @@ from leadercells.measure import neighbour_stats
 from leadercells.figures.reference import (ReferenceValueError, default_reference,
                                            load_reference, validate_reference)
 
+from conftest import hex_disc
+
 ROOT = Path(__file__).resolve().parents[1]
 SUBSTRATES = ["9.4kPa", "21kPa", "33kPa"]
 MEASUREMENTS = list(boxplot.DEFAULT_MEASUREMENTS)
@@ -69,14 +71,6 @@ def make_stats(summary, group, nan_anova_for=()):
     return pd.DataFrame(rows)
 
 
-def hex_disc(spacing, radius, rotation_deg=10.0):
-    n = int(radius / spacing) + 2
-    pts = np.array([(spacing * (i + 0.5 * j), spacing * math.sqrt(3) / 2 * j)
-                    for i in range(-2 * n, 2 * n + 1) for j in range(-2 * n, 2 * n + 1)])
-    pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= radius + 1e-9]
-    c, s = math.cos(math.radians(rotation_deg)), math.sin(math.radians(rotation_deg))
-    return pts @ np.array([[c, s], [-s, c]])
-
 
 def _border(xy, shell):
     """border_rank for cells in the outer shell, counter-clockwise by polar angle."""
@@ -91,7 +85,7 @@ def synthetic_run(substrate="21kPa", seed=0, spacing=18.0, radius=90.0, n_born=2
     """A run file per docs/netcdf.md: frames at 0 and 16 h, a hexagonal disc of seeded cells
     (expanded by 1.3 at 16 h), some born cells, some leaders, border_rank set."""
     rng = np.random.default_rng(seed)
-    xy0 = hex_disc(spacing, radius)
+    xy0 = hex_disc(spacing, radius, 10.0)  # off the sector edges
     n0 = len(xy0)
     xy16 = 1.3 * xy0 + rng.normal(0, 0.5, xy0.shape)
     mothers = rng.choice(np.flatnonzero(np.hypot(*xy0.T) < radius - 2 * spacing), n_born,
@@ -236,7 +230,7 @@ def test_fig1_table1_on_a_hexagonal_lattice(tmp_path):
     assert list(table.columns) == fig1.TABLE1_COLUMNS
     assert list(table["substrate"]) == ["21kPa", "33kPa"]
     row = table.set_index("substrate").loc["21kPa"]
-    lattice = hex_disc(18.0, 90.0)
+    lattice = hex_disc(18.0, 90.0, 10.0)
     assert row["n_seeds"] == 2
     assert row["n_cells_t0"] == len(lattice) == row["n_cells_config"]
     # every sector neighbour of a hexagonal lattice (r_cut 25 um from params) is at the spacing

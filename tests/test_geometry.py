@@ -5,15 +5,12 @@ import pytest
 
 from leadercells import geometry as g
 
+from conftest import hex_disc
 
-def hex_disc(radius, d, ring=True):
-    a = np.arange(-40, 41)
-    X, Y = np.meshgrid(a * d, a * d * np.sqrt(3) / 2)
-    X = X + (np.arange(len(a))[:, None] % 2) * d / 2
-    pts = np.c_[X.ravel(), Y.ravel()]
-    pts = pts[np.hypot(*pts.T) < radius - 0.6 * d]
-    if not ring:
-        return pts
+
+def disc_with_ring(radius, d):
+    """A hexagonal disc of spacing d inside a ring of points at `radius`; (points, ring size)."""
+    pts = hex_disc(d, radius - 0.6 * d - 1e-6)
     th = np.linspace(0, 2 * np.pi, int(2 * np.pi * radius / d), endpoint=False)
     return np.vstack([np.c_[radius * np.cos(th), radius * np.sin(th)], pts]), len(th)
 
@@ -46,7 +43,7 @@ def test_polygon_area_and_orientation():
 
 
 def test_alpha_shape_outer_loop_of_a_disc():
-    xy, n_ring = hex_disc(100.0, 10.0)
+    xy, n_ring = disc_with_ring(100.0, 10.0)
     loops, labels = g.alpha_shape_loops(xy, 16.0)
     outer = loops[0]
     assert set(outer) == set(range(n_ring))             # exactly the ring, each once
@@ -55,7 +52,7 @@ def test_alpha_shape_outer_loop_of_a_disc():
 
 
 def test_alpha_shape_detached_piece_and_hole():
-    xy, n_ring = hex_disc(100.0, 10.0)
+    xy, n_ring = disc_with_ring(100.0, 10.0)
     far = np.array([[300.0, 0.0], [305.0, 8.0], [310.0, 0.0]])
     holed = xy[np.hypot(*xy.T) > 30]                     # an annulus: outer loop CCW, hole CW
     loops, labels = g.alpha_shape_loops(np.vstack([holed, far]), 16.0)

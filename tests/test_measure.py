@@ -10,6 +10,8 @@ from leadercells import geometry
 from leadercells.measure import observables as obs
 from leadercells.measure import seeding_stats as ss
 
+from conftest import hex_disc
+
 
 def circle(radius, n, centre=(0.0, 0.0), phase=0.0):
     a = phase + 2 * np.pi * np.arange(n) / n
@@ -318,18 +320,11 @@ def test_measure_run_missing_frames_is_a_clear_error():
 # Seeding statistics (Table 1)
 # -------------------------------------------------------------------------------------------------
 
-def hex_lattice(a, n, rotation_deg):
-    i, j = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1))
-    p = np.column_stack([(i + 0.5 * j).ravel() * a, (j * np.sqrt(3) / 2).ravel() * a])
-    p = p[np.hypot(*p.T) <= n * a * 0.8]
-    th = np.radians(rotation_deg)
-    return p @ np.array([[np.cos(th), np.sin(th)], [-np.sin(th), np.cos(th)]])
-
 
 @pytest.mark.parametrize("rotation", [30.0, 17.0])
 def test_sector_neighbours_hexagonal_lattice(rotation):
     a = 18.0
-    xy = hex_lattice(a, 8, rotation)
+    xy = hex_disc(a, 8 * a * 0.8, rotation)
     idx, dist = ss.sector_neighbours(xy, 35.0, return_distance=True)
     interior = np.hypot(*xy.T) < 8 * a * 0.8 - 2.5 * a
     assert interior.sum() > 30

@@ -6,16 +6,9 @@ import pytest
 import leadercells as lc
 from leadercells.model import forces
 from leadercells.model.division import divide, dividing_cells, division_time
-from leadercells.state import State
 
-from conftest import CONFIG, quiet_overrides
+from conftest import CONFIG, quiet_overrides, state_at
 
-
-def state_at(x, v=None):
-    n = len(x)
-    return State(x=np.asarray(x, float), v=np.zeros((n, 2)) if v is None else v,
-                 eta=np.zeros((n, 2)), ids=np.arange(n), parent=np.full(n, -1),
-                 birth=np.zeros(n), t=0.0, next_id=n)
 
 
 @pytest.mark.parametrize("u1_sign", [-1, 1])
@@ -153,14 +146,11 @@ def test_verlet_list_holds_every_close_pair_through_repeated_divisions():
     # event's daughters (absent from the stored tree) and the moved mothers (stale in it)
     from leadercells.geometry import candidate_pairs
     from leadercells.model.neighbours import extend_for_division, find_neighbours
-    from leadercells.state import State
 
     p = lc.resolve_params(CONFIG, "21kPa", {"neighbour_skin": 6.0})
     rng = np.random.default_rng(5)
     x = rng.uniform(0, 300, (300, 2))
-    n = len(x)
-    st = State(x=x, v=np.zeros((n, 2)), eta=np.zeros((n, 2)), ids=np.arange(n),
-               parent=np.full(n, -1), birth=np.zeros(n), t=0.0, next_id=n)
+    st = state_at(x)
     _, cache = find_neighbours(st.x, p, None)
     radius = p.r_cut + p.neighbour_skin
     for event in range(6):

@@ -9,22 +9,10 @@ import pytest
 
 import leadercells as lc
 from leadercells.simulate import stiffest_rate
-from leadercells.state import State
 
-from conftest import CONFIG, quiet_overrides
-
-
-def state_at(x):
-    n = len(x)
-    return State(x=np.asarray(x, float), v=np.zeros((n, 2)), eta=np.zeros((n, 2)),
-                 ids=np.arange(n), parent=np.full(n, -1), birth=np.zeros(n), next_id=n)
+from conftest import CONFIG, hex_patch, quiet_overrides, state_at
 
 
-def lattice(d, n=12):
-    a = np.arange(n) * d
-    X, Y = np.meshgrid(a, a * np.sqrt(3) / 2)
-    X = X + (np.arange(n)[:, None] % 2) * d / 2
-    return np.c_[X.ravel(), Y.ravel()]
 
 
 def run(dt, integrator, hours=1.5, substrate="33kPa", initial=None, **over):
@@ -69,7 +57,7 @@ def test_freshly_divided_pair(integrator):
 
 
 def test_compressed_patch():
-    patch = state_at(lattice(6.0))                          # spacing 6 um, Eq 2 zero 15.9 um
+    patch = state_at(hex_patch(6.0))                          # spacing 6 um, Eq 2 zero 15.9 um
     with pytest.raises(lc.NumericalInstability):
         run(0.2, "exponential", hours=1.0, initial=patch, **quiet_overrides())
     ds = run(1 / 60, "exponential", hours=1.0, initial=patch, **quiet_overrides())
