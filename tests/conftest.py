@@ -53,3 +53,18 @@ def hex_patch(spacing, n=12):
     X, Y = np.meshgrid(a, a * np.sqrt(3) / 2)
     X = X + (np.arange(n)[:, None] % 2) * spacing / 2
     return np.c_[X.ravel(), Y.ravel()]
+
+
+def ellipse(a, b, n):
+    """A counter-clockwise ellipse with semi-axes a, b (um) sampled at n points uniform in the
+    parameter t: (points (n, 2) um, H (n,) 1/um, d2H/ds2 (n,) 1/um^3), H and its second derivative
+    along the arc length s in closed form (convex negative, the model's sign):
+    q = a^2 sin^2 t + b^2 cos^2 t, H = -ab q^(-3/2), d2H/ds2 = (3/2) ab (q'' q^-3 - 3 q'^2 q^-4) q^(-1/2).
+    """
+    t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    q = a * a * np.sin(t) ** 2 + b * b * np.cos(t) ** 2
+    dq = (a * a - b * b) * np.sin(2 * t)
+    ddq = 2 * (a * a - b * b) * np.cos(2 * t)
+    H = -a * b * q ** -1.5
+    d2H = 1.5 * a * b * (ddq * q ** -3 - 3 * dq * dq * q ** -4) * q ** -0.5
+    return np.c_[a * np.cos(t), b * np.sin(t)], H, d2H

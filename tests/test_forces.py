@@ -10,7 +10,7 @@ from leadercells.model.density import pair_density
 from leadercells.model.neighbours import find_neighbours
 from leadercells.simulate import ou_update
 
-from conftest import CONFIG
+from conftest import CONFIG, ellipse
 
 
 def params(substrate="33kPa", **over):
@@ -85,6 +85,68 @@ def test_bending_force_on_a_circle_is_three_halves_kappa_H_cubed():
     np.testing.assert_allclose(geo.d2H, 0.0, atol=1e-12)
     np.testing.assert_allclose(forces.bending_force(geo.H, geo.d2H, p), 1.5 * 2.5 * (-1 / R) ** 3)
     assert np.all(forces.bending_force(geo.H, geo.d2H, params(bending=False)) == 0)
+
+
+def test_bending_force_on_an_ellipse_has_the_kappa_d2H_ds2_term():
+    # on an ellipse H varies along the loop, so Eq 5's -kappa d2H/ds2 term is not zero: the
+    # border geometry's d2H and the bending force against their closed forms
+    p = params(kappa=2.5, curvature_method="circle", curvature_stencil=1, curvature_smoothing=0)
+    xy, H, d2H = ellipse(60.0, 30.0, 240)                # spacing 0.8-1.6 um
+    geo = border_geometry(xy, np.arange(len(xy)), p)
+    np.testing.assert_allclose(geo.H, H, rtol=1e-3)
+    assert np.abs(geo.d2H - d2H).max() < 0.01 * np.abs(d2H).max()
+    expected = -2.5 * d2H + 1.5 * 2.5 * H ** 3
+    got = forces.bending_force(geo.H, geo.d2H, p)
+    assert np.abs(got - expected).max() < 0.01 * np.abs(expected).max()
+    # (3/2) kappa H^3 alone pulls every cell of a convex loop inward; the -kappa d2H/ds2 term
+    # turns the force outward at the flat sides (minor axis, index 60) and adds to it at the tips
+    assert (1.5 * 2.5 * H ** 3 < 0).all()
+    assert got[0] < 1.5 * 2.5 * H[0] ** 3 < 0 < got[60]
+
+
+def test_contour_force_along_the_normals_with_a_pinch_cell():
+    # loop over cells 0, 1, 2, 3, 2, 4: cell 2 is a pinch (visited twice), cell 5 is interior
+    p = params(Fmax=1000.0, Hmax=0.05, F0=7.0, Fcable=300.0, kappa=2.0, bending=True,
+               cable_direction="outward", cable_flat_eps=0.0)
+    loop = np.array([0, 1, 2, 3, 2, 4])
+    ang = np.radians([0.0, 60.0, 150.0, 200.0, 250.0, 300.0])
+    normals = np.c_[np.cos(ang), np.sin(ang)]
+    H = np.array([-0.1, -0.025, 0.02, -0.01, 0.03, 0.0])
+    d2H = np.array([0.0, 1e-3, 0.0, -2e-3, 0.0, 5e-4])
+    bend = -2.0 * d2H + 1.5 * 2.0 * H ** 3
+    # Eq 6 by hand: Fmax beyond Hmax, (Fmax / Hmax)|H| below, F0 (+ the cable) where H > 0
+    mag = np.array([1000.0, 500.0, 7.0 + 300.0, 200.0, 7.0 + 300.0, 0.0]) + bend
+    out = forces.contour_force(6, loop, normals, H, d2H, p)
+    expected = np.zeros((6, 2))
+    expected[0] = mag[0] * normals[0]
+    expected[1] = mag[1] * normals[1]
+    expected[2] = mag[2] * normals[2] + mag[4] * normals[4]          # both visits of the pinch
+    expected[3] = mag[3] * normals[3]
+    expected[4] = mag[5] * normals[5]
+    np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-12)
+    assert not out[5].any()
+    np.testing.assert_array_equal(forces.contour_force(4, loop[:0], normals[:0], H[:0], d2H[:0], p),
+                                  np.zeros((4, 2)))
+
+
+def test_leader_threshold_is_strictly_beyond_minus_Hmax():
+    from leadercells.model.border import leaders
+    p = params(Hmax=0.045)
+    H = np.array([-0.0451, -0.045, -0.0449, -0.2, 0.05, 0.0])
+    np.testing.assert_array_equal(leaders(H, p), [True, False, False, True, False, False])
+    # a smooth circle (H = -1/80) has no leader; pushing one cell out makes exactly it a leader,
+    # at the curvature of the circle through it and its two loop neighbours (circumradius by hand)
+    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    xy = 80.0 * np.c_[np.cos(th), np.sin(th)]
+    loop = np.arange(40)
+    assert not leaders(border_geometry(xy, loop, p).H, p).any()
+    xy[7] *= 1.1
+    geo = border_geometry(xy, loop, p)
+    a, b, c = (np.hypot(*(xy[i] - xy[j])) for i, j in ((6, 7), (7, 8), (6, 8)))
+    s = (a + b + c) / 2
+    radius = a * b * c / (4 * np.sqrt(s * (s - a) * (s - b) * (s - c)))
+    assert geo.H[7] == pytest.approx(-1 / radius, rel=1e-9) and -1 / radius < -p.Hmax
+    np.testing.assert_array_equal(np.flatnonzero(leaders(geo.H, p)), [7])
 
 
 def test_noise_amplitude_clip_counted():
