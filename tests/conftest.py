@@ -68,3 +68,24 @@ def ellipse(a, b, n):
     H = -a * b * q ** -1.5
     d2H = 1.5 * a * b * (ddq * q ** -3 - 3 * dq * dq * q ** -4) * q ** -0.5
     return np.c_[a * np.cos(t), b * np.sin(t)], H, d2H
+
+
+def brute_sector_neighbours(xy, r_cut):
+    """(N, 6): the nearest cell j of each cell i in each lab-frame sector [60 s, 60 (s + 1))
+    degrees of the direction i -> j, closer than r_cut (um); -1 if none. A double loop, written
+    independently of geometry.sector_neighbours."""
+    n = len(xy)
+    out = np.full((n, 6), -1)
+    best = np.full((n, 6), np.inf)
+    for i in range(n):
+        for j in range(n):
+            if i == j:
+                continue
+            dx, dy = xy[j] - xy[i]
+            r = math.hypot(dx, dy)
+            if r >= r_cut:
+                continue
+            s = int((math.degrees(math.atan2(dy, dx)) % 360.0) // 60.0)
+            if r < best[i, s]:
+                best[i, s], out[i, s] = r, j
+    return out

@@ -5,7 +5,7 @@ import pytest
 
 from leadercells import geometry as g
 
-from conftest import ellipse, hex_disc
+from conftest import brute_sector_neighbours, ellipse, hex_disc
 
 
 def disc_with_ring(radius, d):
@@ -111,27 +111,11 @@ def test_alpha_shape_detached_piece_and_hole():
     assert len(set(labels)) == 2
 
 
-def brute_sectors(xy, r_cut):
-    out = np.full((len(xy), 6), -1)
-    best = np.full((len(xy), 6), np.inf)
-    for i in range(len(xy)):
-        for j in range(len(xy)):
-            if i == j:
-                continue
-            d = xy[j] - xy[i]
-            r = np.hypot(*d)
-            if r >= r_cut:
-                continue
-            s = int(np.floor(np.arctan2(d[1], d[0]) / (np.pi / 3))) % 6
-            if r < best[i, s]:
-                best[i, s], out[i, s] = r, j
-    return out
-
 
 def test_sector_neighbours_equal_brute_force():
     rng = np.random.default_rng(1)
     xy = rng.uniform(0, 150, (180, 2))
-    np.testing.assert_array_equal(g.sector_neighbours(xy, 35.0), brute_sectors(xy, 35.0))
+    np.testing.assert_array_equal(g.sector_neighbours(xy, 35.0), brute_sector_neighbours(xy, 35.0))
 
 
 def test_sector_neighbours_rotation_by_60_degrees_shifts_sectors():

@@ -10,7 +10,7 @@ from leadercells import geometry
 from leadercells.measure import observables as obs
 from leadercells.measure import seeding_stats as ss
 
-from conftest import hex_disc
+from conftest import brute_sector_neighbours, hex_disc
 
 
 def circle(radius, n, centre=(0.0, 0.0), phase=0.0):
@@ -342,23 +342,6 @@ def test_sector_neighbours_hexagonal_lattice(rotation):
     assert st["n_full_cells"] >= interior.sum()
 
 
-def brute_sector_neighbours(xy, r_cut):
-    n = len(xy)
-    idx = -np.ones((n, 6), int)
-    best = np.full((n, 6), np.inf)
-    for i in range(n):
-        for j in range(n):
-            if i == j:
-                continue
-            dx, dy = xy[j] - xy[i]
-            r = math.hypot(dx, dy)
-            if r > r_cut:
-                continue
-            sector = int((math.degrees(math.atan2(dy, dx)) % 360.0) // 60.0)
-            if r < best[i, sector]:
-                best[i, sector], idx[i, sector] = r, j
-    return idx
-
 
 def test_sector_neighbours_equal_brute_force_on_random_points():
     rng = np.random.default_rng(5)
@@ -378,11 +361,23 @@ def test_neighbour_stats_empty_and_single():
     assert math.isnan(st["distance_mean"]) and st["distances"].size == 0 and st["n_full_cells"] == 0
 
 
-def test_sector_neighbours_agree_with_geometry_if_available():
-    try:
-        from leadercells.geometry import sector_neighbours as geom_sn
-    except (ImportError, AttributeError):
-        pytest.skip("leadercells.geometry.sector_neighbours not available yet")
-    rng = np.random.default_rng(6)
-    xy = rng.uniform(0, 150, (160, 2))
-    np.testing.assert_array_equal(np.asarray(geom_sn(xy, 35.0)), ss.sector_neighbours(xy, 35.0))
+def test_sector_neighbours_of_a_hand_built_star():
+    # cell 0 at the origin; in sector k a near cell at 30 + 60 k degrees, 10 + k um away, and a
+    # farther decoy in the same sector; sector 5's only cell is beyond r_cut = 35 um
+    pts, expected = [[0.0, 0.0]], []
+    for k in range(5):
+        near, far = np.radians(60 * k + 30), np.radians(60 * k + 50)
+        expected.append(len(pts))
+        pts += [[(10 + k) * np.cos(near), (10 + k) * np.sin(near)],
+                [(20 + k) * np.cos(far), (20 + k) * np.sin(far)]]
+    pts.append([36.0 * np.cos(np.radians(330)), 36.0 * np.sin(np.radians(330))])
+    xy = np.array(pts)
+    idx, dist = ss.sector_neighbours(xy, 35.0, return_distance=True)
+    np.testing.assert_array_equal(idx[0], expected + [-1])
+    np.testing.assert_allclose(dist[0, :5], [10, 11, 12, 13, 14])
+    assert np.isnan(dist[0, 5])
+    # the near cell of sector 0 (at 30 degrees from the origin) sees the origin at 210 degrees
+    assert idx[1, 3] == 0 and dist[1, 3] == pytest.approx(10.0)
+    # every neighbour's angle lies in its sector
+    ang = np.degrees(np.arctan2(*(xy[idx[0, :5]] - xy[0]).T[::-1])) % 360
+    np.testing.assert_array_equal(ang // 60, np.arange(5))

@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 import leadercells as lc
+from leadercells import geometry
 from leadercells.model import forces
 from leadercells.model.division import divide, dividing_cells, division_time
 
-from conftest import CONFIG, quiet_overrides, state_at
+from conftest import CONFIG, brute_sector_neighbours, hex_patch, quiet_overrides, state_at
 
 
 
@@ -39,15 +40,22 @@ def test_free_cell_velocity_variance_matches_closed_form():
     assert v.var() == pytest.approx(expected, rel=0.06)
 
 
-def test_division_rate_matches_eq7():
-    p = lc.resolve_params(CONFIG, "33kPa")
+def test_division_rate_has_eq7s_density_exponent():
+    # Eq 7 written out here: T(rho) = T0 (1 + (rho/rho0)^4); a cell divides with probability
+    # dt / T per step. At rho = 0.5 rho0 and 1.5 rho0 the rates differ by (1 + 1.5^4)/(1 + 0.5^4)
+    # = 5.71; exponent 2 would give 2.6, exponent 1 would give 1.67.
+    p = lc.resolve_params(CONFIG, "33kPa", {"T0": 0.5})   # short T0: many events per draw
     rng = np.random.default_rng(0)
-    for ratio in (0.5, 1.0, 1.5):
-        rho = np.full(200000, ratio * p.rho0)
-        k = len(dividing_cells(rho, p.dt, p, rng))
-        expected = len(rho) * p.dt / division_time(rho[:1], p)[0]
-        assert abs(k - expected) < 4 * np.sqrt(expected)
-    assert division_time(np.array([p.rho0]), p)[0] == pytest.approx(2 * p.T0)
+    n = 400_000
+    counts = {}
+    for ratio in (0.5, 1.5):
+        rho = np.full(n, ratio * p.rho0)
+        counts[ratio] = len(dividing_cells(rho, p.dt, p, rng))
+        expected = n * p.dt / (0.5 * (1 + ratio ** 4))
+        assert abs(counts[ratio] - expected) < 4 * np.sqrt(expected), ratio
+    assert counts[0.5] / counts[1.5] == pytest.approx(6.0625 / 1.0625, rel=0.05)
+    assert division_time(np.array([0.0, 1.0, 2.0]) * p.rho0, p) == pytest.approx(
+        [0.5, 1.0, 8.5])
 
 
 def test_divide_gives_new_ids_parents_and_birth_times():
@@ -83,9 +91,18 @@ def test_euler_maruyama_blows_up_at_dt_005_and_exponential_does_not():
     msg = str(err.value)
     for part in ("euler_maruyama", "dt = 0.05 h", "t = ", "Try dt <=", "um"):
         assert part in msg
-    ds = lc.simulate("33kPa", 0, hours=3.0, config=CONFIG, overrides=dict(over))
-    assert np.isfinite(ds.x.values[-1][np.isfinite(ds.x.values[-1])]).all()
-    assert float(ds.max_step_displacement.max()) < 0.5 * 15.9
+    # the exponential run completes; its frames (one per step here) hold every living cell, and
+    # the guard's recorded largest step is the largest displacement between frames
+    ds = lc.simulate("33kPa", 0, hours=3.0, config=CONFIG,
+                     overrides=dict(over, record_interval=0.05))
+    alive = np.isfinite(ds.x.values)
+    np.testing.assert_array_equal(alive.sum(axis=1), ds.n_cells.values)
+    np.testing.assert_array_equal(alive, np.isfinite(ds.vy.values))
+    step = np.hypot(np.diff(ds.x.values, axis=0), np.diff(ds.y.values, axis=0))  # NaN: born/divided
+    moved = np.nanmax(step, axis=1)
+    recorded = ds.max_step_displacement.values[1:]
+    assert (moved <= recorded + 1e-3).all()                 # mothers move too but leave the frame
+    assert np.mean(np.abs(moved - recorded) < 1e-3) > 0.9 and moved.max() > 1.0
 
 
 def test_output_contract_and_roundtrip(tmp_path):
@@ -108,6 +125,20 @@ def test_output_contract_and_roundtrip(tmp_path):
     np.testing.assert_array_equal(back.x.values, ds.x.values)
     assert back.x.dtype == np.float32 and back.attrs["substrate"] == "9.4kPa"
     assert [p.name for p in tmp_path.iterdir()] == ["run.nc"]
+
+
+def test_truncated_run_file_is_one_error_naming_it(tmp_path):
+    ds = lc.simulate("9.4kPa", 0, hours=0.1, config=CONFIG, record=[0.0, 0.1])
+    path = lc.io.write_dataset(ds, tmp_path / "run.nc")
+    whole = path.read_bytes()
+    for name, data in (("cut.nc", whole[: len(whole) // 2]), ("junk.nc", b"not netcdf")):
+        (tmp_path / name).write_bytes(data)
+        with pytest.raises(lc.io.RunFileError) as err:
+            lc.io.read_dataset(tmp_path / name)
+        msg = str(err.value)
+        assert "\n" not in msg and msg.startswith(str(tmp_path / name)) and "truncated" in msg
+    with pytest.raises(lc.io.RunFileError, match="missing.nc"):
+        lc.io.read_dataset(tmp_path / "missing.nc")
 
 
 @pytest.mark.parametrize("substrate,dist_mean,dist_sd", [("9.4kPa", 19.56, 4.84),
@@ -162,3 +193,79 @@ def test_verlet_list_holds_every_close_pair_through_repeated_divisions():
         have = {tuple(sorted(pr)) for pr in cache.pairs.tolist()}
         need = {tuple(pr) for pr in candidate_pairs(st.x, p.r_cut).tolist()}
         assert need <= have, f"event {event}: {len(need - have)} close pairs missing"
+
+
+def recorded_loops(ds):
+    """Per frame: (loop positions (L, 2) in border order, recorded H (L,)) from border_rank."""
+    for k in range(len(ds.time)):
+        rank = ds.border_rank.values[k]
+        on = np.flatnonzero(rank >= 0)
+        order = on[np.argsort(rank[on])]
+        xy = np.c_[ds.x.values[k, order], ds.y.values[k, order]].astype(float)
+        yield xy, ds.H.values[k, order].astype(float)
+
+
+@pytest.mark.parametrize("over,curvature", [
+    ({"curvature_method": "tangent"}, lambda xy: geometry.tangent_curvature(xy)),
+    ({"curvature_smoothing": 5},
+     lambda xy: geometry.smooth_circular(geometry.circle_curvature(xy), 5)),
+    ({"curvature_method": "tangent", "curvature_smoothing": 3},
+     lambda xy: geometry.smooth_circular(geometry.tangent_curvature(xy), 3)),
+])
+def test_curvature_knobs_reach_the_recorded_H(over, curvature):
+    # a short real run; every frame's H is the chosen curvature of the recorded loop, and not the
+    # default circle curvature
+    ds = lc.simulate("21kPa", 1, hours=0.5, config=CONFIG, overrides=over)
+    differs = 0.0
+    for xy, H in recorded_loops(ds):
+        np.testing.assert_allclose(H, curvature(xy), atol=2e-5)
+        differs = max(differs, np.abs(H - geometry.circle_curvature(xy)).max())
+    assert differs > 1e-3
+
+
+def eq2(r, p):
+    """Eq 2 written out (positive = repulsive), um/h^2."""
+    return (p.U0 * r * np.exp(-(r / p.A0) ** 2) + p.u1_sign * p.U1 * (r - p.A1) * (r > p.A1)
+            + p.U2 * np.exp(-r / p.A2) - p.U3 * (r - p.A3) ** 2 * (r > p.A3))
+
+
+def one_step_velocity(neighbour_sets, x, p):
+    """Euler-Maruyama from rest, noise and border forces off: v(dt) = dt sum_j F(r_ij) e_ij."""
+    v = np.zeros_like(x)
+    for i, js in enumerate(neighbour_sets):
+        for j in js:
+            d = x[i] - x[j]
+            r = np.hypot(*d)
+            v[i] += p.dt * eq2(r, p) * d / r
+    return v
+
+
+@pytest.mark.parametrize("rule", ["delaunay", "sectors", "sectors symmetric"])
+def test_neighbour_rules_in_a_one_step_run_against_brute_force(rule):
+    from scipy.spatial import Delaunay
+    rng = np.random.default_rng(4)
+    x = hex_patch(16.0, 9) + rng.normal(0, 2.5, (81, 2))
+    over = quiet_overrides(integrator="euler_maruyama", neighbours=rule.split()[0],
+                           symmetric=rule.endswith("symmetric"), r_cut=30.0)
+    p = lc.resolve_params(CONFIG, "21kPa", over)          # dt below Euler's bound at beta = 30
+    ds = lc.simulate("21kPa", 0, hours=p.dt, params=p, record=[0.0, p.dt], initial=state_at(x))
+    sets = [set() for _ in x]
+    if rule == "delaunay":
+        for tri in Delaunay(x).simplices:
+            for a, b in ((0, 1), (1, 2), (0, 2)):
+                i, j = tri[a], tri[b]
+                if np.hypot(*(x[i] - x[j])) < p.r_cut:
+                    sets[i].add(j)
+                    sets[j].add(i)
+    else:
+        for i, row in enumerate(brute_sector_neighbours(x, p.r_cut)):
+            sets[i].update(int(j) for j in row if j >= 0)
+        if rule.endswith("symmetric"):
+            for i in range(len(x)):
+                for j in list(sets[i]):
+                    sets[j].add(i)
+    v = np.c_[ds.vx.values[1], ds.vy.values[1]]
+    np.testing.assert_allclose(v, one_step_velocity(sets, x, p), rtol=1e-5, atol=1e-5)
+    directed = [set(int(j) for j in row if j >= 0) for row in brute_sector_neighbours(x, p.r_cut)]
+    if rule != "sectors":                                 # the rule changes who pushes whom
+        assert np.abs(v - one_step_velocity(directed, x, p)).max() > 0.1
