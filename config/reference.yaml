@@ -1,6 +1,7 @@
 # Experimental reference values for the figures (the paper's red markers).
 #
-# Rao, Dey & Gundiah (../shared/paper.md) show the experimental values of Balcioglu et al. (2020)
+# Rao, Dey & Gundiah ("Density fluctuations and border forces direct leader cell
+# plasticity during collective epithelial migrations") show the experimental values of Balcioglu et al. (2020)
 # only as red markers in Figs 2-4; the text gives NO numbers for them. Every figure value below is
 # therefore null. To compare against the experiment, read the markers off the paper's figures and
 # fill in mean (and sd, if an error bar is drawn). Non-null values are drawn as red markers labelled

@@ -47,7 +47,7 @@ def parse_number(value: Any, where: str) -> float:
             raise ConfigError(f"{where}: {expected} with b != 0, got {value!r}")
         out = a / b
     elif isinstance(value, str):
-        try:  # a decimal typed on the command line ('2100', '1e-3'); float() parses, never evaluates
+        try:  # a decimal typed as text ('2100', '1e-3'): float() parses, never evaluates
             out = float(value.strip())
         except ValueError:
             raise ConfigError(f"{where}: {expected}, got {value!r}") from None
@@ -78,7 +78,8 @@ def _f(default, doc, minimum=None, strict_min=False, maximum=None):
 
 @dataclass(frozen=True)
 class Params:
-    """All model parameters of one run (Table 1, Table 2 and the MODEL.md knobs). Units: um, h."""
+    """All model parameters of one run (Table 1, Table 2 and the knobs of docs/model.md).
+    Units: um, h."""
 
     # Table 1: seeding
     diameter: float = _f(354.0, "um, diameter of the seeded disc", 0.0, True)
@@ -105,7 +106,7 @@ class Params:
     sigma1: float = _f(400.0, "um/h^(3/2), noise amplitude at rho = 0 (Eq 3)", 0.0)
     rho0: float = _f(0.004, "1/um^2, reference (seeding) density", 0.0, True)
     sigma_G: float = _f(35.0, "um, width of the Gaussian density kernel", 0.0, True)
-    # MODEL.md knobs
+    # the choices the paper leaves open (docs/model.md section 11)
     neighbours: str = _f("sectors", "sectors | delaunay")
     r_cut: float = _f(45.0, "um, neighbour cutoff", 0.0, True)
     symmetric: bool = _f(False, "symmetrise the sector-neighbour relation")

@@ -74,7 +74,8 @@ def coarse_noise(xi_fine: np.ndarray, m: int, dt_fine: float, tau: float) -> np.
 
 
 def stiffest_rate(p: Params) -> float:
-    """alpha + 2 beta (1/h): the largest eigenvalue of friction + alignment (MODEL.md section 8)."""
+    """alpha + 2 beta (1/h): the largest eigenvalue of friction + alignment (docs/model.md
+    section 8)."""
     return p.alpha + 2.0 * p.beta
 
 
@@ -141,13 +142,13 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
 
     substrate: a key of the config's `substrates:`; seed, stream: the random streams; hours: the
     simulated time (h); config: a path or dict (default: the packaged defaults,
-    `params.default_config`); overrides: parameter values that win over the config; record: "full" (frames every record_interval) or "snapshots"
-    is not accepted here - pass the frame times (h) as a list; params: a resolved Params that
-    replaces config/overrides; initial: a State to start from instead of the Table 1 seeding
-    (its t must be 0); noise_xi: (n_steps, N, 2) standard-normal OU increments to use instead of
-    the noise stream (pathwise comparisons across dt, see `coarse_noise`; needs a fixed cell
-    count, so no division). Raises ConfigError before any work on bad input, and
-    NumericalInstability if the run goes unstable.
+    `params.default_config`); overrides: parameter values that win over the config; record: "full"
+    (frames every record_interval) or "snapshots" is not accepted here - pass the frame times (h)
+    as a list; params: a resolved Params that replaces config/overrides; initial: a State to start
+    from instead of the Table 1 seeding (its t must be 0); noise_xi: (n_steps, N, 2)
+    standard-normal OU increments to use instead of the noise stream (pathwise comparisons across
+    dt, see `coarse_noise`; needs a fixed cell count, so no division). Raises ConfigError before
+    any work on bad input, and NumericalInstability if the run goes unstable.
     """
     p = params if params is not None else resolve_params(config, substrate, overrides)
     if not isinstance(hours, (int, float)) or isinstance(hours, bool) or not hours > 0:

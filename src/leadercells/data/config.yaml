@@ -9,7 +9,7 @@
 # written as fractions 'a/b' (e.g. dt: 1/60); they are parsed, never evaluated.
 model:
   neighbours: sectors          # sectors | delaunay
-  r_cut: 45.0                  # um, neighbour cutoff (35 um first; why 45: docs/model.md)
+  r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
   symmetric: false             # symmetrise the sector-neighbour relation
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells

@@ -7,7 +7,7 @@
     with the fitted normal (model, black) and the Table 1 normal (paper, red dashed).
 (c) The same for the angle between neighbours.
 
-``table1.csv`` sets the model's seeding beside Table 1 (MODEL.md section 10, claim 11).
+``table1.csv`` sets the model's seeding beside Table 1 (docs/model.md section 10, claim 11).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from leadercells.io import read_dataset
 from . import style
 from . import reference as refs
 
-DEFAULT_R_CUT = 35.0  # um, MODEL.md section 2
+DEFAULT_R_CUT = 35.0  # um, the Table 1 statistics' cutoff (docs/model.md section 6)
 
 TABLE1_COLUMNS = [
     "substrate", "n_seeds",

@@ -3,7 +3,7 @@
 The paper gives its experimental values (Balcioglu et al. 2020) only as red markers in its
 figures; its text has no numbers. ``config/reference.yaml`` is where a user transcribes them.
 It ships with every figure value ``null``; only Table 1 (seeding), which the paper prints, is
-filled. The paper's qualitative claims (../shared/MODEL.md section 10) live in :data:`CLAIMS`
+filled. The paper's qualitative claims (docs/model.md section 10) live in :data:`CLAIMS`
 and are written on the figures whenever no experimental value has been transcribed.
 
 File layout (every leaf is a number or null)::
@@ -50,7 +50,7 @@ TABLE1 = {
               "distance_sd_um": 4.26, "angle_mean_deg": 60.03, "angle_sd_deg": 18.93},
 }
 
-#: The paper's qualitative claims (MODEL.md section 10), short enough to print on a panel.
+#: The paper's qualitative claims (docs/model.md section 10), short enough to print on a panel.
 CLAIMS = {
     ("experiment", "leader_pct_border"): "paper: highest on 21 kPa; 9.4 ≈ 33 kPa (n.s.)",
     ("experiment", "normalised_area"): "paper: greatest on 33 kPa; 9.4 ≈ 21 kPa",

@@ -1,4 +1,4 @@
-"""The 16 h observables of MODEL.md section 9, from a run Dataset or from plain arrays.
+"""The 16 h observables of docs/model.md section 9, from a run Dataset or from plain arrays.
 
 Two levels, freud-style:
 

@@ -1,10 +1,10 @@
 """Table 1 / Fig 1b-c statistics: nearest-sector-neighbour distances and angles of one frame.
 
-Sector neighbours (MODEL.md section 2, the paper's rule): around each cell the plane is cut into six
-lab-frame 60-degree sectors [0, 60), [60, 120), ..., [300, 360) degrees (direction from the cell to
-the other cell, measured from +x counter-clockwise); the nearest cell of each sector within ``r_cut``
-is a neighbour. The relation is directed. The search is ``leadercells.geometry.sector_neighbours``,
-the one the simulator uses.
+Sector neighbours (docs/model.md section 2, the paper's rule): around each cell the plane is cut
+into six lab-frame 60-degree sectors [0, 60), [60, 120), ..., [300, 360) degrees (direction from
+the cell to the other cell, measured from +x counter-clockwise); the nearest cell of each sector
+within ``r_cut`` is a neighbour. The relation is directed. The search is
+``leadercells.geometry.sector_neighbours``, the one the simulator uses.
 
 Caveat: cells exactly on a sector boundary (e.g. a perfect lattice whose bonds point at 0, 60, ...
 degrees) are assigned by floating-point rounding; real configurations are not affected.

@@ -1,5 +1,5 @@
-"""Statistics across the levels of a sweep (MODEL.md section 9): one-way ANOVA, then pairwise tests
-with Bonferroni correction.
+"""Statistics across the levels of a sweep (docs/model.md section 9): one-way ANOVA, then
+pairwise tests with Bonferroni correction.
 
 * ANOVA: ``statsmodels.formula.api.ols`` + ``statsmodels.stats.anova.anova_lm``. The two columns are
   copied to internal names ``_y`` and ``_g`` before the formula is built, so any column name

@@ -1,4 +1,4 @@
-"""The monolayer border (MODEL.md section 4): loop, curvature H, normals, detached cells."""
+"""The monolayer border (docs/model.md section 4): loop, curvature H, normals, detached cells."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Gaussian local density rho_i (MODEL.md section 3), 1/um^2.
+"""Gaussian local density rho_i (docs/model.md section 3), 1/um^2.
 
 rho_i = sum_j exp(-r_ij^2 / (2 sigma_G^2)) / (2 pi sigma_G^2), over all cells, itself included; in a
 uniform sheet it returns the number density. Two evaluations: `pair_density` (the sum, truncated at

@@ -1,4 +1,4 @@
-"""Density-dependent division (Eq 7, MODEL.md section 5)."""
+"""Density-dependent division (Eq 7, docs/model.md section 5)."""
 
 from __future__ import annotations
 

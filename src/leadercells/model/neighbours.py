@@ -1,4 +1,5 @@
-"""Neighbours of each cell (MODEL.md section 2): six lab-frame sectors within r_cut, or Delaunay.
+"""Neighbours of each cell (docs/model.md section 2): six lab-frame sectors within r_cut, or
+Delaunay.
 
 A `NeighbourList` keeps the candidate pairs within r_cut + neighbour_skin and reuses them until
 some cell has moved more than half the skin since they were built (a Verlet list); the sector

@@ -1,4 +1,5 @@
-"""Seeding per Table 1 (MODEL.md section 6): a disc of the substrate's diameter and cell count."""
+"""Seeding per Table 1 (docs/model.md section 6): a disc of the substrate's diameter and cell
+count."""
 
 from __future__ import annotations
 
