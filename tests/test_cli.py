@@ -37,6 +37,9 @@ def test_simulate_writes_a_readable_file(tmp_path):
     (["--substrate", "50kPa"], "substrate"),
     (["--config", "no/such/file.yaml"], "config"),
     (["--hours", "-1"], "hours"),
+    (["--hours", "lots"], "--hours"),
+    (["--set", "dt=1/0"], "dt"),
+    (["--record", "0,1/0"], "--record"),
     (["--set", "record_interval=0.07"], "record_interval"),
 ])
 def test_bad_input_fails_before_work_and_writes_nothing(tmp_path, args, key):
