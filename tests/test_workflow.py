@@ -181,6 +181,7 @@ def test_truncated_run_file_fails_the_summary_with_one_line_naming_it(tmp_path):
     """A run file cut short (a full disk, a killed copy) stops its experiment's summary with a
     one-line error naming the file, in the job's log and on the terminal, not a netCDF traceback."""
     cfg = tiny_config()
+    cfg.pop("numerics")                                   # not needed: a faster parse
     cfg["experiments"] = {"tiny": {"substrate": "33kPa", "seeds": 1, "hours": 2.0,
                                    "record": "snapshots"}}
     work = workdir(tmp_path, cfg)
