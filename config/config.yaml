@@ -53,6 +53,9 @@ analysis:
   band: [50.0, 100.0]          # um behind the border
   piv_interval: 0.16666666666666666   # h (10 min)
   piv_grid: 16.0               # um
+  finger_depth: 20.0           # um, a finger reaches this far beyond the local front (about one cell)
+  finger_window: 150.0         # um, width over which the border is smoothed into the local front
+  contact_distance: 35.0       # um, cells farther than this from the sheet count as off it
 
 # Experiments: each block fans out over substrate x grid x seeds.
 experiments:

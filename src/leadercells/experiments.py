@@ -343,6 +343,9 @@ def validate_experiments(config: Mapping) -> None:
     except (KeyError, TypeError, ValueError):
         raise ConfigError("analysis.measure_time: missing or not a number") from None
 
+    from .measure.morphology import analysis_values
+
+    analysis_values(config["analysis"])         # the optional morphology keys
     for exp, block in experiments.items():
         _check_block_shape(exp, block, substrates, measure_time)
         _check_overrides(exp, block)

@@ -29,13 +29,16 @@ _SECTOR_AB = np.array([3, 4, 5, 0, 1, 2, 3], dtype=np.intp)
 _SECTOR_BA = np.array([0, 1, 2, 3, 4, 5, 0], dtype=np.intp)
 
 
-def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = None) -> np.ndarray:
-    """Nearest cell in each lab-frame 60-degree sector within `r_cut`.
+def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = None,
+                      frame: np.ndarray | None = None) -> np.ndarray:
+    """Nearest cell in each 60-degree sector within `r_cut`, sectors lab-fixed or per cell.
 
     xy: (N, 2) um. pairs: optional (P, 2) candidate pairs i != j (a superset of the pairs within
     r_cut, e.g. a Verlet list; column-contiguous, as `neighbours.NeighbourList` stores them, is
-    fastest). Returns (N, 6) int array, column s = sector [60 s, 60 (s+1)) degrees of the
-    direction from i to j, -1 where the sector is empty (exact distance ties: the last write wins).
+    fastest). frame: optional (N,) angle (radians) at which each cell's first sector starts;
+    None = 0 for every cell (the lab axes). Returns (N, 6) int array, column s = sector
+    [60 s, 60 (s+1)) degrees of the direction from i to j measured from frame[i], -1 where the
+    sector is empty (exact distance ties: the last write wins).
     """
     n = len(xy)
     if pairs is None:
@@ -51,13 +54,17 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     r2 = dx * dx
     r2 += dy * dy
     turn = np.arctan2(dy, dx)
-    turn *= 3.0 / np.pi
-    octant = np.floor(turn, out=turn).astype(np.intp)
-    octant += 3
     key_ab = a * N_SECTORS                           # slot (a, sector of b seen from a)
-    key_ab += _SECTOR_AB[octant]
     key_ba = b * N_SECTORS                           # slot (b, sector of a seen from b)
-    key_ba += _SECTOR_BA[octant]
+    if frame is None:
+        turn *= 3.0 / np.pi
+        octant = np.floor(turn, out=turn).astype(np.intp)
+        octant += 3
+        key_ab += _SECTOR_AB[octant]
+        key_ba += _SECTOR_BA[octant]
+    else:
+        key_ab += _frame_sector(turn - frame[a])
+        key_ba += _frame_sector(turn + np.pi - frame[b])
     # start every slot at the largest double below r_cut^2: a candidate at or beyond r_cut can
     # then never equal its slot's minimum, and one just inside still wins an otherwise empty slot
     best = np.full(n * N_SECTORS, np.nextafter(r_cut * r_cut, 0.0))
@@ -69,6 +76,13 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     win = np.flatnonzero(r2 == best[key_ba])
     out[key_ba[win]] = a[win]
     return out.reshape(n, N_SECTORS)
+
+
+def _frame_sector(angle: np.ndarray) -> np.ndarray:
+    """Sector 0..5 of directions `angle` (radians) measured from a cell's frame."""
+    s = np.floor(np.mod(angle, 2.0 * np.pi) * (3.0 / np.pi)).astype(np.intp)
+    s[s >= N_SECTORS] = 0                            # mod can round up to exactly 2 pi
+    return s
 
 
 def _ccw_triangles(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

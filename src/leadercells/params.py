@@ -25,6 +25,7 @@ class ConfigError(ValueError):
 
 _CHOICES = {
     "neighbours": ("sectors", "delaunay"),
+    "sector_frame": ("lab", "velocity", "random"),
     "cable_direction": ("outward", "inward"),
     "curvature_method": ("circle", "tangent"),
     "division_clock": ("poisson",),
@@ -70,6 +71,7 @@ class Params:
     sigma_G: float = _f(35.0, "um, width of the Gaussian density kernel", 0.0, True)
     # MODEL.md knobs
     neighbours: str = _f("sectors", "sectors | delaunay")
+    sector_frame: str = _f("lab", "lab | velocity | random: where each cell's sectors start")
     r_cut: float = _f(45.0, "um, neighbour cutoff", 0.0, True)
     symmetric: bool = _f(False, "symmetrise the sector-neighbour relation")
     u1_sign: int = _f(-1, "-1 (U1 attractive, default) or +1 (Eq 2 as printed)")

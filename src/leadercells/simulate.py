@@ -20,7 +20,7 @@ from .model import border as border_mod
 from .model import forces
 from .model.density import local_density
 from .model.division import divide, dividing_cells
-from .model.neighbours import extend_for_division, find_neighbours
+from .model.neighbours import extend_for_division, find_neighbours, sector_frame_angles
 from .model.seeding import seed_monolayer
 from .params import ConfigError, Params, resolve_params
 from .state import State
@@ -183,6 +183,10 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
          initial=None, noise_xi=None):
     rngs = rng_streams(seed, substrate, stream)
     st = seed_monolayer(p, rngs["seeding"]) if initial is None else copy.deepcopy(initial)
+    if p.sector_frame != "random":
+        st.sector_angle = None
+    elif st.sector_angle is None:                        # an initial State without them
+        st.sector_angle = rngs["seeding"].uniform(0.0, 2.0 * np.pi, st.n)
     spacing = forces.equilibrium_distance(p)
     max_disp_allowed = p.max_step_fraction * spacing
     step_fn = integrators.SCHEMES[p.integrator]
@@ -206,7 +210,8 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         clock.start()
         detect = brd is None or step % p.border_interval == 0
         if step < n_steps or detect:        # the forces need them, and the band border
-            nb, cache = find_neighbours(st.x, p, cache)
+            nb, cache = find_neighbours(st.x, p, cache,
+                                        sector_frame_angles(p, st.v, st.sector_angle))
         clock.lap("neighbours")
         if detect:
             brd = border_mod.detect_border(st.x, p, nb)

@@ -19,6 +19,8 @@ class State:
     birth:  (N,) float64, birth time, h
     t:      float, time, h
     next_id: int, the id the next born cell receives
+    sector_angle: (N,) float64 or None, radians: where each cell's first neighbour sector starts
+            under sector_frame random (drawn at birth); None under the other frames
     """
 
     x: np.ndarray
@@ -29,6 +31,7 @@ class State:
     birth: np.ndarray
     t: float = 0.0
     next_id: int = 0
+    sector_angle: np.ndarray | None = None
 
     @property
     def n(self) -> int:

@@ -45,6 +45,9 @@ properties:
         maxItems: 2
       piv_interval: {type: number, exclusiveMinimum: 0, description: "h, displacement interval of the PIV field"}
       piv_grid: {type: number, exclusiveMinimum: 0, description: "um, PIV bin size"}
+      finger_depth: {type: number, exclusiveMinimum: 0, description: "um, a finger reaches this far beyond the local front (default 20)"}
+      finger_window: {type: number, exclusiveMinimum: 0, description: "um, diameter of the disc that opens the sheet into its local front (default 150)"}
+      contact_distance: {type: number, exclusiveMinimum: 0, description: "um, cells farther than this from the sheet are off it (default 35)"}
 
   experiments:
     description: "Each block fans out over substrate x grid x seeds (leadercells.experiments)."
@@ -223,6 +226,7 @@ $defs:
     description: Model knobs (MODEL.md sections 2-8); config/README.md gives defaults and units.
     properties:
       neighbours: {enum: [sectors, delaunay]}
+      sector_frame: {enum: [lab, velocity, random], description: "where each cell's six sectors start"}
       r_cut: {$ref: "#/$defs/positive", description: "um, neighbour cutoff"}
       symmetric: {type: boolean}
       u1_sign: {enum: [-1, 1]}

@@ -1,8 +1,10 @@
-"""Rule summary: measure each run of one experiment at analysis.measure_time, one row per run."""
+"""Rule summary: measure each run of one experiment at analysis.measure_time, one row per run
+(the section-9 observables, then the morphology: fingers, facets, lattice order, cohesion)."""
 import pandas as pd
 
 import leadercells as lc
 from leadercells.experiments import experiment_runs, run_meta
+from leadercells.measure.morphology import morphology_of_run
 from leadercells.measure.observables import measure_run
 from wfutil import logged, write_csv
 
@@ -15,6 +17,7 @@ with logged(snakemake.log[0]):
         try:
             values = measure_run(ds, float(analysis["measure_time"]), tuple(analysis["band"]),
                                  float(analysis["piv_interval"]), float(analysis["piv_grid"]))
+            values.update(morphology_of_run(ds, float(analysis["measure_time"]), analysis))
         except Exception as err:
             raise RuntimeError(f"{path}: measurement failed: {err}") from err
         meta = run_meta(run, config)

@@ -66,6 +66,13 @@ MEASUREMENTS = {
     "detached_pct": ("Detached cells", "detached (% of all cells)"),
     "n_border": ("Border cells", "border cells (count)"),
     "n_leaders": ("Leader cells", "leader cells (count)"),
+    "n_fingers": ("Fingers", "fingers per sheet (count)"),
+    "finger_mean_depth": ("Finger depth", "depth beyond the local front (µm)"),
+    "leader_finger_pct": ("Leaders on fingers", "leaders on a finger (% of leaders)"),
+    "facet": ("Facets (6-fold outline)", "2 |c6| / c0 of r(θ) (1)"),
+    "psi6": ("Lattice order", "|<ψ6>| over all cells (1)"),
+    "off_sheet_pct": ("Off the sheet at contact", "cells off the sheet (% of all cells)"),
+    "border_spacing": ("Border spacing", "median distance of border neighbours (µm)"),
 }
 
 #: grouping column -> x-axis label with units

@@ -1,4 +1,5 @@
-"""Measurements on run files (docs/netcdf.md): 16 h observables, seeding statistics, sweep statistics.
+"""Measurements on run files (docs/netcdf.md): 16 h observables, morphology, seeding statistics,
+sweep statistics.
 
 Never imports the simulator; reads a Dataset that follows the run-file contract, or plain arrays.
 """
@@ -19,11 +20,20 @@ from .observables import (
     polygon_area,
     radial_velocity,
 )
+from .morphology import (
+    MORPHOLOGY,
+    facet_measure,
+    fingers,
+    global_psi6,
+    morphology_of_run,
+    off_sheet_fraction,
+)
 from .seeding_stats import neighbour_angles, neighbour_stats, sector_neighbours
 from .stats import anova_bonferroni, stats_table
 
 __all__ = [
-    "anova_bonferroni", "band_mask", "border_polygon", "distance_to_polyline", "frame", "frame_index",
+    "MORPHOLOGY", "facet_measure", "fingers", "global_psi6", "morphology_of_run",
+    "off_sheet_fraction", "anova_bonferroni", "band_mask", "border_polygon", "distance_to_polyline", "frame", "frame_index",
     "frame_times", "leader_percentage", "measure_run", "neighbour_angles", "neighbour_stats",
     "normalised_area", "piv_field", "piv_velocity", "points_in_polygon", "polygon_area",
     "radial_velocity", "sector_neighbours", "stats_table",

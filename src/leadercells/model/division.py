@@ -23,7 +23,8 @@ def divide(state: State, mothers: np.ndarray, p: Params, rng: np.random.Generato
 
     Daughter A takes the mother's index (so index-based caches such as the border loop stay
     valid), daughter B is appended. Both inherit v and eta, get new ids, parent = mother id and
-    birth time = state.t.
+    birth time = state.t. Where the state carries sector angles (sector_frame random), both
+    daughters draw new ones, uniform in [0, 2 pi), after the division directions.
     """
     k = len(mothers)
     if k == 0:
@@ -42,6 +43,12 @@ def divide(state: State, mothers: np.ndarray, p: Params, rng: np.random.Generato
     ids[mothers] = ids_a
     birth = state.birth.copy()
     birth[mothers] = state.t
+    angle = None
+    if state.sector_angle is not None:
+        new = rng.uniform(0.0, 2.0 * np.pi, 2 * k)
+        angle = state.sector_angle.copy()
+        angle[mothers] = new[:k]
+        angle = np.concatenate([angle, new[k:]])
     return State(
         x=np.concatenate([x, x_b]),
         v=np.concatenate([state.v, state.v[mothers]]),
@@ -51,4 +58,5 @@ def divide(state: State, mothers: np.ndarray, p: Params, rng: np.random.Generato
         birth=np.concatenate([birth, np.full(k, state.t)]),
         t=state.t,
         next_id=state.next_id + 2 * k,
+        sector_angle=angle,
     )

@@ -1,4 +1,6 @@
-"""Neighbours of each cell (MODEL.md section 2): six lab-frame sectors within r_cut, or Delaunay.
+"""Neighbours of each cell: the nearest cell in each of six 60-degree sectors within r_cut, or
+Delaunay. The sectors start at the lab x axis, at the cell's velocity, or at a fixed random angle
+per cell (`sector_frame`; `sector_frame_angles`).
 
 A `NeighbourList` keeps the candidate pairs within r_cut + neighbour_skin and reuses them until
 some cell has moved more than half the skin since they were built (a Verlet list); the sector
@@ -66,9 +68,28 @@ def symmetrise(nb: np.ndarray) -> np.ndarray:
     return padded_lists(key // n, key % n, n)
 
 
-def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None):
+def sector_frame_angles(p: Params, v: np.ndarray, sector_angle: np.ndarray | None):
+    """(N,) angle (radians) where each cell's first sector starts, or None for the lab axes.
+
+    sector_frame lab: None; velocity: the direction of v (N, 2) um/h (0 for a cell at rest);
+    random: `sector_angle` (N,), the angles drawn at birth (State.sector_angle).
+    """
+    if p.sector_frame == "lab":
+        return None
+    if p.sector_frame == "velocity":
+        return np.arctan2(v[:, 1], v[:, 0])
+    if sector_angle is None or len(sector_angle) != len(v):
+        raise ValueError("sector_frame random: every cell needs its sector angle "
+                         f"(State.sector_angle), got {None if sector_angle is None else len(sector_angle)} "
+                         f"for {len(v)} cells")
+    return sector_angle
+
+
+def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None,
+                    frame: np.ndarray | None = None):
     """(N, K) neighbour indices padded with -1, and the (possibly rebuilt) cache.
 
+    frame: (N,) sector start angles (radians, `sector_frame_angles`), None for the lab axes.
     Pass cache=None to build from scratch. The cache must be dropped (None) when cells are added
     or removed; division appends cells, so the simulator rebuilds after any division.
     """
@@ -94,7 +115,7 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
             np.empty((0, 2), dtype=np.intp)
         cache = NeighbourList.build(pairs, x.copy(), rebuilds + 1, tree)
-    nb = sector_neighbours(x, p.r_cut, cache.pairs)
+    nb = sector_neighbours(x, p.r_cut, cache.pairs, frame)
     if p.symmetric:
         nb = symmetrise(nb)
     return nb, cache

@@ -7,7 +7,7 @@ import numpy as np
 from ..params import Params
 from ..state import State
 from .forces import interaction_force
-from .neighbours import find_neighbours
+from .neighbours import find_neighbours, sector_frame_angles
 
 
 def hexagonal_spacing(n_cells: int, diameter: float) -> float:
@@ -51,14 +51,21 @@ def random_disc_points(n: int, radius: float, d_min: float, rng: np.random.Gener
 
 
 def seed_monolayer(p: Params, rng: np.random.Generator) -> State:
-    """Cells at t = 0: RSA in the Table 1 disc, optional relaxation, v = 0, eta stationary."""
+    """Cells at t = 0: RSA in the Table 1 disc, optional relaxation, v = 0, eta stationary.
+
+    Under sector_frame random each cell's sector angle is drawn uniform in [0, 2 pi) from `rng`
+    after the noise (the other frames draw nothing, so their seeding is unchanged).
+    """
     n = p.n_cells
     d_min = p.seed_min_distance * hexagonal_spacing(n, p.diameter)
     x = random_disc_points(n, 0.5 * p.diameter, d_min, rng)
+    eta = rng.standard_normal((n, 2)) * np.sqrt(1.0 / (2.0 * p.tau))
+    angle = rng.uniform(0.0, 2.0 * np.pi, n) if p.sector_frame == "random" else None
+    frame = sector_frame_angles(p, np.zeros((n, 2)), angle)
     steps = int(round(p.seed_relax_time / p.dt))
     for _ in range(steps):  # overdamped relaxation under F_int and friction only
-        nb, _ = find_neighbours(x, p)
+        nb, _ = find_neighbours(x, p, frame=frame)
         x = x + p.dt * interaction_force(x, nb, p) / p.alpha
-    eta = rng.standard_normal((n, 2)) * np.sqrt(1.0 / (2.0 * p.tau))
     return State(x=x, v=np.zeros((n, 2)), eta=eta, ids=np.arange(n, dtype=np.int64),
-                 parent=np.full(n, -1, dtype=np.int64), birth=np.zeros(n), t=0.0, next_id=n)
+                 parent=np.full(n, -1, dtype=np.int64), birth=np.zeros(n), t=0.0, next_id=n,
+                 sector_angle=angle)
