@@ -5,6 +5,7 @@
 # experiment's `set:`/`grid:` may override any of them.
 model:
   neighbours: sectors          # sectors | delaunay
+  sector_frame: lab            # lab | velocity | random: where each cell's six sectors start
   r_cut: 45.0                  # um, neighbour cutoff (MODEL.md default 35; see docs/model.md)
   symmetric: false             # symmetrise the sector-neighbour relation
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed

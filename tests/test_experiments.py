@@ -21,7 +21,9 @@ from leadercells.experiments import (
     record_frames,
     run_fingerprint,
     run_meta,
+    run_stream,
     snapshot_times,
+    stats_block,
     validate_experiments,
 )
 
@@ -280,3 +282,51 @@ def test_readme_defaults_are_the_shipped_values(config):
         documented = [_documented(c) for c in rows[key][1:1 + len(substrates)]]
         assert documented == [config["substrates"][s][key] for s in substrates], \
             f"config/README.md: substrate values of {key}"
+
+
+# --- random streams ------------------------------------------------------------------------------
+
+def test_every_grid_point_has_its_own_stream_and_seeds_share_it(config):
+    runs = experiment_runs(config, "fmax_sweep")
+    by_level = {}
+    for run in runs:
+        by_level.setdefault(run.grid["Fmax"], set()).add(run.stream)
+    assert all(len(s) == 1 for s in by_level.values())           # one stream per grid point
+    streams = [s.pop() for s in by_level.values()]
+    assert len(set(streams)) == len(streams) == 10 and 0 not in streams
+    assert run_stream({"Fmax": 1900.0}) == run_stream({"Fmax": 1900}) == \
+        __import__("zlib").crc32(b"Fmax=1900")
+    # the substrates block has no grid: stream 0, the runs told apart by substrate and seed
+    assert {r.stream for r in experiment_runs(config, "substrates")} == {0}
+
+
+def test_stream_is_a_function_of_the_grid_point_only(config):
+    cfg = copy.deepcopy(config)
+    cfg["experiments"]["fmax_sweep"]["grid"]["Fmax"] = [2500.0, 1600.0, 3000.0]  # reordered, one more
+    old = {r.name: r.stream for r in experiment_runs(config, "fmax_sweep")}
+    for run in experiment_runs(cfg, "fmax_sweep"):
+        if run.name in old:
+            assert run.stream == old[run.name]
+    two = {"Fmax": 1900.0, "Fcable": 800.0}
+    assert run_stream(two) == run_stream(dict(reversed(list(two.items()))))
+    assert run_stream(two) != run_stream({"Fmax": 1900.0})
+
+
+def test_common_random_numbers_share_stream_zero_and_block_the_stats(config):
+    cfg = copy.deepcopy(config)
+    cfg["experiments"]["fmax_sweep"]["common_random_numbers"] = True
+    validate_experiments(cfg)
+    assert {r.stream for r in experiment_runs(cfg, "fmax_sweep")} == {0}
+    assert stats_block(cfg, "fmax_sweep") == "seed" and stats_block(config, "fmax_sweep") is None
+    run = find_run(cfg, "fmax_sweep", "33kPa_Fmax-1600_seed0")
+    assert run_fingerprint(run, cfg) != run_fingerprint(find_run(config, "fmax_sweep", run.name),
+                                                        config)           # the option reruns
+    bad(config, r"experiments\.beta_21kPa\.common_random_numbers: expected true or false",
+        common_random_numbers="yes")
+
+
+def test_bad_morphology_analysis_key_is_named(config):
+    cfg = copy.deepcopy(config)
+    cfg["analysis"]["finger_window"] = -5
+    with pytest.raises(ConfigError, match=r"analysis\.finger_window: expected a number > 0"):
+        validate_experiments(cfg)

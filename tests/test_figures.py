@@ -250,3 +250,28 @@ def test_fig1_table1_on_a_hexagonal_lattice(tmp_path):
     # the border polygon runs through the outer cell centres (radius <= 90 um), inside the disc
     assert 150.0 < row["diameter_border_um"] < 180.0
     assert row["diameter_border_sd_um"] == pytest.approx(0.0, abs=1e-3)
+
+
+def test_panels_state_the_detectable_difference_of_tests_that_are_not_significant():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    summary = make_summary("fmax_sweep", "Fmax", [1600, 1700, 1800])
+    stats = make_stats(summary, "Fmax")
+    stats["min_detectable"] = np.nan
+    stats["design"] = "blocked by seed"
+    ns = (stats["measurement"] == "n_cells") & (stats["test"] == "pairwise") & \
+        (stats["p_bonferroni"] > 0.05)
+    stats.loc[ns, "min_detectable"] = [31.0, 47.5]
+    stats.loc[(stats["measurement"] == "n_cells") & (stats["test"] == "anova"),
+              "min_detectable"] = 22.0
+    assert boxplot.detectable_text(stats, "n_cells") == \
+        "n.s., detectable at 80 % power: ANOVA ≥ 22, 2 pair(s) ≥ 31-47.5 (y units)"
+    assert boxplot.detectable_text(stats, "piv_velocity") == ""
+    assert boxplot.detectable_text(stats.drop(columns="min_detectable"), "n_cells") == ""
+    df, order = boxplot.prepare(summary, "Fmax")
+    fig, ax = plt.subplots()
+    boxplot.draw_panel(ax, df, stats, "Fmax", "n_cells", order)
+    assert "ANOVA ≥ 22" in ax.get_title() and ax.get_title().splitlines()[1].startswith("RM ANOVA")
+    plt.close(fig)

@@ -131,3 +131,113 @@ def test_stats_table_concatenates_measurements():
     assert tab.iloc[4]["statistic"] == pytest.approx(tab.iloc[0]["statistic"], rel=1e-10)
     with pytest.raises(KeyError, match="nope"):
         stats_table(df, "substrate", ["nope"])
+
+
+# --- blocked by seed (common random numbers) and the smallest detectable differences -------------
+
+from leadercells.measure import stats as st  # noqa: E402
+
+SEED_EFFECT = np.array([0.0, 3.0, -2.0, 5.0, 1.0, -4.0])          # shared by every level
+
+
+def blocked_table(shifts=(0.0, 0.6, 1.0), noise=0.3, seed=0):
+    """Runs of 6 seeds x 3 levels: a large seed effect, small level shifts, small noise."""
+    rng = np.random.default_rng(seed)
+    rows = [{"Fmax": 1600 + 100 * k, "seed": s, "leader_pct_border":
+             10 + SEED_EFFECT[s] + d + noise * rng.standard_normal()}
+            for k, d in enumerate(shifts) for s in range(6)]
+    return pd.DataFrame(rows)
+
+
+def test_repeated_measures_anova_matches_hand_computation():
+    df = blocked_table()
+    out = anova_bonferroni(df, "Fmax", "leader_pct_border", block="seed")
+    a = out.iloc[0]
+    y = df.pivot(index="seed", columns="Fmax", values="leader_pct_border").to_numpy()  # (n, k)
+    n, k = y.shape
+    ss_cond = n * ((y.mean(axis=0) - y.mean()) ** 2).sum()
+    resid = y - y.mean(axis=1, keepdims=True) - y.mean(axis=0) + y.mean()
+    F = (ss_cond / (k - 1)) / ((resid ** 2).sum() / ((k - 1) * (n - 1)))
+    assert a["design"] == "blocked by seed"
+    assert a["statistic"] == pytest.approx(F, rel=1e-9)
+    assert (a["df"], a["df_resid"]) == (k - 1, (k - 1) * (n - 1))
+    assert a["p"] == pytest.approx(sps.f.sf(F, k - 1, (k - 1) * (n - 1)), rel=1e-8)
+    pw = out[out["test"] == "pairwise"]
+    for _, r in pw.iterrows():
+        ref = sps.ttest_rel(y[:, [1600, 1700, 1800].index(r["group_a"])],
+                            y[:, [1600, 1700, 1800].index(r["group_b"])])
+        assert r["statistic"] == pytest.approx(ref.statistic, rel=1e-10)
+        assert r["p_bonferroni"] == pytest.approx(min(1, 3 * ref.pvalue), rel=1e-10)
+        assert r["df"] == n - 1
+
+
+def test_blocking_finds_what_the_unpaired_test_misses():
+    df = blocked_table()
+    paired = anova_bonferroni(df, "Fmax", "leader_pct_border", block="seed").iloc[0]
+    unpaired = anova_bonferroni(df, "Fmax", "leader_pct_border").iloc[0]
+    assert paired["p"] < 0.01 < 0.5 < unpaired["p"]
+    assert unpaired["design"] == "independent"
+    assert unpaired["min_detectable"] > 1.0 > 0 and np.isnan(paired["min_detectable"])
+
+
+def test_blocked_drops_seeds_missing_a_level():
+    df = blocked_table()
+    df.loc[(df["seed"] == 2) & (df["Fmax"] == 1700), "leader_pct_border"] = np.nan
+    out = anova_bonferroni(df, "Fmax", "leader_pct_border", block="seed")
+    assert out.iloc[0]["df_resid"] == 2 * 4                       # 5 seeds left
+    assert "dropped 1 seed(s) without a value at every level" in out.iloc[0]["note"]
+    assert (out.loc[out["test"] == "pairwise", "n_a"] == 5).all()
+
+
+def test_detectable_differences_of_two_levels_equal_the_t_tests():
+    # with k = 2 the F-test is the two-sided t-test: the same detectable difference
+    from statsmodels.stats.power import TTestIndPower, TTestPower
+    d_ind = TTestIndPower().solve_power(effect_size=None, nobs1=6, ratio=1, alpha=0.05, power=0.8)
+    assert st.detectable_anova(2, 12, 2.0, 0.05) == pytest.approx(2.0 * d_ind, rel=1e-4)
+    assert st.detectable_ttest(6, 6, 2.0, 0.05) == pytest.approx(2.0 * d_ind, rel=1e-12)
+    d_z = TTestPower().solve_power(effect_size=None, nobs=6, alpha=0.05, power=0.8)
+    # RM with k = 2: error sd = sd of the differences / sqrt 2
+    assert st.detectable_rm_anova(2, 6, 1.0 / np.sqrt(2), 0.05) == pytest.approx(d_z, rel=1e-4)
+    assert st.detectable_paired(6, 1.0, 0.05) == pytest.approx(d_z, rel=1e-12)
+    # at two runs per level (the tiny workflow) too, where FTestAnovaPower.solve_power fails
+    assert st.detectable_anova(2, 4, 1.0, 0.05) == pytest.approx(st.detectable_ttest(2, 2, 1.0, 0.05),
+                                                                 rel=1e-4)
+    assert st.detectable_rm_anova(2, 2, 1.0 / np.sqrt(2), 0.05) == \
+        pytest.approx(st.detectable_paired(2, 1.0, 0.05), rel=1e-4)
+
+
+@pytest.mark.parametrize("blocked", [False, True])
+def test_detectable_anova_difference_has_80_percent_power(blocked):
+    # Monte Carlo: levels at -delta/2, 0, +delta/2 with unit error; the F-test rejects 80 % of
+    # the time at the detectable delta
+    rng = np.random.default_rng(11)
+    k, n, trials = 3, 6, 6000
+    delta = (st.detectable_rm_anova if blocked else
+             lambda k, n, sd, a: st.detectable_anova(k, k * n, sd, a))(k, n, 1.0, 0.05)
+    mu = np.array([-delta / 2, 0.0, delta / 2])
+    y = mu[None, None, :] + rng.standard_normal((trials, n, k))
+    if blocked:
+        y += 5.0 * rng.standard_normal((trials, n, 1))                # a seed effect
+        r = y - y.mean(axis=2, keepdims=True) - y.mean(axis=1, keepdims=True) \
+            + y.mean(axis=(1, 2), keepdims=True)
+        F = (n * ((y.mean(axis=1) - y.mean(axis=(1, 2))[:, None]) ** 2).sum(axis=1) / (k - 1)) \
+            / ((r ** 2).sum(axis=(1, 2)) / ((k - 1) * (n - 1)))
+        crit = sps.f.isf(0.05, k - 1, (k - 1) * (n - 1))
+    else:
+        m = y.mean(axis=1)
+        F = (n * ((m - m.mean(axis=1, keepdims=True)) ** 2).sum(axis=1) / (k - 1)) \
+            / (((y - m[:, None, :]) ** 2).sum(axis=(1, 2)) / (k * n - k))
+        crit = sps.f.isf(0.05, k - 1, k * n - k)
+    assert (F > crit).mean() == pytest.approx(0.8, abs=0.02)
+
+
+def test_min_detectable_only_where_not_significant_and_at_the_corrected_alpha():
+    out = anova_bonferroni(long_table(GROUPS), "substrate", "leader_pct_border")
+    pw = out[out["test"] == "pairwise"].set_index(["group_a", "group_b"])
+    assert pw["min_detectable"][("9.4kPa", "21kPa")] != pw["min_detectable"][("9.4kPa", "21kPa")]
+    a, b = np.array(GROUPS["9.4kPa"]), np.array(GROUPS["33kPa"])      # not significant
+    pooled = np.sqrt((5 * a.var(ddof=1) + 5 * b.var(ddof=1)) / 10)
+    from statsmodels.stats.power import TTestIndPower
+    d = TTestIndPower().solve_power(effect_size=None, nobs1=6, ratio=1, alpha=0.05 / 3, power=0.8)
+    assert pw["min_detectable"][("9.4kPa", "33kPa")] == pytest.approx(d * pooled, rel=1e-9)
+    assert np.isnan(out.iloc[0]["min_detectable"])                    # the ANOVA is significant

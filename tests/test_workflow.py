@@ -24,6 +24,7 @@ if not callable(getattr(leadercells, "simulate", None)):
                 allow_module_level=True)
 
 from leadercells.experiments import expand_experiments, meta_columns  # noqa: E402
+from leadercells.measure.morphology import MORPHOLOGY, TESTED  # noqa: E402
 from leadercells.measure.observables import MEASUREMENTS  # noqa: E402
 
 
@@ -140,6 +141,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
         ds = leadercells.io.read_dataset(path)
         assert {"x", "y", "vx", "vy", "border", "leader"} <= set(ds.data_vars), run.name
         assert ds.attrs["substrate"] == run.substrate and int(ds.attrs["seed"]) == run.seed
+        assert int(ds.attrs["stream"]) == run.stream          # each grid point its own streams
         times = ds["time"].values
         if run.record == "full":
             assert len(times) == round(run.hours / cfg["model"]["record_interval"]) + 1
@@ -158,12 +160,19 @@ def test_tiny_workflow_end_to_end(tmp_path):
         summary = pd.read_csv(work / "results" / exp / "summary.csv")
         exp_runs = [r for r in runs if r.experiment == exp]
         assert list(summary["run"]) == [r.name for r in exp_runs]
-        assert set(meta_columns(cfg, exp)) | measured <= set(summary.columns), exp
+        assert set(meta_columns(cfg, exp)) | measured | set(MORPHOLOGY) <= set(summary.columns), exp
+        for col in ("facet", "psi6", "off_sheet_pct", "border_spacing", "n_fingers"):
+            assert summary[col].notna().all(), (exp, col)
+        assert (summary["psi6"].between(0, 1) & summary["off_sheet_pct"].between(0, 100)).all()
         assert summary[group].nunique() == (3 if exp == "substrates" else 2)
         assert summary["n_cells"].min() >= 100, exp
         stats = pd.read_csv(work / "results" / exp / "stats.csv")
         assert {"measurement", "test", "p"} <= set(stats.columns)
-        assert set(stats["measurement"]) == set(MEASUREMENTS), exp
+        assert set(stats["measurement"]) == set(MEASUREMENTS + TESTED), exp
+        assert {"design", "min_detectable"} <= set(stats.columns)
+        assert set(stats["design"]) == {"independent"}, exp
+        ns = stats[stats["p"].notna() & ~stats["significant"].astype(bool)]
+        assert ns["min_detectable"].notna().all(), exp
         assert _is_png(work / "results" / exp / "boxplot.png")
 
     figures = work / "results" / "figures"

@@ -1,8 +1,9 @@
 """Experiments: fan each `experiments:` block of the config out into runs.
 
 A block names one or more substrates, a number of seeds, how many hours to simulate, what to record,
-an optional `set:` (fixed model-parameter overrides) and an optional `grid:` (model parameter ->
-list of levels; the runs cover the cartesian product of the grid levels). Each run is one
+an optional `set:` (fixed model-parameter overrides), an optional `grid:` (model parameter ->
+list of levels; the runs cover the cartesian product of the grid levels) and an optional
+`common_random_numbers:` (default false; see `run_stream`). Each run is one
 simulation and one netCDF file, `results/{experiment}/runs/{name}.nc`, whose stem spells out what
 makes it different, e.g. `33kPa_Fmax-2100_seed3`.
 
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 import re
+import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -32,6 +34,8 @@ __all__ = [
     "level_label",
     "meta_columns",
     "record_frames",
+    "run_stream",
+    "stats_block",
     "run_fingerprint",
     "run_meta",
     "snapshot_times",
@@ -40,7 +44,7 @@ __all__ = [
 ]
 
 #: Keys an experiment block may have (`set` and `grid` are optional).
-EXPERIMENT_KEYS = ("substrate", "seeds", "hours", "record", "set", "grid")
+EXPERIMENT_KEYS = ("substrate", "seeds", "hours", "record", "set", "grid", "common_random_numbers")
 REQUIRED_KEYS = ("substrate", "seeds", "hours", "record")
 #: `record: full` keeps every `record_interval` frame; `snapshots` only the frames analysis reads.
 RECORD_MODES = ("full", "snapshots")
@@ -65,6 +69,7 @@ class Run:
     record: 'full' or 'snapshots'.
     name: file stem, e.g. `33kPa_Fmax-2100_seed3`.
     path: `results/{experiment}/runs/{name}.nc`.
+    stream: the random-stream index handed to the simulator (`run_stream`).
     """
 
     experiment: str
@@ -76,6 +81,7 @@ class Run:
     record: str
     name: str
     path: str
+    stream: int = 0
 
 
 def format_level(value: Any) -> str:
@@ -106,10 +112,35 @@ def _run_name(substrate: str, grid: Mapping, seed: int) -> str:
     return "_".join(parts)
 
 
+def run_stream(point: Mapping, common: bool = False) -> int:
+    """The random-stream index of the runs at grid point `point` (parameter -> level).
+
+    The simulator keys its generators by (seed, substrate, stream), so runs that differ in seed
+    or substrate never share streams. With `common` (an experiment's `common_random_numbers:
+    true`), or without a grid, the stream is 0: the same seed's runs at every level then share
+    their seeding, noise and division streams. Otherwise it is the CRC-32 of the grid point
+    written as `key=level` pairs sorted by key and joined by commas (levels as in file names, e.g.
+    'Fcable=800,Fmax=2100'): a pure function of the point, independent of the other levels and of
+    their order, so each level gets independent streams and a run stays a function of config and
+    seed.
+    """
+    if common or not point:
+        return 0
+    text = ",".join(f"{k}={format_level(point[k])}" for k in sorted(point))
+    return zlib.crc32(text.encode())
+
+
+def stats_block(config: Mapping, experiment: str) -> str | None:
+    """'seed' if the experiment asks for common random numbers (its statistics are then blocked
+    by seed: repeated-measures ANOVA and paired tests), else None (independent runs)."""
+    return "seed" if config["experiments"][experiment].get("common_random_numbers") else None
+
+
 def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
     """The runs of one experiment block: substrate x grid x seed, in that nesting order."""
     block = config["experiments"][experiment]
     fixed = dict(block.get("set") or {})
+    common = bool(block.get("common_random_numbers", False))
     runs = []
     for substrate in substrates_of(block):
         for point in _grid_points(block):
@@ -125,6 +156,7 @@ def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
                     record=block["record"],
                     name=name,
                     path=f"results/{experiment}/runs/{name}.nc",
+                    stream=run_stream(point, common),
                 ))
     return runs
 
@@ -163,14 +195,15 @@ def record_frames(run: Run, config: Mapping) -> str | list[float]:
 def run_fingerprint(run: Run, config: Mapping) -> dict:
     """Everything in the config that decides this run's file (the workflow's rerun trigger).
 
-    The model block, the substrate block, the overrides, seed, hours and the recorded frames: a
-    config change reruns exactly the runs it touches.
+    The model block, the substrate block, the overrides, seed, stream, hours and the recorded
+    frames: a config change reruns exactly the runs it touches.
     """
     return {
         "model": dict(config.get("model") or {}),
         "substrate": {run.substrate: dict(config["substrates"][run.substrate])},
         "overrides": dict(run.overrides),
         "seed": run.seed,
+        "stream": run.stream,
         "hours": run.hours,
         "record": record_frames(run, config),
     }
@@ -280,6 +313,11 @@ def _check_block_shape(exp: str, block: Any, substrates: Mapping, measure_time: 
     if hours < measure_time:
         raise ConfigError(f"{where}.hours: {hours} h is shorter than analysis.measure_time = "
                           f"{measure_time} h, which the measurements read")
+
+    crn = block.get("common_random_numbers", False)
+    if not isinstance(crn, bool):
+        raise ConfigError(f"{where}.common_random_numbers: expected true or false, "
+                          f"got {_describe(crn)}")
 
     if block["record"] not in RECORD_MODES:
         raise ConfigError(f"{where}.record: expected one of {', '.join(RECORD_MODES)}, "

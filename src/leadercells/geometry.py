@@ -62,9 +62,9 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
         octant += 3
         key_ab += _SECTOR_AB[octant]
         key_ba += _SECTOR_BA[octant]
-    else:
-        key_ab += _frame_sector(turn - frame[a])
-        key_ba += _frame_sector(turn + np.pi - frame[b])
+    else:                                            # a sees b at turn, b sees a at turn + pi
+        key_ab += _frame_sector(turn - frame[a], 0)
+        key_ba += _frame_sector(turn - frame[b], 3)
     # start every slot at the largest double below r_cut^2: a candidate at or beyond r_cut can
     # then never equal its slot's minimum, and one just inside still wins an otherwise empty slot
     best = np.full(n * N_SECTORS, np.nextafter(r_cut * r_cut, 0.0))
@@ -78,10 +78,12 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     return out.reshape(n, N_SECTORS)
 
 
-def _frame_sector(angle: np.ndarray) -> np.ndarray:
-    """Sector 0..5 of directions `angle` (radians) measured from a cell's frame."""
-    s = np.floor(np.mod(angle, 2.0 * np.pi) * (3.0 / np.pi)).astype(np.intp)
-    s[s >= N_SECTORS] = 0                            # mod can round up to exactly 2 pi
+def _frame_sector(angle: np.ndarray, shift: int) -> np.ndarray:
+    """Sector 0..5 of directions `angle` + shift x 60 degrees (angle in radians, any real)."""
+    angle *= 3.0 / np.pi
+    s = np.floor(angle, out=angle).astype(np.intp)
+    s += shift
+    s %= N_SECTORS
     return s
 
 

@@ -16,13 +16,15 @@ rule summary:
 
 
 rule stats:
-    """One-way ANOVA and Bonferroni pairwise tests across the experiment's levels."""
+    """ANOVA and Bonferroni pairwise tests across the experiment's levels (repeated-measures and
+    paired, blocked by seed, under common_random_numbers), with detectable differences."""
     input:
         summary="results/{experiment}/summary.csv",
     output:
         stats="results/{experiment}/stats.csv",
     params:
         group=lambda wc: group_column(config, wc.experiment),
+        block=lambda wc: stats_block(config, wc.experiment),
     log:
         "results/logs/stats/{experiment}.log",
     conda:

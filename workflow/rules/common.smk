@@ -7,6 +7,7 @@ from leadercells.experiments import (
     find_run,
     group_column,
     run_fingerprint,
+    stats_block,
 )
 
 EXPERIMENTS = list(config["experiments"])

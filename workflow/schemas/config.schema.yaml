@@ -183,6 +183,9 @@ $defs:
       record:
         description: "full: every record_interval; snapshots: 0, measure_time - piv_interval, measure_time (and hours)"
         enum: [full, snapshots]
+      common_random_numbers:
+        type: boolean
+        description: "default false: every grid point its own random streams; true: the same seed's runs share them at every level, and the statistics are blocked by seed"
       set:
         description: Fixed parameter overrides for every run of the block (names from leadercells.params.MODEL_KEYS).
         type: object

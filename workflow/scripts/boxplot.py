@@ -1,11 +1,14 @@
-"""Rule boxplot: box plots of one experiment's measurements over its groups."""
+"""Rule boxplot: box plots of one experiment's measurements (section 9 and morphology) over its
+groups."""
 import pandas as pd
 
-from leadercells.figures.boxplot import experiment_boxplot
+from leadercells.figures.boxplot import DEFAULT_MEASUREMENTS, experiment_boxplot
+from leadercells.measure.morphology import TESTED
 from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):
     summary = pd.read_csv(snakemake.input.summary)
     stats = pd.read_csv(snakemake.input.stats)
     with atomic(snakemake.output.png) as png:
-        experiment_boxplot(summary, stats, snakemake.params.group, png)
+        experiment_boxplot(summary, stats, snakemake.params.group, png,
+                           measurements=DEFAULT_MEASUREMENTS + TESTED)

@@ -7,8 +7,8 @@ with logged(snakemake.log[0]):
     config = snakemake.config
     run = find_run(config, snakemake.wildcards.experiment, snakemake.wildcards.name)
     print(f"{run.path}: substrate {run.substrate}, seed {run.seed}, {run.hours} h, "
-          f"record {run.record}, overrides {run.overrides}", flush=True)
+          f"record {run.record}, overrides {run.overrides}, stream {run.stream}", flush=True)
     ds = lc.simulate(substrate=run.substrate, seed=run.seed, hours=run.hours, config=config,
-                     overrides=run.overrides, record=record_frames(run, config), stream=0,
+                     overrides=run.overrides, record=record_frames(run, config), stream=run.stream,
                      progress=False)
     lc.io.write_dataset(ds, snakemake.output.run)  # atomic: temporary file, then rename

@@ -68,21 +68,45 @@ def _format_df(df) -> str:
 
 
 def anova_text(stats_df: pd.DataFrame | None, measurement: str) -> tuple[str, float]:
-    """'ANOVA F(2, 15) = 3.21, p = 0.068 (n.s.)' or 'ANOVA n/a: <note>', and the p value."""
+    """'ANOVA F(2, 15) = 3.21, p = 0.068 (n.s.)' or 'ANOVA n/a: <note>', and the p value
+    ('RM ANOVA' for a design blocked by seed)."""
     rows = _rows(stats_df, measurement, "anova")
     if len(rows) == 0:
         return "ANOVA n/a: no stats row", float("nan")
     row = rows.iloc[0]
+    name = "RM ANOVA" if _text(row.get("design")) == "blocked by seed" else "ANOVA"
     F, p = _num(row.get("statistic")), _num(row.get("p"))
     if not (math.isfinite(F) and math.isfinite(p)):
         note = _text(row.get("note")) or "not computed"
-        return f"ANOVA n/a: {note}", float("nan")
+        return f"{name} n/a: {note}", float("nan")
     dof = _format_df(row.get("df"))
     resid = _num(row.get("df_resid"))  # measure.stats writes the residual df in its own column
     if dof and math.isfinite(resid):
         dof = f"{dof}, {resid:g}"
     dof = f"({dof})" if dof else ""
-    return f"ANOVA F{dof} = {F:.3g}, {style.format_p(p)} ({style.stars(p)})", p
+    return f"{name} F{dof} = {F:.3g}, {style.format_p(p)} ({style.stars(p)})", p
+
+
+def detectable_text(stats_df: pd.DataFrame | None, measurement: str) -> str:
+    """What the tests that are not significant could have detected at 80 % power, e.g.
+    'n.s. at 80 % power: ANOVA >= 2.1, pairs >= 3.0-3.4 (y units)', or '' if all are significant.
+
+    From the stats table's min_detectable column (absent in older tables: '')."""
+    if stats_df is None or "min_detectable" not in getattr(stats_df, "columns", ()):
+        return ""
+    parts = []
+    anova = _rows(stats_df, measurement, "anova")
+    if len(anova):
+        v = _num(anova.iloc[0].get("min_detectable"))
+        if math.isfinite(v):
+            parts.append(f"ANOVA ≥ {v:.3g}")
+    pw = pd.to_numeric(_rows(stats_df, measurement, "pairwise").get("min_detectable",
+                                                                    pd.Series(dtype=float)),
+                       errors="coerce").dropna()
+    if len(pw):
+        lo, hi = float(pw.min()), float(pw.max())
+        parts.append(f"{len(pw)} pair(s) ≥ {lo:.3g}" + (f"-{hi:.3g}" if hi > lo * 1.005 else ""))
+    return ("n.s., detectable at 80 % power: " + ", ".join(parts) + " (y units)") if parts else ""
 
 
 def significant_pairs(stats_df: pd.DataFrame | None, measurement: str,
@@ -171,6 +195,9 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
         shown = "bracketed" if 0 < len(pairs) <= max_brackets else ""
         lines.append(f"Bonferroni: {len(pairs)} of {n_tested} pairs p < {ALPHA:g}"
                      + (f" ({shown})" if shown else ""))
+    power = detectable_text(stats_df, measurement)
+    if power:
+        lines.append(power)
     ax.set_title("\n".join(lines))
     if len(data):
         lo, hi = float(data["value"].min()), float(data["value"].max())
@@ -246,7 +273,8 @@ def experiment_boxplot(summary_df, stats_df, group: str, out_png: str, out_pdf: 
 
     ``summary_df`` / ``stats_df``: DataFrames or CSV paths (stats may be None). Each panel: seaborn
     boxes over seeds with the seeds as points, n per level on the axis, ANOVA F and p in the
-    title, brackets and asterisks for up to three Bonferroni-significant pairs (else their count).
+    title, brackets and asterisks for up to three Bonferroni-significant pairs (else their count),
+    and for the tests that are not significant the difference they could have detected.
     Writes ``out_png`` at 200 dpi (and ``out_pdf``) atomically; returns the written paths.
     """
     summary = style.read_table(summary_df)
