@@ -170,7 +170,9 @@ def test_tiny_workflow_end_to_end(tmp_path):
         assert {"measurement", "test", "p"} <= set(stats.columns)
         assert set(stats["measurement"]) == set(MEASUREMENTS + TESTED), exp
         assert {"design", "min_detectable"} <= set(stats.columns)
-        assert set(stats["design"]) == {"independent"}, exp
+        crn = exp == "fcable_sweep"             # common_random_numbers in the tiny config only
+        assert set(stats["design"]) == {"blocked by seed" if crn else "independent"}, exp
+        assert (len({r.stream for r in exp_runs}) == 1) == (crn or exp == "substrates"), exp
         ns = stats[stats["p"].notna() & ~stats["significant"].astype(bool)]
         assert ns["min_detectable"].notna().all(), exp
         assert _is_png(work / "results" / exp / "boxplot.png")

@@ -34,6 +34,7 @@ experiments:
     record: snapshots
     set: {Fmax: 1900.0}
     grid: {Fcable: [100.0, 900.0]}
+    common_random_numbers: true  # one sweep of each design: its stats are blocked by seed
 
 # The numerics study in miniature (merged key by key into the default block): one substrate, a
 # 0.25 h pathwise window on five time steps, 2 seeds of 2 h for the statistics, one shortcut.

@@ -24,7 +24,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from ..geometry import delaunay_edges, points_in_polygon, polygon_area
+from ..geometry import delaunay_edges, polygon_area
 from ..params import ConfigError
 from .observables import border_polygon, frame
 
@@ -68,9 +68,17 @@ def sheet_raster(loop_xy, grid: float = 2.0, margin: float = 0.0):
     a = _closed(loop_xy)
     lo = a.min(axis=0) - margin - grid
     nx, ny = (np.ceil((a.max(axis=0) + margin + grid - lo) / grid).astype(int) + 1)
-    cx, cy = lo[0] + grid * np.arange(nx), lo[1] + grid * np.arange(ny)
-    px, py = np.meshgrid(cx, cy)
-    inside = points_in_polygon(np.stack([px.ravel(), py.ravel()], axis=1), a).reshape(ny, nx)
+    cy = lo[1] + grid * np.arange(ny)
+    # scanlines: each edge crossing a pixel row flips inside/outside for the pixels right of it
+    b = np.roll(a, -1, axis=0)
+    straddle = (a[:, 1][None, :] > cy[:, None]) != (b[:, 1][None, :] > cy[:, None])   # (ny, L)
+    r, e = np.nonzero(straddle)
+    t = (cy[r] - a[e, 1]) / (b[e, 1] - a[e, 1])
+    x_cross = a[e, 0] + t * (b[e, 0] - a[e, 0])
+    first = np.clip(np.ceil((x_cross - lo[0]) / grid).astype(int), 0, nx)  # first pixel right of it
+    flips = np.zeros((ny, nx + 1), dtype=np.int32)
+    np.add.at(flips, (r, first), 1)
+    inside = (np.cumsum(flips, axis=1)[:, :nx] % 2).astype(bool)
     return inside, lo
 
 
