@@ -37,6 +37,7 @@ values, zero within-group variance).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import warnings
 
@@ -73,17 +74,50 @@ def _constant(v: np.ndarray) -> bool:
 
 # --- smallest detectable differences at 80 % power ----------------------------------------------
 
-def detectable_anova(k: int, n_total: int, sd: float, alpha: float, power: float = POWER) -> float:
-    """One-way ANOVA: the difference between two of k levels (others midway) detected with
-    `power` at `alpha`, n_total runs, residual sd `sd` (units of the measurement)."""
+# The standardised effect sizes depend only on the design (sample sizes, alpha, power): cached,
+# since a sweep asks for the same few hundreds of times.
+
+@functools.lru_cache(maxsize=None)
+def _anova_f(k: int, n_total: int, alpha: float, power: float) -> float:
     from scipy.optimize import brentq
     from statsmodels.stats.power import FTestAnovaPower
 
     # FTestAnovaPower's own solve_power fails to bracket at a few runs per level: solve its power
     # function over a wide bracket instead
     test = FTestAnovaPower()
-    f = brentq(lambda e: test.power(e, n_total, alpha, k_groups=k) - power, 1e-6, 1e3)
-    return float(f * sd * np.sqrt(2 * k))
+    return brentq(lambda e: test.power(e, n_total, alpha, k_groups=k) - power, 1e-6, 1e3)
+
+
+@functools.lru_cache(maxsize=None)
+def _rm_anova_f(k: int, n: int, alpha: float, power: float) -> float:
+    from scipy.optimize import brentq
+    from scipy.stats import f as f_dist
+    from scipy.stats import ncf
+
+    d1, d2 = k - 1, (k - 1) * (n - 1)
+    crit = f_dist.isf(alpha, d1, d2)
+    return brentq(lambda e: ncf.sf(crit, d1, d2, n * k * e * e) - power, 1e-6, 1e3)
+
+
+@functools.lru_cache(maxsize=None)
+def _ttest_d(n_a: int, n_b: int, alpha: float, power: float) -> float:
+    from statsmodels.stats.power import TTestIndPower
+
+    return TTestIndPower().solve_power(effect_size=None, nobs1=n_a, ratio=n_b / n_a, alpha=alpha,
+                                       power=power)
+
+
+@functools.lru_cache(maxsize=None)
+def _paired_d(n: int, alpha: float, power: float) -> float:
+    from statsmodels.stats.power import TTestPower
+
+    return TTestPower().solve_power(effect_size=None, nobs=n, alpha=alpha, power=power)
+
+
+def detectable_anova(k: int, n_total: int, sd: float, alpha: float, power: float = POWER) -> float:
+    """One-way ANOVA: the difference between two of k levels (others midway) detected with
+    `power` at `alpha`, n_total runs, residual sd `sd` (units of the measurement)."""
+    return float(_anova_f(int(k), int(n_total), float(alpha), float(power)) * sd * np.sqrt(2 * k))
 
 
 def detectable_rm_anova(k: int, n: int, sd: float, alpha: float, power: float = POWER) -> float:
@@ -91,31 +125,17 @@ def detectable_rm_anova(k: int, n: int, sd: float, alpha: float, power: float = 
 
     Power of F(k - 1, (k - 1)(n - 1)) with noncentrality n k f^2 (sphericity), solved for f.
     """
-    from scipy.optimize import brentq
-    from scipy.stats import f as f_dist
-    from scipy.stats import ncf
-
-    d1, d2 = k - 1, (k - 1) * (n - 1)
-    crit = f_dist.isf(alpha, d1, d2)
-    f = brentq(lambda e: ncf.sf(crit, d1, d2, n * k * e * e) - power, 1e-6, 1e3)
-    return float(f * sd * np.sqrt(2 * k))
+    return float(_rm_anova_f(int(k), int(n), float(alpha), float(power)) * sd * np.sqrt(2 * k))
 
 
 def detectable_ttest(n_a: int, n_b: int, sd: float, alpha: float, power: float = POWER) -> float:
     """Two-sample Student t: the difference of means detected with `power`, pooled sd `sd`."""
-    from statsmodels.stats.power import TTestIndPower
-
-    d = TTestIndPower().solve_power(effect_size=None, nobs1=n_a, ratio=n_b / n_a, alpha=alpha,
-                                    power=power)
-    return float(d * sd)
+    return float(_ttest_d(int(n_a), int(n_b), float(alpha), float(power)) * sd)
 
 
 def detectable_paired(n: int, sd_diff: float, alpha: float, power: float = POWER) -> float:
     """Paired t over n blocks: the mean difference detected with `power`, sd of the differences."""
-    from statsmodels.stats.power import TTestPower
-
-    d = TTestPower().solve_power(effect_size=None, nobs=n, alpha=alpha, power=power)
-    return float(d * sd_diff)
+    return float(_paired_d(int(n), float(alpha), float(power)) * sd_diff)
 
 
 # --- the tests ------------------------------------------------------------------------------
