@@ -267,11 +267,11 @@ def test_panels_state_the_detectable_difference_of_tests_that_are_not_significan
     stats.loc[(stats["measurement"] == "n_cells") & (stats["test"] == "anova"),
               "min_detectable"] = 22.0
     assert boxplot.detectable_text(stats, "n_cells") == \
-        "n.s., detectable at 80 % power: ANOVA ≥ 22, 2 pair(s) ≥ 31-47.5 (y units)"
+        "n.s. tests, 80 % power at Δ ≥ 22 (ANOVA), 31-47.5 (2 pairs)"
     assert boxplot.detectable_text(stats, "piv_velocity") == ""
     assert boxplot.detectable_text(stats.drop(columns="min_detectable"), "n_cells") == ""
     df, order = boxplot.prepare(summary, "Fmax")
     fig, ax = plt.subplots()
     boxplot.draw_panel(ax, df, stats, "Fmax", "n_cells", order)
-    assert "ANOVA ≥ 22" in ax.get_title() and ax.get_title().splitlines()[1].startswith("RM ANOVA")
+    assert "Δ ≥ 22 (ANOVA)" in ax.get_title() and ax.get_title().splitlines()[1].startswith("RM ANOVA")
     plt.close(fig)

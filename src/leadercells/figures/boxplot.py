@@ -88,8 +88,9 @@ def anova_text(stats_df: pd.DataFrame | None, measurement: str) -> tuple[str, fl
 
 
 def detectable_text(stats_df: pd.DataFrame | None, measurement: str) -> str:
-    """What the tests that are not significant could have detected at 80 % power, e.g.
-    'n.s. at 80 % power: ANOVA >= 2.1, pairs >= 3.0-3.4 (y units)', or '' if all are significant.
+    """What the tests that are not significant could have detected at 80 % power, in the y
+    axis' units, e.g. 'n.s. tests, 80 % power at Δ ≥ 2.1 (ANOVA), 3-3.4 (3 pairs)', or '' if every
+    test is significant.
 
     From the stats table's min_detectable column (absent in older tables: '')."""
     if stats_df is None or "min_detectable" not in getattr(stats_df, "columns", ()):
@@ -99,14 +100,15 @@ def detectable_text(stats_df: pd.DataFrame | None, measurement: str) -> str:
     if len(anova):
         v = _num(anova.iloc[0].get("min_detectable"))
         if math.isfinite(v):
-            parts.append(f"ANOVA ≥ {v:.3g}")
+            parts.append(f"{v:.3g} (ANOVA)")
     pw = pd.to_numeric(_rows(stats_df, measurement, "pairwise").get("min_detectable",
                                                                     pd.Series(dtype=float)),
                        errors="coerce").dropna()
     if len(pw):
         lo, hi = float(pw.min()), float(pw.max())
-        parts.append(f"{len(pw)} pair(s) ≥ {lo:.3g}" + (f"-{hi:.3g}" if hi > lo * 1.005 else ""))
-    return ("n.s., detectable at 80 % power: " + ", ".join(parts) + " (y units)") if parts else ""
+        parts.append(f"{lo:.3g}" + (f"-{hi:.3g}" if hi > lo * 1.005 else "")
+                     + f" ({len(pw)} pair{'s' if len(pw) > 1 else ''})")
+    return ("n.s. tests, 80 % power at Δ ≥ " + ", ".join(parts)) if parts else ""
 
 
 def significant_pairs(stats_df: pd.DataFrame | None, measurement: str,

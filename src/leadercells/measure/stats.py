@@ -178,7 +178,7 @@ def _anova_rm(wide: pd.DataFrame, measurement: str, alpha: float, note: str) -> 
     resid = (wide.sub(wide.mean(axis=1), axis=0).sub(wide.mean(axis=0), axis=1)
              + wide.to_numpy().mean()).to_numpy()                   # level x seed interaction
     if not reason and np.allclose(resid, 0, atol=1e-12 * max(1.0, np.abs(wide.to_numpy()).max())):
-        reason = "zero residual variance (every seed shifts every level alike): F undefined"
+        reason = "zero residual variance: F undefined"
     notes = "; ".join(n for n in (note, reason) if n)
     if reason:
         return _row(measurement, "anova", design=BLOCKED, note=notes)
