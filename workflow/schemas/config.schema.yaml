@@ -45,6 +45,9 @@ properties:
         maxItems: 2
       piv_interval: {type: number, exclusiveMinimum: 0, description: "h, displacement interval of the PIV field"}
       piv_grid: {type: number, exclusiveMinimum: 0, description: "um, PIV bin size"}
+      finger_depth: {type: number, exclusiveMinimum: 0, description: "um, a finger reaches this far beyond the local front (default 20)"}
+      finger_window: {type: number, exclusiveMinimum: 0, description: "um, diameter of the disc that opens the sheet into its local front (default 150)"}
+      contact_distance: {type: number, exclusiveMinimum: 0, description: "um, cells farther than this from the sheet are off it (default 35)"}
 
   experiments:
     description: "Each block fans out over substrate x grid x seeds (leadercells.experiments)."
@@ -180,6 +183,9 @@ $defs:
       record:
         description: "full: every record_interval; snapshots: 0, measure_time - piv_interval, measure_time (and hours)"
         enum: [full, snapshots]
+      common_random_numbers:
+        type: boolean
+        description: "default false: every grid point its own random streams; true: the same seed's runs share them at every level, and the statistics are blocked by seed"
       set:
         description: Fixed parameter overrides for every run of the block (names from leadercells.params.MODEL_KEYS).
         type: object
@@ -223,6 +229,7 @@ $defs:
     description: Model knobs (docs/model.md sections 2-8); config/README.md gives defaults and units.
     properties:
       neighbours: {enum: [sectors, delaunay]}
+      sector_frame: {enum: [lab, velocity, random], description: "where each cell's six sectors start"}
       r_cut: {$ref: "#/$defs/positive", description: "um, neighbour cutoff"}
       symmetric: {type: boolean}
       u1_sign: {enum: [-1, 1]}

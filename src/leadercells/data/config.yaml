@@ -9,6 +9,7 @@
 # written as fractions 'a/b' (e.g. dt: 1/60); they are parsed, never evaluated.
 model:
   neighbours: sectors          # sectors | delaunay
+  sector_frame: lab            # lab | velocity | random: where each cell's six sectors start
   r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
   symmetric: false             # symmetrise the sector-neighbour relation
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
@@ -57,4 +58,6 @@ analysis:
   band: [50.0, 100.0]          # um behind the border
   piv_interval: 0.16666666666666666   # h (10 min)
   piv_grid: 16.0               # um
-
+  finger_depth: 20.0           # um, a finger reaches this far beyond the local front (about one cell)
+  finger_window: 150.0         # um, width over which the border is smoothed into the local front
+  contact_distance: 35.0       # um, cells farther than this from the sheet count as off it
