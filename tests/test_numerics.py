@@ -113,6 +113,25 @@ def test_amplification_matches_the_linear_bound():
         abs(1 - (alpha + 2 * beta) * 0.03))
 
 
+def test_velocity_operator_is_the_simulators_split_and_has_the_known_modes():
+    p = lc.resolve_params(CONFIG, "33kPa")
+    a, b = p.alpha, p.beta
+    # two mutual neighbours and a lone cell: modes -alpha (together), -(alpha + 2 beta)
+    # (alternating) and -alpha (no neighbours, friction only)
+    nb = np.array([[1, -1], [0, -1], [-1, -1]])
+    L = nm.velocity_operator(nb, p)
+    np.testing.assert_allclose(L, [[-(a + b), b, 0], [b, -(a + b), 0], [0, 0, -a]])
+    assert nm.stiffest_rate(p) == pytest.approx(a + 2 * b)
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(L).real), [-(a + 2 * b), -a, -a])
+    # on an irregular graph, L v is what the simulator's force split gives: -c v + beta <v_j>
+    from leadercells.model import forces
+    rng = np.random.default_rng(3)
+    nb = np.array([[1, 2, -1], [0, -1, -1], [0, 1, 3], [-1, -1, -1], [3, 2, 0]])
+    v = rng.normal(size=(5, 2))
+    split = -forces.linear_rate(nb, p)[:, None] * v + b * forces.neighbour_mean_velocity(v, nb)
+    np.testing.assert_allclose(nm.velocity_operator(nb, p) @ v, split, rtol=1e-12)
+
+
 def test_growth_factor_and_stability_summary_on_fake_failure_traces():
     t = np.arange(1, 9) * 0.02
     v = 50.0 * 1.5 ** np.arange(8)

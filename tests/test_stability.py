@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import leadercells as lc
-from leadercells.simulate import stiffest_rate
+from leadercells.numerics import stiffest_rate
 from leadercells.state import State
 
 from conftest import CONFIG, quiet_overrides

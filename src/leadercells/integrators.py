@@ -3,7 +3,7 @@
 c: (N,) linear rate (1/h); R: (N, 2) the rest of the acceleration (um/h^2), evaluated at the
 start of the step with the noise of the step start. `rest_fn(x, v)` re-evaluates R at other
 (x, v) with neighbours, border and the end-of-step noise held fixed (used by `heun`).
-All return (x_new, v_new).
+All return (x_new, v_new). Their linear stability bounds are in `numerics.stability`.
 """
 
 from __future__ import annotations
@@ -58,12 +58,3 @@ def heun(x, v, c, R, dt: float, rest_fn: RestFn | None = None):
 
 SCHEMES = {"exponential": exponential, "euler_maruyama": euler_maruyama, "heun": heun}
 
-
-def stability_bound(scheme: str, lambda_max: float) -> float | None:
-    """Largest stable dt (h) of the linear part for a stiffest rate lambda_max (1/h), or None.
-
-    Euler and Heun on the real-negative axis: dt < 2 / lambda_max. Exponential: no linear bound.
-    """
-    if scheme in ("euler_maruyama", "heun"):
-        return 2.0 / lambda_max
-    return None

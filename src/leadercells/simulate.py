@@ -7,7 +7,6 @@ from __future__ import annotations
 import copy
 import sys
 import time as _time
-import warnings
 import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
@@ -22,6 +21,7 @@ from .model.density import local_density
 from .model.division import divide, dividing_cells
 from .model.neighbours import extend_for_division, find_neighbours
 from .model.seeding import seed_monolayer
+from .numerics.stability import check_time_step, stability_bound, stiffest_rate
 from .params import ConfigError, Params, resolve_params
 from .state import State
 
@@ -71,21 +71,6 @@ def coarse_noise(xi_fine: np.ndarray, m: int, dt_fine: float, tau: float) -> np.
     w = d ** (m - 1 - np.arange(m)) * k_f / k_c
     blocks = xi_fine[:K * m].reshape(K, m, *xi_fine.shape[1:])
     return np.tensordot(w, blocks, axes=([0], [1]))
-
-
-def stiffest_rate(p: Params) -> float:
-    """alpha + 2 beta (1/h): the largest eigenvalue of friction + alignment (MODEL.md section 8)."""
-    return p.alpha + 2.0 * p.beta
-
-
-def check_time_step(p: Params) -> None:
-    """Warn when dt exceeds the known linear stability bound of the scheme."""
-    bound = integrators.stability_bound(p.integrator, stiffest_rate(p))
-    if bound is not None and p.dt > bound:
-        warnings.warn(f"dt = {p.dt:.4g} h exceeds the {p.integrator} stability bound "
-                      f"2/(alpha + 2 beta) = {bound:.4g} h; expect a blow-up. Use dt <= "
-                      f"{0.9 * bound:.4g} h or integrator: exponential", RuntimeWarning,
-                      stacklevel=3)
 
 
 class _Clock:
@@ -291,7 +276,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
 def _raise_instability(p, step, t, disp, allowed, spacing, v_new, speed_trace):
     finite = np.isfinite(v_new)
     vmax = float(np.nanmax(np.abs(np.where(finite, v_new, np.nan)))) if finite.any() else np.nan
-    bound = integrators.stability_bound(p.integrator, stiffest_rate(p))
+    bound = stability_bound(p.integrator, stiffest_rate(p))
     if bound is not None and p.dt > 0.9 * bound:
         suggest = 0.9 * bound
         why = (f"dt exceeds the {p.integrator} stability bound 2/(alpha + 2 beta) = {bound:.4g} h")

@@ -1,7 +1,8 @@
 """Rule numerics_statistical: the seeds of one statistical setting, simulated and measured."""
 import json
 
-from leadercells.numerics import run_statistical_job, study_plan
+from leadercells.numerics import study_plan
+from leadercells.numerics.runners import run_statistical_job
 from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):
