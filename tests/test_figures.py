@@ -20,7 +20,7 @@ import xarray as xr
 from PIL import Image
 
 from leadercells.figures import boxplot, fig1, fig2, fig3, fig4
-from leadercells.measure import neighbour_stats
+from leadercells.measure import TABLE1_COLUMNS, neighbour_stats, table1
 from leadercells.figures.reference import (ReferenceValueError, default_reference,
                                            load_reference, validate_reference)
 
@@ -220,20 +220,24 @@ def test_fig2_fig3_fig4(tmp_path):
 
 
 # --------------------------------------------------------------------------- Fig 1, Table 1
-def test_fig1_table1_on_a_hexagonal_lattice(tmp_path):
+def test_table1_and_fig1_on_a_hexagonal_lattice(tmp_path):
     runs = {s: [synthetic_run(s, seed=k) for k in range(2)] for s in ("21kPa", "33kPa")}
     nc = tmp_path / "run.nc"
     runs["33kPa"][0].to_netcdf(nc)  # one run from a file, as the workflow passes them
     runs["33kPa"][0] = str(nc)
     png, pdf, csv = tmp_path / "fig1.png", tmp_path / "fig1.pdf", tmp_path / "table1.csv"
-    fig1.make(runs, str(png), str(pdf), str(csv))
+    paper = default_reference()["seeding"]
+    table1(runs, paper).to_csv(csv, index=False)             # as the table1 rule writes it
+    assert fig1.make(runs, str(png), str(pdf), str(csv)) == [str(png), str(pdf)]
     assert_figure(str(png), str(pdf))
+    with pytest.raises(ValueError, match="33kPa"):           # a table of other substrates
+        fig1.make(runs, str(png), str(pdf), pd.read_csv(csv).iloc[:1])
     # a flat list of runs (as the workflow passes them) is grouped by the substrate attribute
     flat = [r for rs in runs.values() for r in rs][::-1]
-    assert fig1.make(flat, str(png), str(pdf), str(csv)).equals(pd.read_csv(csv))
+    pd.testing.assert_frame_equal(table1(flat, paper), pd.read_csv(csv))
 
     table = pd.read_csv(csv)
-    assert list(table.columns) == fig1.TABLE1_COLUMNS
+    assert list(table.columns) == TABLE1_COLUMNS
     assert list(table["substrate"]) == ["21kPa", "33kPa"]
     row = table.set_index("substrate").loc["21kPa"]
     lattice = hex_disc(18.0, 90.0)

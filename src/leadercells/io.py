@@ -1,12 +1,17 @@
-"""Reading and writing run files (netCDF via xarray), whole or not at all."""
+"""Reading and writing outputs: run files (netCDF via xarray) and the one atomic writer that
+every output of the package and the workflow goes through (whole or not at all)."""
 
 from __future__ import annotations
 
+import contextlib
 import os
-import tempfile
+import secrets
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import pandas as pd
 import xarray as xr
+
 
 def encoding_for(ds: xr.Dataset) -> dict:
     """zlib compression for every variable; float32 fields stay float32."""
@@ -19,29 +24,60 @@ def encoding_for(ds: xr.Dataset) -> dict:
     return enc
 
 
-def publish(tmp: str, path: str | os.PathLike) -> None:
-    """Rename a finished temporary file onto `path` with the permissions of a new file (umask),
-    not mkstemp's 0600."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    os.replace(tmp, path)
+def temp_path(path: str | os.PathLike) -> str:
+    """A fresh hidden sibling of `path` that keeps its suffix (plotting libraries read the
+    format from it): '<folder>/.<stem>.<random>.tmp<suffix>'. Not created, so the writer
+    creates it with the permissions of any new file (umask), not mkstemp's 0600."""
+    head, tail = os.path.split(os.fspath(path))
+    stem, suffix = os.path.splitext(tail)
+    return os.path.join(head, f".{stem}.{secrets.token_hex(4)}.tmp{suffix}")
+
+
+@contextlib.contextmanager
+def atomic(*paths: str | os.PathLike) -> Iterator:
+    """The one writer of outputs, whole or not at all: yield temporary names for `paths` (one
+    name, or a list for several), then rename each onto its path if the block succeeds; on an
+    error, or if the block left a path unwritten (FileNotFoundError naming it), remove the
+    temporary files and write nothing. Folders are created.
+
+        with atomic("a.png", "a.pdf") as (png, pdf):
+            fig.savefig(png); fig.savefig(pdf)
+    """
+    if not paths:
+        raise TypeError("atomic: expected at least one output path")
+    temps = [temp_path(p) for p in paths]
+    for p in paths:
+        os.makedirs(os.path.dirname(os.path.abspath(p)), exist_ok=True)
+    try:
+        yield temps[0] if len(temps) == 1 else temps
+        for tmp, final in zip(temps, paths):
+            if not os.path.exists(tmp):
+                raise FileNotFoundError(f"{os.fspath(final)}: the writer finished without "
+                                        f"writing it")
+        for tmp, final in zip(temps, paths):
+            os.replace(tmp, final)
+    finally:
+        for tmp in temps:
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(tmp)
+
+
+def atomic_write(path: str | os.PathLike, write: Callable[[str], object]) -> Path:
+    """Call write(tmp) on a temporary name of `path`, then rename it onto `path` (`atomic`)."""
+    with atomic(path) as tmp:
+        write(tmp)
+    return Path(path)
+
+
+def write_csv(df: pd.DataFrame, path: str | os.PathLike) -> Path:
+    """`df.to_csv(path, index=False)`, atomically."""
+    return atomic_write(path, lambda tmp: df.to_csv(tmp, index=False))
 
 
 def write_dataset(ds: xr.Dataset, path: str | os.PathLike) -> Path:
-    """Write `ds` to `path` atomically: a temporary file in the same folder, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding_for(ds))
-        publish(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
-    return path
+    """Write `ds` to `path` atomically (`atomic`), zlib-compressed (`encoding_for`)."""
+    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4",
+                                                      encoding=encoding_for(ds)))
 
 
 def read_dataset(path: str | os.PathLike) -> xr.Dataset:

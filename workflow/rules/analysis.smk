@@ -51,3 +51,19 @@ rule boxplot:
         "../envs/leadercells.yaml"
     script:
         "../scripts/boxplot.py"
+
+
+rule table1:
+    """Table 1: per substrate, the seeding at 0 h (sector-neighbour distance and angle fits, disc
+    diameter, cell count) of the substrates runs beside the paper's Table 1 (measure.table1)."""
+    input:
+        runs=lambda wc: [run.path for run in experiment_runs(config, "substrates")],
+        reference=REFERENCE,
+    output:
+        table=report("results/figures/table1.csv", caption="../report/table1.rst", category="Figures"),
+    log:
+        "results/logs/analysis/table1.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/table1.py"

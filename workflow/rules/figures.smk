@@ -1,7 +1,7 @@
 # The paper's figures, each drawn by leadercells.figures.figN.make from the experiments it needs.
 # A figure is planned only if the config has all of its experiments.
 FIGURE_EXPERIMENTS = {
-    "fig1": ["substrates"],  # Fig 1 and Table 1: seeding statistics, the 16 h monolayer
+    "fig1": ["substrates"],  # Fig 1: seeding statistics (Table 1, rule table1), the 16 h monolayer
     "fig2": ["fmax_sweep", "fcable_sweep"],  # leader percentage over the Fmax and Fcable sweeps
     "fig3": ["substrates"],  # leader percentage, normalised area per substrate
     "fig4": ["substrates"],  # radial and PIV velocities, cell count per substrate
@@ -15,14 +15,14 @@ FIGURE_TARGETS = [
 
 
 rule fig1:
-    """Fig 1 (monolayer at 16 h, seeding distance and angle distributions) and Table 1."""
+    """Fig 1 (monolayer at 16 h, seeding distance and angle distributions with Table 1's fits)."""
     input:
         runs=lambda wc: [run.path for run in experiment_runs(config, "substrates")],
+        table="results/figures/table1.csv",
         reference=REFERENCE,
     output:
         png=report("results/figures/fig1.png", caption="../report/fig1.rst", category="Figures"),
         pdf="results/figures/fig1.pdf",
-        table=report("results/figures/table1.csv", caption="../report/table1.rst", category="Figures"),
     params:
         t=config["analysis"]["measure_time"],  # time of panel (a)
     log:

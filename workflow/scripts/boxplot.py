@@ -2,10 +2,9 @@
 import pandas as pd
 
 from leadercells.figures.boxplot import experiment_boxplot
-from wfutil import atomic, logged
+from wfutil import logged
 
 with logged(snakemake.log[0]):
     summary = pd.read_csv(snakemake.input.summary)
     stats = pd.read_csv(snakemake.input.stats)
-    with atomic(snakemake.output.png) as png:
-        experiment_boxplot(summary, stats, snakemake.params.group, png)
+    experiment_boxplot(summary, stats, snakemake.params.group, snakemake.output.png)  # atomic

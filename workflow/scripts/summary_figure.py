@@ -5,7 +5,7 @@ path each for a figure of one experiment, lists (in FIGURE_EXPERIMENTS order) fo
 """
 import importlib
 
-from wfutil import atomic, logged
+from wfutil import logged
 
 
 def paths(value):
@@ -14,6 +14,5 @@ def paths(value):
 
 with logged(snakemake.log[0]):
     figure = importlib.import_module(f"leadercells.figures.{snakemake.params.figure}")
-    with atomic(snakemake.output.png, snakemake.output.pdf) as (png, pdf):
-        figure.make(paths(snakemake.input.summaries), paths(snakemake.input.stats), png, pdf,
-                    snakemake.input.reference)
+    figure.make(paths(snakemake.input.summaries), paths(snakemake.input.stats),  # atomic
+                snakemake.output.png, snakemake.output.pdf, snakemake.input.reference)

@@ -1,12 +1,14 @@
-"""Helpers shared by the workflow scripts: a log file for everything a job prints, and atomic
-outputs (written under a temporary name in the same folder, renamed into place only once complete,
-so a killed job never leaves a partial file behind)."""
+"""Helpers shared by the workflow scripts: a log file for everything a job prints, and the
+package's one atomic writer (`leadercells.io.atomic`, `write_csv`: written under a temporary name
+in the same folder, renamed into place only once complete, so a killed job never leaves a partial
+file behind)."""
 
 import contextlib
 import logging
 import os
-import sys
 import traceback
+
+from leadercells.io import atomic, write_csv  # noqa: F401 (re-exported for the scripts)
 
 
 @contextlib.contextmanager
@@ -22,34 +24,3 @@ def logged(log_path):
         except BaseException:
             traceback.print_exc(file=log)
             raise
-
-
-def temp_name(path):
-    """A hidden sibling of `path` with the same suffix (plotting libraries read the format from it)."""
-    head, tail = os.path.split(os.fspath(path))
-    stem, suffix = os.path.splitext(tail)
-    return os.path.join(head, f".{stem}.tmp-{os.getpid()}{suffix}")
-
-
-@contextlib.contextmanager
-def atomic(*paths):
-    """Yield temporary names for `paths`; rename them all into place if the block succeeds."""
-    temps = [temp_name(p) for p in paths]
-    for p in paths:
-        os.makedirs(os.path.dirname(os.fspath(p)) or ".", exist_ok=True)
-    try:
-        yield temps[0] if len(temps) == 1 else temps
-        for tmp, final in zip(temps, paths):
-            if not os.path.exists(tmp):
-                raise FileNotFoundError(f"{final}: the job finished without writing it")
-            os.replace(tmp, final)
-    finally:
-        for tmp in temps:
-            with contextlib.suppress(FileNotFoundError):
-                os.remove(tmp)
-
-
-def write_csv(df, path):
-    """`df.to_csv(path, index=False)`, atomically."""
-    with atomic(path) as tmp:
-        df.to_csv(tmp, index=False)

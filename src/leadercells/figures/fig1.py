@@ -7,16 +7,15 @@
     with the fitted normal (model, black) and the Table 1 normal (paper, red dashed).
 (c) The same for the angle between neighbours.
 
-``table1.csv`` sets the model's seeding beside Table 1 (MODEL.md section 10, claim 11).
+Table 1 itself (the model's seeding beside the paper's, ``table1.csv``) is computed by
+``measure.table1``; panels (b) and (c) draw its fits.
 """
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 from matplotlib.collections import EllipseCollection
 from matplotlib.lines import Line2D
@@ -24,57 +23,9 @@ from scipy import stats as sps
 from scipy.spatial import cKDTree
 
 from leadercells import measure
-from leadercells.io import read_dataset
 
 from . import style
 from . import reference as refs
-
-DEFAULT_R_CUT = 35.0  # um, MODEL.md section 2
-
-TABLE1_COLUMNS = [
-    "substrate", "n_seeds",
-    "diameter_config_um", "diameter_border_um", "diameter_border_sd_um", "diameter_paper_um",
-    "n_cells_t0", "n_cells_config", "n_cells_paper",
-    "distance_mean_um", "distance_sd_um", "distance_mean_paper_um", "distance_sd_paper_um",
-    "angle_mean_deg", "angle_sd_deg", "angle_mean_paper_deg", "angle_sd_paper_deg",
-    "n_distances", "n_angles",
-]
-
-
-def _open(run) -> xr.Dataset:
-    """A run Dataset as given, or read from a netCDF path (docs/netcdf.md)."""
-    return run if isinstance(run, xr.Dataset) else read_dataset(run)
-
-
-def _runs_by_substrate(runs) -> dict[str, list[xr.Dataset]]:
-    """{substrate: [Dataset, ...]} from that mapping of paths/Datasets, or from a flat sequence of
-    runs grouped by their ``substrate`` attribute; each list sorted by the runs' ``seed``
-    attribute (stable, so runs without one keep their order)."""
-    if isinstance(runs, dict):
-        out = {str(s): [_open(r) for r in rs] for s, rs in runs.items()}
-    else:
-        out = {}
-        for r in runs:
-            ds = _open(r)
-            out.setdefault(str(ds.attrs.get("substrate", "unknown")), []).append(ds)
-    def seed(ds):
-        try:
-            return int(ds.attrs.get("seed"))
-        except (TypeError, ValueError):
-            return math.inf
-
-    return {s: sorted(rs, key=seed) for s, rs in out.items() if rs}
-
-
-def _params(ds: xr.Dataset) -> dict:
-    p = ds.attrs.get("params", {})
-    if isinstance(p, str):
-        try:
-            p = json.loads(p)
-        except ValueError:
-            p = {}
-    return p if isinstance(p, dict) else {}
-
 
 def _frame(ds: xr.Dataset, t: float) -> dict:
     """``measure.frame`` (alive cells of the frame nearest t), plus ``born`` (birth_time > 0)."""
@@ -193,54 +144,6 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     ax.indicate_inset_zoom(ax_zoom, edgecolor="black", linewidth=1.3, alpha=1.0)
 
 
-def _seeding(runs: list[xr.Dataset], r_cut: float) -> dict:
-    """Pooled t = 0 neighbour distances and angles and the border-polygon diameters of the runs."""
-    dists, angles, diam, counts = [], [], [], []
-    for ds in runs:
-        fr = _frame(ds, 0.0)
-        st = measure.neighbour_stats(fr["xy"], r_cut=r_cut)
-        dists.append(np.asarray(st["distances"], float).ravel())
-        angles.append(np.asarray(st["angles"], float).ravel())
-        diam.append(2.0 * math.sqrt(abs(measure.polygon_area(_border_loop(fr))) / math.pi))
-        counts.append(len(fr["xy"]))
-    d, a = np.concatenate(dists), np.concatenate(angles)
-    return {"distances": d[np.isfinite(d)], "angles": a[np.isfinite(a)],
-            "diameters": np.asarray(diam), "counts": np.asarray(counts)}
-
-
-def _fit(values: np.ndarray) -> tuple[float, float]:
-    if len(values) < 2:
-        return float("nan"), float("nan")
-    mu, sd = sps.norm.fit(values)
-    return float(mu), float(sd)
-
-
-def _table_row(substrate: str, runs: list[xr.Dataset], seeding: dict, paper: dict) -> dict:
-    params = _params(runs[0])
-    d_mu, d_sd = _fit(seeding["distances"])
-    a_mu, a_sd = _fit(seeding["angles"])
-    diam = seeding["diameters"][np.isfinite(seeding["diameters"])]
-    counts = seeding["counts"]
-    return {
-        "substrate": substrate,
-        "n_seeds": len(runs),
-        "diameter_config_um": float(params.get("diameter", np.nan)),
-        "diameter_border_um": float(diam.mean()) if len(diam) else np.nan,
-        "diameter_border_sd_um": float(diam.std(ddof=1)) if len(diam) > 1 else np.nan,
-        "diameter_paper_um": paper.get("diameter_um"),
-        "n_cells_t0": float(counts.mean()),
-        "n_cells_config": params.get("n_cells", np.nan),
-        "n_cells_paper": paper.get("n_cells"),
-        "distance_mean_um": d_mu, "distance_sd_um": d_sd,
-        "distance_mean_paper_um": paper.get("distance_mean_um"),
-        "distance_sd_paper_um": paper.get("distance_sd_um"),
-        "angle_mean_deg": a_mu, "angle_sd_deg": a_sd,
-        "angle_mean_paper_deg": paper.get("angle_mean_deg"),
-        "angle_sd_paper_deg": paper.get("angle_sd_deg"),
-        "n_distances": len(seeding["distances"]), "n_angles": len(seeding["angles"]),
-    }
-
-
 def _histogram(ax, values, fit, paper, bins, unit, n_seeds, noun):
     ax.hist(values, bins=bins, density=True, color="0.8", edgecolor="0.55", lw=0.4)
     grid = np.linspace(bins[0], bins[-1], 400)
@@ -260,29 +163,33 @@ def _histogram(ax, values, fit, paper, bins, unit, n_seeds, noun):
     ax.set_xlim(bins[0], bins[-1])
 
 
-def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=None,
-         t: float = 16.0, substrate_a: str = "21kPa", r_cut: float | None = None) -> pd.DataFrame:
-    """Write Fig. 1 (PNG at 200 dpi and PDF) and table1.csv, each atomically.
+def make(run_paths_by_substrate: dict, out_png, out_pdf, table=None, reference=None,
+         t: float = 16.0, substrate_a: str = "21kPa", r_cut: float | None = None) -> list[str]:
+    """Write Fig. 1 (PNG at 200 dpi and PDF, both or neither) from the runs and Table 1.
 
     run_paths_by_substrate: {substrate: [run .nc paths or Datasets, one per seed]}, or a flat
     list of runs (grouped by their ``substrate`` attribute); panel (a) shows the first run of
     ``substrate_a`` (else of the first substrate) at time ``t``, the run with the lowest seed.
-    reference: None (shipped defaults), a reference.yaml path or its dict (Table 1 values).
-    r_cut: sector-neighbour cutoff (um); default the runs' ``params`` r_cut, else 35.
-    Returns the Table 1 comparison as a DataFrame (the columns of TABLE1_COLUMNS).
+    table: Table 1 of the same runs (``measure.table1``; the table1.csv path or its DataFrame),
+    whose fits panels (b) and (c) draw; None computes it. reference: None (shipped defaults), a
+    reference.yaml path or its dict (Table 1 values). r_cut: sector-neighbour cutoff (um);
+    default the runs' ``params`` r_cut, else 35. Returns the paths written.
     """
     ref = refs.as_reference(reference)
-    runs = _runs_by_substrate(run_paths_by_substrate)
+    runs = measure.runs_by_substrate(run_paths_by_substrate)
     if not runs:
         raise ValueError("fig1.make: no runs given")
     order = style.order_levels(runs, "substrate")
     if r_cut is None:
-        r_cut = float(_params(runs[order[0]][0]).get("r_cut", DEFAULT_R_CUT))
-
-    seeding = {s: _seeding(runs[s], r_cut) for s in order}
+        r_cut = float(measure.run_params(runs[order[0]][0]).get("r_cut", measure.DEFAULT_R_CUT))
     paper = {s: ref["seeding"].get(s, {}) or {} for s in order}
-    table = pd.DataFrame([_table_row(s, runs[s], seeding[s], paper[s]) for s in order],
-                         columns=TABLE1_COLUMNS)
+    if table is None:
+        table = measure.table1(runs, paper, r_cut)
+    table = style.read_table(table).set_index("substrate")
+    missing = [s for s in order if s not in table.index]
+    if missing:
+        raise ValueError(f"fig1.make: Table 1 has no row for substrate(s) {missing}")
+    seeding = {s: measure.seeding_sample(runs[s], r_cut) for s in order}
 
     sub_a = substrate_a if substrate_a in runs else order[0]
     ncol = len(order)
@@ -301,7 +208,7 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=No
                              for s in order if len(seeding[s]["angles"])))
         a_bins = np.arange(0.0, 5.0 * math.ceil(a_max / 5.0) + 5.0, 5.0)
         for j, s in enumerate(order):
-            row = table.iloc[j]
+            row = table.loc[s]
             _histogram(axes[0, j], seeding[s]["distances"],
                        (row["distance_mean_um"], row["distance_sd_um"]),
                        (paper[s].get("distance_mean_um"), paper[s].get("distance_sd_um")),
@@ -327,6 +234,4 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table_csv, reference=No
             loc="outside lower center", ncols=3, frameon=False)
         fig.suptitle("Fig. 1 (reproduction): the monolayer at 16 h and the seeding statistics "
                      "at t = 0 h")
-        style.save_figure(fig, out_png, out_pdf)
-    style.write_csv(table, table_csv)
-    return table
+        return style.save_figure(fig, out_png, out_pdf)

@@ -1,4 +1,4 @@
-"""Shared look, labels and atomic writers for every figure.
+"""Shared look, labels and the figure writer for every figure.
 
 Figures are built on :class:`matplotlib.figure.Figure` objects (never pyplot), so no global
 backend or rcParams state is touched; rendering goes through Agg (PNG) and the PDF backend.
@@ -10,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import math
 import os
-import tempfile
 from collections.abc import Iterable, Iterator
 
 import matplotlib
@@ -21,7 +20,7 @@ import matplotlib.figure  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from ..io import publish  # noqa: E402
+from ..io import atomic  # noqa: E402
 
 DPI = 200
 
@@ -97,36 +96,15 @@ def new_figure(figsize: tuple[float, float]) -> matplotlib.figure.Figure:
     return matplotlib.figure.Figure(figsize=figsize, layout="constrained")
 
 
-def _atomic(path: str, write) -> str:
-    """Call write(tmp_path) on a temp file in path's folder, then os.replace it onto path."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    base, ext = os.path.splitext(os.path.basename(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{base}.", suffix=f".tmp{ext}", dir=folder)
-    os.close(fd)
-    try:
-        write(tmp)
-        publish(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(tmp)
-        raise
-    return path
-
-
 def save_figure(fig: matplotlib.figure.Figure, out_png: str, out_pdf: str | None = None,
                 dpi: int = DPI) -> list[str]:
-    """Write the figure as PNG (at ``dpi``) and optionally PDF, each atomically. Returns the paths."""
-    written = [_atomic(out_png, lambda tmp: fig.savefig(tmp, format="png", dpi=dpi))]
-    if out_pdf is not None:
-        written.append(_atomic(out_pdf, lambda tmp: fig.savefig(tmp, format="pdf", dpi=dpi)))
-    return written
-
-
-def write_csv(df: pd.DataFrame, path: str) -> str:
-    """Write a DataFrame as CSV atomically."""
-    return _atomic(path, lambda tmp: df.to_csv(tmp, index=False))
+    """Write the figure as PNG (at ``dpi``) and optionally PDF, both or neither
+    (``leadercells.io.atomic``). Returns the paths."""
+    paths = [os.fspath(out_png)] + ([os.fspath(out_pdf)] if out_pdf is not None else [])
+    with atomic(*paths) as temps:
+        for tmp, fmt in zip([temps] if len(paths) == 1 else temps, ("png", "pdf")):
+            fig.savefig(tmp, format=fmt, dpi=dpi)
+    return paths
 
 
 def read_table(table) -> pd.DataFrame:

@@ -19,11 +19,23 @@ from .observables import (
     polygon_area,
     radial_velocity,
 )
-from .seeding_stats import neighbour_angles, neighbour_stats, sector_neighbours
+from .seeding_stats import (
+    DEFAULT_R_CUT,
+    TABLE1_COLUMNS,
+    neighbour_angles,
+    neighbour_stats,
+    run_params,
+    runs_by_substrate,
+    sector_neighbours,
+    seeding_sample,
+    substrate_order,
+    table1,
+)
 from .stats import anova_bonferroni, stats_table
 
 __all__ = [
-    "anova_bonferroni", "band_mask", "border_polygon", "distance_to_polyline", "frame", "frame_index",
+    "DEFAULT_R_CUT", "TABLE1_COLUMNS", "run_params", "runs_by_substrate", "seeding_sample",
+    "substrate_order", "table1", "anova_bonferroni", "band_mask", "border_polygon", "distance_to_polyline", "frame", "frame_index",
     "frame_times", "leader_percentage", "measure_run", "neighbour_angles", "neighbour_stats",
     "normalised_area", "piv_field", "piv_velocity", "points_in_polygon", "polygon_area",
     "radial_velocity", "sector_neighbours", "stats_table",

@@ -1,4 +1,5 @@
-"""Table 1 / Fig 1b-c statistics: nearest-sector-neighbour distances and angles of one frame.
+"""Table 1 / Fig 1b-c statistics: nearest-sector-neighbour distances and angles of one frame,
+and Table 1 of a set of runs (`table1`: the model's seeding beside the paper's).
 
 Sector neighbours (MODEL.md section 2, the paper's rule): around each cell the plane is cut into six
 lab-frame 60-degree sectors [0, 60), [60, 120), ..., [300, 360) degrees (direction from the cell to
@@ -12,10 +13,31 @@ degrees) are assigned by floating-point rounding; real configurations are not af
 
 from __future__ import annotations
 
+import json
+import math
+import re
+from collections.abc import Iterable, Mapping
+
 import numpy as np
+import pandas as pd
+import xarray as xr
 from scipy.stats import norm
 
 from .. import geometry
+from ..io import read_dataset
+from .observables import border_polygon, frame, polygon_area
+
+DEFAULT_R_CUT = 35.0  # um, the sector-neighbour cutoff of the default parameters
+
+#: The columns of table1.csv: per substrate, the model's seeding (t = 0) beside Table 1.
+TABLE1_COLUMNS = [
+    "substrate", "n_seeds",
+    "diameter_config_um", "diameter_border_um", "diameter_border_sd_um", "diameter_paper_um",
+    "n_cells_t0", "n_cells_config", "n_cells_paper",
+    "distance_mean_um", "distance_sd_um", "distance_mean_paper_um", "distance_sd_paper_um",
+    "angle_mean_deg", "angle_sd_deg", "angle_mean_paper_deg", "angle_sd_paper_deg",
+    "n_distances", "n_angles",
+]
 
 
 def sector_neighbours(xy: np.ndarray, r_cut: float = 35.0, return_distance: bool = False):
@@ -73,3 +95,128 @@ def neighbour_stats(xy: np.ndarray, r_cut: float = 35.0) -> dict:
     return {"distance_mean": dm, "distance_sd": ds, "angle_mean": am, "angle_sd": asd,
             "distances": distances, "angles": angles,
             "n_cells": int(idx.shape[0]), "n_full_cells": int(angles.size // 6)}
+
+
+# ---------------------------------------------------------------------------------------------
+# Table 1 of a set of runs
+
+
+def _open(run) -> xr.Dataset:
+    """A run Dataset as given, or read from a netCDF path (docs/netcdf.md)."""
+    return run if isinstance(run, xr.Dataset) else read_dataset(run)
+
+
+def runs_by_substrate(runs) -> dict[str, list[xr.Dataset]]:
+    """{substrate: [Dataset, ...]} from that mapping of paths/Datasets, or from a flat sequence of
+    runs grouped by their ``substrate`` attribute; each list sorted by the runs' ``seed``
+    attribute (stable, so runs without one keep their order)."""
+    if isinstance(runs, Mapping):
+        out = {str(s): [_open(r) for r in rs] for s, rs in runs.items()}
+    else:
+        out = {}
+        for r in runs:
+            ds = _open(r)
+            out.setdefault(str(ds.attrs.get("substrate", "unknown")), []).append(ds)
+
+    def seed(ds):
+        try:
+            return int(ds.attrs.get("seed"))
+        except (TypeError, ValueError):
+            return math.inf
+
+    return {s: sorted(rs, key=seed) for s, rs in out.items() if rs}
+
+
+def run_params(ds: xr.Dataset) -> dict:
+    """The run's parameters (attrs ``params``, JSON), {} if absent or unreadable."""
+    p = ds.attrs.get("params", {})
+    if isinstance(p, str):
+        try:
+            p = json.loads(p)
+        except ValueError:
+            p = {}
+    return p if isinstance(p, dict) else {}
+
+
+def substrate_order(substrates: Iterable[str]) -> list[str]:
+    """Substrates by stiffness ('9.4kPa' < '21kPa' < '33kPa') when every name is '<number>kPa',
+    else in the order given."""
+    names = list(dict.fromkeys(substrates))
+    kpa = [re.fullmatch(r"\s*([0-9.]+)\s*kPa\s*", s) for s in names]
+    if names and all(kpa):
+        return [s for _, s in sorted(zip((float(m.group(1)) for m in kpa), names))]
+    return names
+
+
+def seeding_sample(runs: Iterable[xr.Dataset], r_cut: float) -> dict:
+    """Pooled t = 0 sector-neighbour distances (um) and angles (degrees) of the runs, and each
+    run's border-polygon diameter (um, of the polygon's area) and cell count."""
+    dists, angles, diam, counts = [], [], [], []
+    for ds in runs:
+        fr = frame(ds, 0.0)
+        st = neighbour_stats(fr["xy"], r_cut=r_cut)
+        dists.append(np.asarray(st["distances"], float).ravel())
+        angles.append(np.asarray(st["angles"], float).ravel())
+        loop = border_polygon(fr["xy"], fr["border_rank"])
+        diam.append(2.0 * math.sqrt(abs(polygon_area(loop)) / math.pi))
+        counts.append(len(fr["xy"]))
+    d, a = np.concatenate(dists), np.concatenate(angles)
+    return {"distances": d[np.isfinite(d)], "angles": a[np.isfinite(a)],
+            "diameters": np.asarray(diam), "counts": np.asarray(counts)}
+
+
+def _fit(values: np.ndarray) -> tuple[float, float]:
+    if len(values) < 2:
+        return float("nan"), float("nan")
+    mu, sd = norm.fit(values)
+    return float(mu), float(sd)
+
+
+def _table_row(substrate: str, runs: list[xr.Dataset], seeding: dict, paper: Mapping) -> dict:
+    params = run_params(runs[0])
+    d_mu, d_sd = _fit(seeding["distances"])
+    a_mu, a_sd = _fit(seeding["angles"])
+    diam = seeding["diameters"][np.isfinite(seeding["diameters"])]
+    counts = seeding["counts"]
+    return {
+        "substrate": substrate,
+        "n_seeds": len(runs),
+        "diameter_config_um": float(params.get("diameter", np.nan)),
+        "diameter_border_um": float(diam.mean()) if len(diam) else np.nan,
+        "diameter_border_sd_um": float(diam.std(ddof=1)) if len(diam) > 1 else np.nan,
+        "diameter_paper_um": paper.get("diameter_um"),
+        "n_cells_t0": float(counts.mean()),
+        "n_cells_config": params.get("n_cells", np.nan),
+        "n_cells_paper": paper.get("n_cells"),
+        "distance_mean_um": d_mu, "distance_sd_um": d_sd,
+        "distance_mean_paper_um": paper.get("distance_mean_um"),
+        "distance_sd_paper_um": paper.get("distance_sd_um"),
+        "angle_mean_deg": a_mu, "angle_sd_deg": a_sd,
+        "angle_mean_paper_deg": paper.get("angle_mean_deg"),
+        "angle_sd_paper_deg": paper.get("angle_sd_deg"),
+        "n_distances": len(seeding["distances"]), "n_angles": len(seeding["angles"]),
+    }
+
+
+def table1(runs, paper: Mapping | None = None, r_cut: float | None = None) -> pd.DataFrame:
+    """Table 1 of the runs: per substrate (`substrate_order`), the model's seeding at t = 0
+    beside the paper's, one row each with the columns of TABLE1_COLUMNS.
+
+    runs: {substrate: [run .nc paths or Datasets, one per seed]}, or a flat list of runs
+    (grouped by their ``substrate`` attribute). paper: {substrate: {diameter_um, n_cells,
+    distance_mean_um, distance_sd_um, angle_mean_deg, angle_sd_deg}} (Table 1 of the paper;
+    missing values are left empty). r_cut: sector-neighbour cutoff (um); default the first run's
+    ``params`` r_cut, else 35. Distances and angles are pooled over seeds and fitted with a
+    normal (maximum likelihood); the diameter is that of the border polygon's area, mean and sd
+    over seeds; n_cells_t0 is the mean cell count at t = 0.
+    """
+    by_sub = runs_by_substrate(runs)
+    if not by_sub:
+        raise ValueError("table1: no runs given")
+    order = substrate_order(by_sub)
+    if r_cut is None:
+        r_cut = float(run_params(by_sub[order[0]][0]).get("r_cut", DEFAULT_R_CUT))
+    paper = paper or {}
+    rows = [_table_row(s, by_sub[s], seeding_sample(by_sub[s], r_cut), paper.get(s) or {})
+            for s in order]
+    return pd.DataFrame(rows, columns=TABLE1_COLUMNS)

@@ -1,0 +1,49 @@
+"""The one atomic writer (leadercells.io.atomic): every output whole or not at all."""
+
+import os
+
+import pandas as pd
+import pytest
+
+from leadercells import io
+
+
+def listing(folder):
+    return sorted(os.listdir(folder))
+
+
+def test_outputs_appear_together_with_the_umask_permissions(tmp_path):
+    a, b = tmp_path / "sub" / "a.csv", tmp_path / "sub" / "b.txt"
+    with io.atomic(a, b) as (ta, tb):
+        assert ta.endswith(".csv") and os.path.dirname(ta) == str(a.parent)  # suffix kept
+        for t in (ta, tb):
+            open(t, "w").write("x")
+        assert not a.exists() and not b.exists()            # nothing published mid-block
+    assert listing(a.parent) == ["a.csv", "b.txt"]           # and no temporary file left
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (a.stat().st_mode & 0o777) == 0o666 & ~umask      # not mkstemp's 0600
+
+
+def test_a_failing_or_incomplete_writer_leaves_the_old_file_and_no_temporary(tmp_path):
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    a.write_text("old")
+    with pytest.raises(RuntimeError):
+        with io.atomic(a, b) as (ta, tb):
+            open(ta, "w").write("new")
+            raise RuntimeError("killed")
+    assert a.read_text() == "old" and listing(tmp_path) == ["a.csv"]
+    with pytest.raises(FileNotFoundError, match="b.csv"):   # b never written: a is not published
+        with io.atomic(a, b) as (ta, tb):
+            open(ta, "w").write("new")
+    assert a.read_text() == "old" and listing(tmp_path) == ["a.csv"]
+
+
+def test_write_csv_and_atomic_write(tmp_path):
+    df = pd.DataFrame({"x": [1.5, 2.0], "name": ["a", "b"]})
+    out = io.write_csv(df, tmp_path / "t.csv")
+    pd.testing.assert_frame_equal(pd.read_csv(out), df)
+    assert io.atomic_write(tmp_path / "u.txt", lambda tmp: open(tmp, "w").write("u")).read_text() == "u"
+    with pytest.raises(ValueError):
+        io.atomic_write(tmp_path / "v.txt", lambda tmp: int("not a number"))
+    assert listing(tmp_path) == ["t.csv", "u.txt"]
