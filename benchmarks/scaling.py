@@ -24,15 +24,16 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+import leadercells as lc  # noqa: E402
+from leadercells.numerics.cost import step_cost  # noqa: E402
+
+CONFIG = lc.load_config(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                     "config", "config.yaml"))
 
 
 def one(n: int, steps: int, repeats: int) -> dict:
-    sys.path.insert(0, HERE)
-    from step_cost import step_cost
-
     over = {"seed_min_distance": 0.7} if n >= 30000 else {}
-    res = step_cost(n, steps, repeats, **over)
+    res = step_cost(n, steps, repeats, config=CONFIG, **over)
     res["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return res
 

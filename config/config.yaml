@@ -17,7 +17,6 @@ model:
   bending: true                # Eq 5 bending force on/off
   border_edge_max: 45.0        # um, alpha-shape edge length for border detection (= r_cut)
   division_distance: 5.0       # um, daughter separation
-  division_clock: poisson      # poisson
   clip_density_ratio: false    # clip rho/rho0 to [0, 1] inside sigma(rho)
   dt: 0.016666666666666666     # h (1 min)
   integrator: exponential      # exponential | euler_maruyama | heun
@@ -121,4 +120,4 @@ numerics:
     measurements: [leader_pct_border, normalised_area, radial_velocity, piv_velocity, n_cells, detached_pct]
     significance: 0.05         # Bonferroni over the measurements
   order_fit: {min_ratio: 4, max_dt: 1/24}    # dt range of the observed-order fits (x smallest dt, h)
-  step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # benchmarks/step_cost.py
+  step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # leadercells.numerics.cost (benchmarks/step_cost.py)

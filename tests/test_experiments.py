@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from leadercells import ConfigError
+from leadercells import ConfigError, load_config, resolve_params
 from leadercells.experiments import (
     expand_experiments,
     experiment_runs,
@@ -167,6 +167,15 @@ def bad(config, match, **changes):
     block = {k: v for k, v in block.items() if v is not None}
     with pytest.raises(ConfigError, match=match):
         validate_experiments(with_block(config, "beta_21kPa", block))
+
+
+def test_a_removed_model_key_is_refused_with_the_reason(config):
+    cfg = copy.deepcopy(config)
+    cfg["model"]["division_clock"] = "poisson"
+    with pytest.raises(ConfigError, match=r"model\.division_clock: removed: .*Delete the key"):
+        load_config(cfg)
+    with pytest.raises(ConfigError, match=r"^division_clock: removed"):
+        resolve_params(config, "33kPa", {"division_clock": "poisson"})
 
 
 def test_unknown_experiment_key(config):

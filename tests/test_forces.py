@@ -1,4 +1,4 @@
-"""Forces: Eq 2 zero, invariances, the contour forces, the OU noise, alignment."""
+"""Forces: Eq 2 zero, invariances, the contour forces, the OU noise, the friction + alignment split."""
 
 import numpy as np
 import pytest
@@ -108,13 +108,19 @@ def test_ou_update_stationary_variance_and_correlation():
     assert corr == pytest.approx(np.exp(-40 * dt / tau), abs=0.02)
 
 
-def test_alignment_pulls_towards_neighbour_mean():
+def test_friction_and_alignment_split_adds_up_to_eq1():
+    """-c_i v_i + beta <v_j> (the split the simulator integrates) is friction plus the Vicsek
+    term (beta/N_i) sum_j (v_j - v_i), worked by hand on three cells."""
     p = params()
-    v = np.array([[1.0, 0.0], [3.0, 0.0], [0.0, 0.0]])
-    nb = np.array([[1, -1], [0, 2], [-1, -1]])
-    a = forces.alignment(v, nb, p)
-    np.testing.assert_allclose(a, [[p.beta * 2, 0], [p.beta * (0.5 - 3), 0], [0, 0]])
-    np.testing.assert_allclose(forces.linear_rate(nb, p), [p.alpha + p.beta] * 2 + [p.alpha])
+    a, b = p.alpha, p.beta
+    v = np.array([[1.0, 0.0], [3.0, -2.0], [0.0, 4.0]])
+    nb = np.array([[1, -1], [0, 2], [-1, -1]])          # 0 <- 1; 1 <- 0, 2; 2 has none
+    np.testing.assert_allclose(forces.linear_rate(nb, p), [a + b, a + b, a])
+    np.testing.assert_allclose(forces.neighbour_mean_velocity(v, nb), [[3, -2], [0.5, 2], [0, 0]])
+    split = -forces.linear_rate(nb, p)[:, None] * v + b * forces.neighbour_mean_velocity(v, nb)
+    np.testing.assert_allclose(split, [[-a * 1 + b * (3 - 1), b * (-2 - 0)],
+                                       [-a * 3 + b * (0.5 - 3), -a * -2 + b * (2 + 2)],
+                                       [0, -a * 4]])
 
 
 def test_coarse_noise_reproduces_the_fine_ou_path():

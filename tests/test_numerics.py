@@ -132,6 +132,22 @@ def test_velocity_operator_is_the_simulators_split_and_has_the_known_modes():
     np.testing.assert_allclose(nm.velocity_operator(nb, p) @ v, split, rtol=1e-12)
 
 
+def test_step_cost_scales_the_disc_and_reports_every_part_of_the_loop():
+    from leadercells.numerics.cost import scaled, step_cost_report
+    p = lc.resolve_params(CONFIG, "33kPa")
+    assert scaled(p.n_cells, "33kPa", CONFIG)["diameter"] == pytest.approx(p.diameter)
+    assert scaled(4 * p.n_cells, "33kPa", CONFIG, dt=0.01) == {
+        "n_cells": 4 * p.n_cells, "diameter": pytest.approx(2 * p.diameter), "dt": 0.01}
+    parts = ("neighbours", "density", "border", "forces", "integrator", "division", "recording")
+    lines = []
+    rows = step_cost_report([60, 120], 3, 2, "33kPa", CONFIG, out=lines.append)
+    assert len(lines) == 4 and lines[1].split() == ["N", *parts, "total"]
+    assert lines[3].split()[0] == "120"
+    for row, n in zip(rows, (60, 120)):
+        assert row["n"] == n and tuple(row)[1:] == (*parts, "total")
+        assert 0 < sum(row[k] for k in parts) <= 1.05 * row["total"]   # the parts add up
+
+
 def test_growth_factor_and_stability_summary_on_fake_failure_traces():
     t = np.arange(1, 9) * 0.02
     v = 50.0 * 1.5 ** np.arange(8)

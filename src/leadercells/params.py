@@ -27,7 +27,6 @@ _CHOICES = {
     "neighbours": ("sectors", "delaunay"),
     "cable_direction": ("outward", "inward"),
     "curvature_method": ("circle", "tangent"),
-    "division_clock": ("poisson",),
     "integrator": ("exponential", "euler_maruyama", "heun"),
     "density_method": ("grid", "pairs"),
     "border_method": ("band", "full"),
@@ -82,7 +81,6 @@ class Params:
     bending: bool = _f(True, "include the Eq 5 bending force")
     border_edge_max: float = _f(45.0, "um, alpha-shape edge length for the border", 0.0, True)
     division_distance: float = _f(5.0, "um, separation of two daughters", 0.0, True)
-    division_clock: str = _f("poisson", "poisson (probability dt/T(rho) per step)")
     clip_density_ratio: bool = _f(False, "clip rho/rho0 to [0, 1] in sigma(rho)")
     dt: float = _f(1.0 / 60.0, "h, time step", 0.0, True)
     integrator: str = _f("exponential", "exponential | euler_maruyama | heun")
@@ -109,6 +107,11 @@ SUBSTRATE_KEYS = ("diameter", "n_cells", "U0", "A0", "U1", "A1", "U2", "A2", "U3
                   "tau", "beta", "T0", "kappa", "Fcable", "Fmax", "Hmax", "sigma0", "sigma1",
                   "rho0", "sigma_G")
 MODEL_KEYS = tuple(FIELDS)
+#: Keys an older config may still set, with why they went: refused with that reason.
+REMOVED_KEYS = {
+    "division_clock": "removed: nothing read it; division is always the Eq 7 clock (probability "
+                      "dt/T(rho) per step). Delete the key",
+}
 _TYPES = {"float": float, "int": int, "bool": bool, "str": str}
 
 
@@ -119,6 +122,8 @@ def _type_of(name: str) -> type:
 def coerce(name: str, value: Any, where: str = "") -> Any:
     """Check and convert one parameter value; raise ConfigError naming the key otherwise."""
     key = f"{where}{name}"
+    if name in REMOVED_KEYS:
+        raise ConfigError(f"{key}: {REMOVED_KEYS[name]}")
     if name not in FIELDS:
         raise ConfigError(f"{key}: unknown parameter (expected one of: {', '.join(MODEL_KEYS)})")
     kind = _type_of(name)

@@ -2,7 +2,6 @@
 # leadercells.numerics.study_plan: pathwise groups (one job per substrate x seed: every scheme x dt
 # of the ladder and every shortcut variant on one shared noise path), statistical jobs (one per
 # setting x group of seeds), the step-cost benchmark, then the tables and the two figures.
-import os
 import re
 
 from leadercells.numerics import job_fingerprint, study_plan
@@ -77,11 +76,10 @@ rule numerics_statistical:
 
 
 rule numerics_step_cost:
-    """benchmarks/step_cost.py: median ms per step by part for the configured sizes."""
+    """numerics.cost (as benchmarks/step_cost.py): median ms per step by part for the configured sizes."""
     output:
         txt="results/numerics/step_cost.txt",
     params:
-        script=os.path.join(workflow.basedir, "benchmarks", "step_cost.py"),
         options=lambda wc: config["numerics"].get("step_cost", {}),
     log:
         "results/logs/numerics/step_cost.log",

@@ -235,7 +235,6 @@ $defs:
       bending: {type: boolean}
       border_edge_max: {$ref: "#/$defs/positive", description: "um"}
       division_distance: {$ref: "#/$defs/positive", description: "um"}
-      division_clock: {enum: [poisson]}
       clip_density_ratio: {type: boolean}
       dt: {$ref: "#/$defs/positive", description: "h"}
       integrator: {enum: [exponential, euler_maruyama, heun]}

@@ -1,17 +1,12 @@
-"""Rule numerics_step_cost: benchmarks/step_cost.py with the configured sizes, into a text file."""
-import contextlib
-import importlib.util
-
+"""Rule numerics_step_cost: leadercells.numerics.cost (as benchmarks/step_cost.py) with the
+configured sizes, on the workflow's config, into a text file."""
+from leadercells.numerics.cost import step_cost_report
 from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):
     opts = snakemake.params.options
-    argv = ["--sizes", *map(str, opts.get("sizes", [400, 1000, 3000])),
-            "--repeats", str(opts.get("repeats", 3)), "--steps", str(opts.get("steps", 30))]
-    print("benchmarks/step_cost.py", " ".join(argv), flush=True)
-    spec = importlib.util.spec_from_file_location("step_cost", snakemake.params.script)
-    step_cost = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(step_cost)
     with atomic(snakemake.output.txt) as tmp, open(tmp, "w") as fh:
-        with contextlib.redirect_stdout(fh):
-            step_cost.main(argv)
+        step_cost_report(opts.get("sizes", [400, 1000, 3000]), int(opts.get("steps", 30)),
+                         int(opts.get("repeats", 3)), config=snakemake.config,
+                         out=lambda line: (print(line, file=fh, flush=True),
+                                           print(line, flush=True)))

@@ -8,9 +8,8 @@ Two levels, freud-style:
 * Dataset functions (``frame``, ``measure_run``) read an ``xarray.Dataset`` that follows
   ``docs/netcdf.md`` and hand plain arrays to the functions above.
 
-This module never imports the simulator. It does not import ``leadercells.geometry`` either (that
-file was being written at the same time): the shoelace area, polyline distance and point-in-polygon
-test it needs are small private functions here.
+This module never imports the simulator. The shoelace area, polyline distance and point-in-polygon
+test come from ``leadercells.geometry``, the base layer the simulator also uses (re-exported here).
 
 Units: positions um, velocities um/h, times h, areas um^2.
 """

@@ -26,7 +26,7 @@ def interaction_magnitude(r: np.ndarray, p: Params) -> np.ndarray:
 
 
 def equilibrium_distance(p: Params) -> float:
-    """The zero of Eq 2 between repulsion and attraction (um), found by bisection."""
+    """The zero of Eq 2 between repulsion and attraction (um): bracketed on a grid, then brentq."""
     from scipy.optimize import brentq
 
     r = np.linspace(0.5, 100.0, 2000)
@@ -96,16 +96,13 @@ def neighbour_mean_velocity(v: np.ndarray, neighbours) -> np.ndarray:
     return s
 
 
-def alignment(v: np.ndarray, neighbours, p: Params) -> np.ndarray:
-    """Vicsek alignment (beta/N_i) sum_j (v_j - v_i), (N, 2) um/h^2."""
-    has = (neighbour_count(neighbours) > 0)[:, None]
-    return p.beta * has * (neighbour_mean_velocity(v, neighbours) - v)
-
-
 def linear_rate(neighbours, p: Params) -> np.ndarray:
     """(N,) rate c_i (1/h) of the part of Eq 1 linear in v_i: friction + alignment self-term.
 
-    dv_i/dt = -c_i v_i + beta <v_j> + ..., with c_i = alpha + beta [N_i > 0].
+    dv_i/dt = -c_i v_i + beta <v_j> + ..., with c_i = alpha + beta [N_i > 0]. Friction and the
+    Vicsek alignment (beta/N_i) sum_j (v_j - v_i) of Eq 1 are split this way, -c_i v_i here and
+    beta <v_j> (`neighbour_mean_velocity`) in R, so that the exponential integrator takes the
+    self-term exactly.
     """
     return p.alpha + p.beta * (neighbour_count(neighbours) > 0)
 

@@ -69,8 +69,9 @@ def symmetrise(nb: np.ndarray) -> np.ndarray:
 def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None):
     """(N, K) neighbour indices padded with -1, and the (possibly rebuilt) cache.
 
-    Pass cache=None to build from scratch. The cache must be dropped (None) when cells are added
-    or removed; division appends cells, so the simulator rebuilds after any division.
+    Pass cache=None to build from scratch. After a division the simulator keeps the cache valid
+    with `extend_for_division` (no rebuild); a cache built for another number of cells, or one
+    whose cells moved more than half the skin since its build, is rebuilt here.
     """
     n = len(x)
     if p.neighbours == "delaunay":

@@ -42,11 +42,12 @@ One module per concern:
   `linear_growth`, `amplification`, `growth_factor`, `failure_info`);
 * `tables`: the tables from the jobs' rows (`build_tables`, `settings_table`, `orders_table`,
   `stability_summary`);
-* `runners`: the jobs that call the simulator (`run_pathwise_group`, `run_statistical_job`).
+* `runners`: the jobs that call the simulator (`run_pathwise_group`, `run_statistical_job`);
+* `cost`: the cost of one step by part against N (`step_cost`, `step_cost_report`).
 
 The first four are pure (no simulation) and sit below the simulator, which reads its stability
-bound from `stability`; they are re-exported here. `runners` sits at the run layer and is
-imported as `leadercells.numerics.runners`.
+bound from `stability`; they are re-exported here. `runners` and `cost` sit at the run layer
+(they import the simulator) and are imported as `leadercells.numerics.runners` / `.cost`.
 Units: um, h.
 """
 
