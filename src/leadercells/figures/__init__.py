@@ -1,6 +1,6 @@
 """The paper's figures from the measurement tables and run files (seaborn/matplotlib, Agg).
 
-fig1.make (monolayer at 16 h, seeding statistics, table1.csv), fig2.make (Fmax/Fcable sweeps),
+fig1.make (monolayer at 16 h, seeding statistics drawn from table1.csv), fig2.make (Fmax/Fcable sweeps),
 fig3.make (leaders, area per substrate), fig4.make (velocities, cell counts per substrate),
 boxplot.experiment_boxplot (any experiment's measurements), reference.load_reference
 (config/reference.yaml: the experiment's values, the paper's red markers). Every figure is
