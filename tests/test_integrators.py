@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from leadercells import integrators
+from leadercells.numerics.stability import stability_bound
 
 C = np.array([0.0, 1e-9, 0.7, 21.3, 121.3])      # 1/h: no friction, tiny, slow, alpha, alpha + 2 beta
 X0 = np.array([[0.0, 0.0], [1.0, -2.0], [3.0, 4.0], [-5.0, 0.5], [10.0, 10.0]])    # um
@@ -70,7 +71,7 @@ def test_observed_order_on_a_linear_ode(name, order):
 def test_stability_bound_of_the_explicit_schemes():
     # dv/dt = -lambda v: Euler's factor 1 - lambda dt leaves [-1, 1] at dt = 2 / lambda
     lam = 121.3
-    bound = integrators.stability_bound("euler_maruyama", lam)
+    bound = stability_bound("euler_maruyama", lam)
     assert bound == pytest.approx(2 / lam)
     for scheme in ("euler_maruyama", "heun"):
         for dt, grows in ((0.98 * bound, False), (1.02 * bound, True)):
@@ -79,4 +80,4 @@ def test_stability_bound_of_the_explicit_schemes():
                 x, v = integrators.SCHEMES[scheme](x, v, np.array([lam]), np.zeros((1, 2)), dt,
                                                    lambda x, v: np.zeros((1, 2)))
             assert (np.abs(v).max() > 1) == grows, (scheme, dt)
-    assert integrators.stability_bound("exponential", lam) is None
+    assert stability_bound("exponential", lam) is None

@@ -242,7 +242,6 @@ $defs:
       bending: {type: boolean}
       border_edge_max: {$ref: "#/$defs/positive", description: "um"}
       division_distance: {$ref: "#/$defs/positive", description: "um"}
-      division_clock: {enum: [poisson]}
       clip_density_ratio: {type: boolean}
       dt: {$ref: "#/$defs/timestep"}
       integrator: {enum: [exponential, euler_maruyama, heun]}

@@ -4,11 +4,10 @@ import pandas as pd
 
 from leadercells.figures.boxplot import DEFAULT_MEASUREMENTS, experiment_boxplot
 from leadercells.measure.morphology import TESTED
-from wfutil import atomic, logged
+from wfutil import logged
 
 with logged(snakemake.log[0]):
     summary = pd.read_csv(snakemake.input.summary)
     stats = pd.read_csv(snakemake.input.stats)
-    with atomic(snakemake.output.png) as png:
-        experiment_boxplot(summary, stats, snakemake.params.group, png,
-                           measurements=DEFAULT_MEASUREMENTS + TESTED)
+    experiment_boxplot(summary, stats, snakemake.params.group, snakemake.output.png,  # atomic
+                       measurements=DEFAULT_MEASUREMENTS + TESTED)

@@ -22,7 +22,6 @@ model:
   bending: true                # Eq 5 bending force on/off
   border_edge_max: 45.0        # um, alpha-shape edge length for border detection (= r_cut)
   division_distance: 5.0       # um, daughter separation
-  division_clock: poisson      # poisson
   clip_density_ratio: false    # clip rho/rho0 to [0, 1] inside sigma(rho)
   dt: 0.016666666666666666     # h (1 min)
   integrator: exponential      # exponential | euler_maruyama | heun
