@@ -1,5 +1,6 @@
 # leadercells workflow: simulate every run of every experiment, measure each at analysis.measure_time,
-# tabulate and test each experiment, draw the paper's figures. docs/workflow.md explains it;
+# tabulate and test each experiment, find the leader and division events of the substrate runs,
+# draw the paper's figures. docs/workflow.md explains it;
 # config/README.md documents every config key.
 #
 #   snakemake --cores 2                      # everything (or --profile workflow/profiles/default)
@@ -36,6 +37,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/events.smk"
 include: "workflow/rules/numerics.smk"
 
 
@@ -50,4 +52,5 @@ rule all:
             table=["summary.csv", "stats.csv", "boxplot.png"],
         ),
         FIGURE_TARGETS,
+        EVENTS_TARGETS,
         NUMERICS_TARGETS,

@@ -53,6 +53,20 @@ analysis:
   band: [50.0, 100.0]          # um behind the border
   piv_interval: 0.16666666666666666   # h (10 min)
   piv_grid: 16.0               # um
+  events:                      # leader onsets and divisions of the substrates experiment (docs/events.md)
+    leader_min_duration: 0.25  # h a cell must stay a leader for its first frame to be an onset
+    origin_lag: 2.0            # h before onset at which the origin (border or interior) is read
+    map_radius: 100.0          # um, radius of the event maps
+    map_grid: 10.0             # um, spacing of the event-map points
+    onset_lags_min: [-120, -60, -30, -15, 0]   # min from onset
+    division_lags_min: [-60, -30, -15, 5]      # min from the last frame showing the mother
+    controls_per_event: 3      # controls drawn (seeded) per event
+    onset_control_window: 2.0  # h: an onset control does not lead within this either way
+    division_control_window: 1.0   # h: a division control neither divides nor is born within this
+    edge_width: 50.0           # um from the border: edge part of the map disc
+    site_radius: 20.0          # um, the division site disc
+    bootstrap: 1000            # resamples of whole runs for the 95 % intervals
+    seed: 0                    # of the controls and the bootstrap
 
 # Experiments: each block fans out over substrate x grid x seeds.
 experiments:

@@ -242,7 +242,8 @@ def test_schema_and_readme_cover_every_parameter():
     assert set(defs["substrate_keys"]["properties"]) == set(SUBSTRATE_KEYS)
     assert set(defs["model_keys"]["properties"]) | set(SUBSTRATE_KEYS) == set(MODEL_KEYS)
     readme = (ROOT / "config" / "README.md").read_text()
-    keys = (set(MODEL_KEYS) | set(schema["properties"]["analysis"]["properties"])
+    analysis = schema["properties"]["analysis"]["properties"]
+    keys = (set(MODEL_KEYS) | set(analysis) | set(analysis["events"]["properties"])
             | set(defs["experiment"]["properties"]))
     missing = sorted(k for k in keys if f"| `{k}` |" not in readme)
     assert not missing, f"config/README.md does not document {missing}"
@@ -273,7 +274,8 @@ def _documented(cell: str):
 
 def test_readme_defaults_are_the_shipped_values(config):
     rows = _readme_rows((ROOT / "config" / "README.md").read_text())
-    for key, value in {**config["model"], **config["analysis"]}.items():
+    analysis = {k: v for k, v in config["analysis"].items() if k != "events"}
+    for key, value in {**config["model"], **analysis, **config["analysis"]["events"]}.items():
         assert _documented(rows[key][1]) == value, f"config/README.md: default of {key}"
     substrates = list(config["substrates"])  # the table's columns, in this order
     for key in config["substrates"][substrates[0]]:

@@ -173,5 +173,25 @@ def test_tiny_workflow_end_to_end(tmp_path):
     table1 = pd.read_csv(figures / "table1.csv")
     assert len(table1) >= 1 and len(table1.columns) >= 2
 
+    # The event analyses of the substrate runs (docs/events.md).
+    import xarray as xr
+
+    from leadercells.measure.events import EVENT_TABLE_COLUMNS, ONSET_COLUMNS, DIVISION_COLUMNS
+
+    onsets = pd.read_csv(work / "results" / "events" / "leader_onsets.csv")
+    divisions = pd.read_csv(work / "results" / "events" / "divisions.csv")
+    assert list(onsets.columns) == ONSET_COLUMNS and list(divisions.columns) == DIVISION_COLUMNS
+    assert len(divisions) > 0 and set(divisions["substrate"]) == {"9.4kPa", "21kPa", "33kPa"}
+    assert set(onsets["origin"]) <= {"border", "interior"}
+    table = pd.read_csv(figures / "events.csv")
+    assert list(table.columns) == EVENT_TABLE_COLUMNS
+    assert set(table["quantity"]) == {"order_100um", "order_edge", "order_interior", "density_behind",
+                                      "divergence_site", "divergence_ring"}
+    with xr.open_dataset(work / "results" / "events" / "maps.nc") as maps:
+        assert maps["order"].dims == ("event", "substrate", "lag", "group", "v", "u")
+        assert list(maps["lag"].values) == [-120, -60, -30, -15, 0, 5]
+        assert int(maps["n_events"].sel(event="division", lag=5.0, group="event").sum()) > 0
+    assert (work / "results" / "benchmarks" / "events" / "events.tsv").stat().st_size > 0
+
     # No temporary file of an atomic write is left behind.
     assert not [p for p in (work / "results").rglob(".*tmp*")]

@@ -45,6 +45,37 @@ properties:
         maxItems: 2
       piv_interval: {type: number, exclusiveMinimum: 0, description: "h, displacement interval of the PIV field"}
       piv_grid: {type: number, exclusiveMinimum: 0, description: "um, PIV bin size"}
+      events:
+        description: "Leader onsets and divisions of the substrates experiment (docs/events.md)."
+        type: object
+        additionalProperties: false
+        required: [leader_min_duration, origin_lag, map_radius, map_grid, onset_lags_min,
+                   division_lags_min, controls_per_event, onset_control_window,
+                   division_control_window, edge_width, site_radius, bootstrap, seed]
+        properties:
+          leader_min_duration: {type: number, exclusiveMinimum: 0, description: "h a cell must stay a leader for an onset"}
+          origin_lag: {type: number, exclusiveMinimum: 0, description: "h before onset at which the origin is read"}
+          map_radius: {type: number, exclusiveMinimum: 0, description: "um, radius of the event maps"}
+          map_grid: {type: number, exclusiveMinimum: 0, description: "um, spacing of the map points"}
+          onset_lags_min:
+            description: "min from onset"
+            type: array
+            items: {type: number}
+            minItems: 1
+            uniqueItems: true
+          division_lags_min:
+            description: "min from the last frame showing the mother"
+            type: array
+            items: {type: number}
+            minItems: 1
+            uniqueItems: true
+          controls_per_event: {type: integer, minimum: 1, description: "controls per event"}
+          onset_control_window: {type: number, exclusiveMinimum: 0, description: "h either way without leading"}
+          division_control_window: {type: number, exclusiveMinimum: 0, description: "h either way without division or birth"}
+          edge_width: {type: number, exclusiveMinimum: 0, description: "um from the border: the edge part of the map"}
+          site_radius: {type: number, exclusiveMinimum: 0, description: "um, the division site disc"}
+          bootstrap: {type: integer, minimum: 1, description: "resamples of whole runs"}
+          seed: {type: integer, minimum: 0, description: "seed of the controls and the bootstrap"}
 
   experiments:
     description: "Each block fans out over substrate x grid x seeds (leadercells.experiments)."

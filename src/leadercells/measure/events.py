@@ -699,7 +699,7 @@ def analyse_files(paths: list, names: list, cfg: dict, processes: int = 1) -> di
     if processes > 1 and len(jobs) > 1:
         import multiprocessing as mp
 
-        with mp.get_context("spawn").Pool(min(processes, len(jobs))) as pool:
+        with mp.get_context("fork").Pool(min(processes, len(jobs))) as pool:
             results = pool.map(_analyse_file, jobs, chunksize=1)
     else:
         results = [_analyse_file(j) for j in jobs]

@@ -1,0 +1,40 @@
+# Leader onsets, divisions and the fields around them (docs/events.md), over every run of the
+# `substrates` experiment (full records): planned only if the config has that experiment.
+from leadercells.measure.events import event_config
+
+EVENTS_TARGETS = []
+if "substrates" in EXPERIMENTS:
+    try:  # a bad analysis.events block stops here, before any job, naming the key
+        event_config(config["analysis"])
+    except ValueError as err:
+        raise WorkflowError(f"config: {err}") from None
+    EVENTS_TARGETS = [
+        "results/events/leader_onsets.csv",
+        "results/events/divisions.csv",
+        "results/events/maps.nc",
+        "results/figures/events.csv",
+    ]
+
+
+rule events:
+    """Every leader onset and division of the substrate runs, their event-frame maps (mean over
+    events and over controls, per substrate and lag) and the event-minus-control table."""
+    input:
+        runs=lambda wc: [run.path for run in experiment_runs(config, "substrates")],
+    output:
+        onsets="results/events/leader_onsets.csv",
+        divisions="results/events/divisions.csv",
+        maps="results/events/maps.nc",
+        table=report("results/figures/events.csv", caption="../report/events.rst", category="Figures"),
+    params:
+        analysis=config["analysis"],
+        names=lambda wc: [run.name for run in experiment_runs(config, "substrates")],
+    log:
+        "results/logs/events/events.log",
+    benchmark:
+        "results/benchmarks/events/events.tsv"
+    threads: 2
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/events.py"

@@ -1,0 +1,14 @@
+"""Rule events: leader onsets, divisions and their maps over the substrate runs (docs/events.md)."""
+from leadercells.io import write_dataset
+from leadercells.measure.events import analyse_files, event_config
+from wfutil import logged, write_csv
+
+with logged(snakemake.log[0]):
+    cfg = event_config(snakemake.params.analysis)
+    out = analyse_files(list(snakemake.input.runs), list(snakemake.params.names), cfg,
+                        processes=snakemake.threads)
+    print(f"{len(out['leader_onsets'])} onsets, {len(out['divisions'])} divisions", flush=True)
+    write_csv(out["leader_onsets"], snakemake.output.onsets)
+    write_csv(out["divisions"], snakemake.output.divisions)
+    write_csv(out["events"], snakemake.output.table)
+    write_dataset(out["maps"], snakemake.output.maps)
