@@ -163,8 +163,10 @@ def test_event_frame_puts_a_cell_moving_outward_at_the_centre_pointing_up():
     np.testing.assert_allclose(maps["divergence"][0][inside], 2 * k, rtol=1e-3)
     assert np.isnan(maps["divergence"][0, 0, 0])   # corner of the map: beyond 100 um
     pts, e_u, e_v = ev.event_frame((1.0, 2.0), (0.0, 3.0), np.array([-10.0, 0.0, 10.0]))
-    np.testing.assert_allclose(e_v, [0, 1]) and np.testing.assert_allclose(e_u, [1, 0])
-    np.testing.assert_allclose(pts[2, 1], [1.0, 12.0]) and np.testing.assert_allclose(pts[1, 2], [11.0, 2.0])
+    np.testing.assert_allclose(e_v, [0, 1])
+    np.testing.assert_allclose(e_u, [1, 0])
+    np.testing.assert_allclose(pts[2, 1], [1.0, 12.0])   # v = +10: up
+    np.testing.assert_allclose(pts[1, 2], [11.0, 2.0])   # u = +10: right
 
 
 def test_sample_bins_picks_the_containing_bin():
@@ -263,3 +265,37 @@ def test_event_config_names_the_bad_key():
 def test_uneven_frames_are_refused():
     with pytest.raises(ValueError, match="evenly spaced"):
         ev.even_spacing(np.array([0.0, 1.8333, 2.0]))
+
+
+def test_representative_is_the_event_closest_to_the_mean_with_every_lag():
+    lags = [-30.0, 0.0]
+
+    def result(values, n_lags):
+        rows = [("onset", e, "event", lag) for e, n in enumerate(n_lags) for lag in lags[:n]]
+        maps = np.concatenate([np.zeros((0, 3, 3), np.float32)]
+                              + [np.full((n, 3, 3), v, dtype=np.float32) for v, n in zip(values, n_lags)])
+        return {"samples": pd.DataFrame(rows, columns=["event", "index", "group", "lag"]),
+                "select": {"onset": maps}}
+
+    mean = np.full((2, 3, 3), 0.5)
+    # run 0: maps 0.0 and 1.0; run 1: 0.45 but one lag only, then 0.6 (the pick), then 0.4 (closer
+    # but with one lag only)
+    results = [result([0.0, 1.0], [2, 2]), result([0.45, 0.6, 0.4], [1, 2, 1])]
+    assert ev._example(results, {}, "onset", mean, lags) == (1, 1)
+    results[1]["select"]["onset"][1:3] = np.nan   # its maps empty: the tie 0.0 / 1.0 goes to run 0
+    assert ev._example(results, {}, "onset", mean, lags) == (0, 0)
+    assert ev._example([result([], [])], {}, "onset", mean, lags) is None
+
+
+def test_shipped_event_config_and_schema_agree():
+    import yaml
+
+    from conftest import CONFIG, ROOT
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    events = schema["properties"]["analysis"]["properties"]["events"]
+    assert set(events["required"]) == set(events["properties"]) == set(ev.EVENT_KEYS)
+    cfg = ev.event_config(yaml.safe_load(CONFIG.read_text())["analysis"])
+    assert cfg["onset_lags_min"] == [-120, -60, -30, -15, 0] and cfg["division_lags_min"] == [-60, -30, -15, 5]
+    assert list(ev.lag_axis(cfg)) == [-120, -60, -30, -15, 0, 5]
+    assert ev.map_axis(cfg).size == 21 and ev.map_axis(cfg)[0] == -100.0
