@@ -83,7 +83,7 @@ def test_dry_run_plans_every_default_job(tmp_path):
     assert jobs["simulate"] == 132  # 3 substrates x 6 + 10 Fmax x 6 + 9 Fcable x 6
     for rule in ("summary", "stats", "boxplot"):
         assert jobs[rule] == 3, rule
-    for rule in ("fig1", "fig2", "fig3", "fig4", "all"):
+    for rule in ("fig1", "fig2", "fig3", "fig4", "events", "all"):
         assert jobs[rule] == 1, rule
 
 

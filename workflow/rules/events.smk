@@ -27,7 +27,8 @@ rule events:
         maps="results/events/maps.nc",
         table=report("results/figures/events.csv", caption="../report/events.rst", category="Figures"),
     params:
-        analysis=config["analysis"],
+        # only what the analysis reads: a new measure_time or band does not rerun it
+        analysis={k: config["analysis"].get(k) for k in ("piv_interval", "piv_grid", "events")},
         names=lambda wc: [run.name for run in experiment_runs(config, "substrates")],
     log:
         "results/logs/events/events.log",
