@@ -11,6 +11,7 @@ from snakemake.utils import min_version, validate
 import leadercells
 from leadercells.experiments import expand_experiments, validate_experiments
 from leadercells.numerics import validate_numerics
+from leadercells.variants import validate_variants
 
 min_version("9.0")
 
@@ -23,6 +24,7 @@ configfile: "config/config.yaml"
 validate(config, "workflow/schemas/config.schema.yaml")
 try:
     validate_experiments(config)
+    validate_variants(config)  # the variant study (snakemake --cores 2 variants)
     if "numerics" in config:  # the numerics study (docs/numerics.md)
         validate_numerics(config)
 except leadercells.ConfigError as err:
@@ -37,6 +39,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/numerics.smk"
+include: "workflow/rules/variants.smk"
 
 
 rule all:

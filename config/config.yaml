@@ -76,6 +76,43 @@ experiments:
     set: {Fmax: 1900.0}
     grid: {Fcable: [100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0, 900.0]}
 
+# The variant study (docs/reproduction.md): every open choice of the model run through the same
+# scenes and scored on claims 1-6 and 11 and on the monolayer's look at 16 h. Not part of the
+# default run: `snakemake --cores 2 variants`. Each choice is a set of model overrides ({} = the
+# defaults above); each (choice, scene) pair is an experiment variants/<choice>/<scene>.
+variants:
+  seeds: 3
+  hours: 16.0
+  record: snapshots
+  scenes:
+    substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
+    fmax: {substrate: 33kPa, set: {Fcable: 800.0}, grid: {Fmax: [1600.0, 2500.0]}}
+    fcable: {substrate: 33kPa, set: {Fmax: 1900.0}, grid: {Fcable: [100.0, 900.0]}}
+  choices:
+    default: {}
+    delaunay: {neighbours: delaunay}
+    symmetric: {symmetric: true}
+    cable_inward: {cable_direction: inward}
+    u1_printed: {u1_sign: 1}
+    stencil2: {curvature_stencil: 2}
+    stencil3: {curvature_stencil: 3}
+    tangent: {curvature_method: tangent}
+    smooth3: {curvature_smoothing: 3}
+    edge35_rcut35: {border_edge_max: 35.0, r_cut: 35.0}
+    edge35_rcut45: {border_edge_max: 35.0}
+    edge45_rcut35: {r_cut: 35.0}
+    F0_200: {F0: 200.0}
+    F0_400: {F0: 400.0}
+    flat_eps_0.005: {cable_flat_eps: 0.005}
+    flat_eps_0.01: {cable_flat_eps: 0.01}
+  score:                       # sanity limits (docs/reproduction.md gives their reasons)
+    min_fingers: 1.0           # fingers per sheet, mean over seeds, on every substrate
+    max_off_sheet_pct: 2.0     # % of cells off the main sheet at analysis.contact_distance
+    max_psi6: 0.15             # global |<psi6>|; a disordered sheet of ~600 cells is near 0.05
+    max_facet: 0.06            # six-fold facet measure of the outline
+    area_range: [1.3, 3.5]     # A(16 h)/A(0) on every substrate
+    alpha: 0.05
+
 # The numerics study (docs/numerics.md): speed against accuracy of the time step, the integrator
 # and the step shortcuts, planned like the experiments; outputs in results/numerics/ and
 # results/figures/{speed_accuracy,stability}.png. Time steps are hours, as numbers or fractions

@@ -24,6 +24,7 @@ __all__ = [
     "RECORD_MODES",
     "Run",
     "expand_experiments",
+    "experiment_block",
     "experiment_runs",
     "factors",
     "find_run",
@@ -37,6 +38,8 @@ __all__ = [
     "snapshot_times",
     "substrates_of",
     "validate_experiments",
+    "variant_blocks",
+    "variant_experiment",
 ]
 
 #: Keys an experiment block may have (`set` and `grid` are optional).
@@ -106,9 +109,45 @@ def _run_name(substrate: str, grid: Mapping, seed: int) -> str:
     return "_".join(parts)
 
 
+def variant_experiment(choice: str, scene: str) -> str:
+    """The experiment name of one (choice, scene) pair of the variant study: `variants/{choice}/{scene}`."""
+    return f"variants/{choice}/{scene}"
+
+
+def variant_blocks(config: Mapping) -> dict:
+    """The variant study's (choice, scene) pairs as experiment blocks (see leadercells.variants).
+
+    Each block is the scene (substrate, set, grid) with the study's seeds, hours and record and the
+    choice's overrides merged into `set:` (the choice wins; leadercells.variants.validate_variants
+    refuses a choice key that is also a grid key of the scene).
+    """
+    study = config.get("variants") or {}
+    out = {}
+    for choice, overrides in (study.get("choices") or {}).items():
+        for scene, sc in (study.get("scenes") or {}).items():
+            block = {"substrate": sc["substrate"], "seeds": study["seeds"], "hours": study["hours"],
+                     "record": study.get("record", "snapshots"),
+                     "set": {**dict(sc.get("set") or {}), **dict(overrides or {})}}
+            if sc.get("grid"):
+                block["grid"] = dict(sc["grid"])
+            out[variant_experiment(choice, scene)] = block
+    return out
+
+
+def experiment_block(config: Mapping, experiment: str) -> Mapping:
+    """The block of a named experiment: one of `experiments:`, or a variant-study pair."""
+    blocks = config.get("experiments") or {}
+    if experiment in blocks:
+        return blocks[experiment]
+    variants = variant_blocks(config)
+    if experiment in variants:
+        return variants[experiment]
+    raise KeyError(f"no experiment named {experiment!r} (experiments: {', '.join(blocks)})")
+
+
 def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
     """The runs of one experiment block: substrate x grid x seed, in that nesting order."""
-    block = config["experiments"][experiment]
+    block = experiment_block(config, experiment)
     fixed = dict(block.get("set") or {})
     runs = []
     for substrate in substrates_of(block):
@@ -181,7 +220,7 @@ def factors(config: Mapping, experiment: str) -> list[str]:
 
     'substrate' if the block names more than one, then the grid keys in order.
     """
-    block = config["experiments"][experiment]
+    block = experiment_block(config, experiment)
     out = ["substrate"] if len(substrates_of(block)) > 1 else []
     return out + list(block.get("grid") or {})
 
@@ -208,7 +247,7 @@ def level_label(run: Run, config: Mapping) -> str:
 
 def meta_columns(config: Mapping, experiment: str) -> list[str]:
     """The identifying (non-measurement) columns of `results/{experiment}/summary.csv`."""
-    block = config["experiments"][experiment]
+    block = experiment_block(config, experiment)
     cols = ["experiment", "substrate", "seed", "run"] + list(block.get("grid") or {})
     if group_column(config, experiment) == "level":
         cols.append("level")

@@ -7,14 +7,19 @@ from leadercells.experiments import (
     find_run,
     group_column,
     run_fingerprint,
+    variant_experiment,
 )
+from leadercells.measure.claims import SANITY_DEFAULTS
+from leadercells.variants import variant_experiments, variant_names
 
 EXPERIMENTS = list(config["experiments"])
+# The variant study's (choice, scene) pairs run through the same simulate and summary rules.
+ALL_EXPERIMENTS = EXPERIMENTS + variant_experiments(config)
 # The experimental values drawn on Figs 1-4 (leadercells.figures.reference): an input of the
 # figure rules, so editing it redraws them.
 REFERENCE = "config/reference.yaml"
 
 
 wildcard_constraints:
-    experiment="|".join(re.escape(e) for e in EXPERIMENTS),
+    experiment="|".join(re.escape(e) for e in ALL_EXPERIMENTS),
     name=r"[^/]+",

@@ -53,6 +53,48 @@ properties:
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties: {$ref: "#/$defs/experiment"}
 
+  variants:
+    description: "The variant study (docs/reproduction.md; leadercells.variants): each choice through each scene. Not part of the default run: snakemake --cores 2 variants."
+    type: object
+    additionalProperties: false
+    required: [seeds, hours, scenes, choices]
+    properties:
+      seeds: {type: integer, minimum: 1, description: "runs per condition of every scene"}
+      hours: {type: number, exclusiveMinimum: 0, description: "h simulated"}
+      record: {enum: [full, snapshots]}
+      scenes:
+        description: "scene -> substrate, set:, grid: (an experiment block without seeds/hours/record); substrates, fmax and fcable are required"
+        type: object
+        required: [substrates, fmax, fcable]
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [substrate]
+          properties:
+            substrate: {$ref: "#/$defs/experiment/properties/substrate"}
+            set: {$ref: "#/$defs/experiment/properties/set"}
+            grid: {$ref: "#/$defs/experiment/properties/grid"}
+      choices:
+        description: "choice -> model-parameter overrides ({} = the config's defaults)"
+        type: object
+        minProperties: 1
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties:
+          type: [object, "null"]
+          additionalProperties: {$ref: "#/$defs/level"}
+      score:
+        description: "sanity limits of the scores (leadercells.measure.claims.SANITY_DEFAULTS)"
+        type: object
+        additionalProperties: false
+        properties:
+          min_fingers: {$ref: "#/$defs/nonnegative"}
+          max_off_sheet_pct: {$ref: "#/$defs/nonnegative"}
+          max_psi6: {$ref: "#/$defs/nonnegative"}
+          max_facet: {$ref: "#/$defs/nonnegative"}
+          area_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+          alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+
   numerics:
     description: "The numerics study (docs/numerics.md; leadercells.numerics.study_plan). Time steps in h: numbers or fractions 'a/b'."
     type: object

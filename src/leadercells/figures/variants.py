@@ -1,0 +1,115 @@
+"""The variant study's figures: scores as a heat map, and the 16 h monolayers of the best choices.
+
+`heatmap(scores, out_png, out_pdf)`: one row per choice (as ranked in scores.csv), one column per
+claim (green reproduced, yellow partly, grey not), then the morphology columns (per-substrate
+means, coloured by whether the sanity limit holds) and the score.
+`frames(runs_by_choice, choices, out_png, out_pdf, t)`: the 16 h frame of each named choice and
+substrate (seed 0) side by side, cells drawn at their size, leaders magenta, border loop black.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..io import read_dataset
+from ..measure import observables as measure
+from . import style
+from .fig1 import _cell_colours, _cell_diameter, _draw_cells, _frame
+
+VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0}
+VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no"}
+
+#: morphology column stem -> (label, format, passes(value, limits))
+MORPHOLOGY = {
+    "n_fingers": ("fingers", "{:.1f}", lambda v, lim: v >= lim["min_fingers"]),
+    "off_sheet_pct": ("off sheet %", "{:.1f}", lambda v, lim: v < lim["max_off_sheet_pct"]),
+    "psi6": ("|<psi6>|", "{:.2f}", lambda v, lim: v <= lim["max_psi6"]),
+    "facet": ("facet", "{:.3f}", lambda v, lim: v <= lim["max_facet"]),
+    "normalised_area": ("area", "{:.2f}", lambda v, lim: lim["area_range"][0] <= v <= lim["area_range"][1]),
+}
+
+
+def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | None = None,
+            n_seeds: int | None = None) -> list[str]:
+    from matplotlib.colors import ListedColormap
+
+    scores = style.read_table(scores)
+    claims = [c for c in scores.columns if c.startswith("claim") and not c.endswith("_p")]
+    morph = [(stem, s) for stem in MORPHOLOGY for s in style.SUBSTRATE_ORDER
+             if f"{stem}_{s}" in scores.columns]
+    n, m = len(scores), len(claims) + len(morph) + 1
+    with style.style():
+        fig = style.new_figure((max(8.0, 0.42 * m + 2.5), 0.32 * n + 2.2))
+        ax = fig.add_subplot(1, 1, 1)
+        grid = np.full((n, m), np.nan)
+        text = np.full((n, m), "", dtype=object)
+        for i, (_, r) in enumerate(scores.iterrows()):
+            for j, c in enumerate(claims):
+                grid[i, j] = VERDICT_VALUE.get(r[c], np.nan)
+                p = r.get(f"{c}_p", np.nan)
+                text[i, j] = VERDICT_SHORT.get(r[c], "?") + ("" if pd.isna(p) else f"\n{p:.2g}")
+            for k, (stem, s) in enumerate(morph):
+                v = r[f"{stem}_{s}"]
+                ok = MORPHOLOGY[stem][2](v, limits) if np.isfinite(v) else False
+                grid[i, len(claims) + k] = 1.0 if ok else 0.0
+                text[i, len(claims) + k] = MORPHOLOGY[stem][1].format(v)
+            grid[i, -1] = 1.0 if r["sane"] else 0.0
+            text[i, -1] = f"{r['score']:g}"
+        cmap = ListedColormap(["#d9d9d9", "#fee391", "#a1d99b"])
+        ax.imshow(np.where(np.isnan(grid), 0, np.round(grid * 2) / 2), cmap=cmap, vmin=0, vmax=1,
+                  aspect="auto")
+        for i in range(n):
+            for j in range(m):
+                ax.text(j, i, text[i, j], ha="center", va="center", fontsize=5.5)
+        labels = [c.replace("claim", "C") for c in claims]
+        labels += [f"{MORPHOLOGY[stem][0]}\n{s}" for stem, s in morph] + ["score\n(sane)"]
+        ax.set_xticks(range(m), labels, rotation=90, fontsize=6.5)
+        ax.set_yticks(range(n), [f"{r['variant']}" for _, r in scores.iterrows()], fontsize=7)
+        ax.axvline(len(claims) - 0.5, color="k", lw=1)
+        ax.axvline(m - 1.5, color="k", lw=1)
+        seeds = f", {n_seeds} seeds per condition" if n_seeds else ""
+        ax.set_title("Variant study: claims of the paper (green reproduced, yellow partly, grey not; "
+                     "p under the verdict) and monolayer sanity at 16 h (green: within the limit)"
+                     f"{seeds}", fontsize=8)
+        fig.text(0.0, 0.0, f"limits: fingers >= {limits['min_fingers']} per sheet, off sheet < "
+                 f"{limits['max_off_sheet_pct']} % (contact criterion), |<psi6>| <= {limits['max_psi6']}, "
+                 f"facet <= {limits['max_facet']}, area ratio in {limits['area_range']}; score = "
+                 "reproduced + 0.5 partly over claims 1-6 and 11", fontsize=6, color=style.NOTE_COLOR)
+        return style.save_figure(fig, out_png, out_pdf)
+
+
+def frames(runs_by_choice: dict[str, dict[str, str]], out_png: str, out_pdf: str | None = None,
+           t: float = 16.0) -> list[str]:
+    """runs_by_choice: choice -> {substrate: run file}; rows are choices, columns substrates."""
+    names = list(runs_by_choice)
+    with style.style():
+        fig = style.new_figure((9.0, 3.0 * len(names) + 0.4))
+        for i, name in enumerate(names):
+            for j, sub in enumerate(style.SUBSTRATE_ORDER):
+                ax = fig.add_subplot(len(names), 3, 3 * i + j + 1)
+                ax.set_aspect("equal")
+                ax.set_xticks([])
+                ax.set_yticks([])
+                path = runs_by_choice[name].get(sub)
+                if path is None:
+                    ax.set_title(f"{name}, {sub}: no run", fontsize=7)
+                    continue
+                ds = read_dataset(path)
+                fr = _frame(ds, t)
+                xy = fr["xy"]
+                _draw_cells(ax, xy, _cell_diameter(xy), _cell_colours(fr))
+                loop = measure.border_polygon(xy, fr["border_rank"])
+                if len(loop):
+                    closed = np.vstack([loop, loop[:1]])
+                    ax.plot(closed[:, 0], closed[:, 1], "k-", lw=0.6)
+                ax.autoscale_view()
+                n_lead = int(fr["leader"].sum())
+                ax.set_title(f"{name}, {sub}, t = {fr['time']:.0f} h\n{len(xy)} cells, "
+                             f"{n_lead} leaders (magenta)", fontsize=7)
+                x0, y0 = xy.min(axis=0)
+                ax.plot([x0, x0 + 100], [y0 - 15, y0 - 15], "k-", lw=2)
+                ax.text(x0 + 50, y0 - 25, "100 µm", ha="center", va="top", fontsize=6)
+        fig.suptitle("16 h monolayers, seed 0: blue seeded, green born, magenta leaders, black the "
+                     "border loop", fontsize=8)
+        return style.save_figure(fig, out_png, out_pdf)

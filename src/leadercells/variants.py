@@ -1,0 +1,119 @@
+"""The variant study: the model's open choices, each run through the same scenes and scored.
+
+The config's `variants:` block (not part of the default run; `snakemake --cores 2 variants`) names
+
+- `choices`: variant name -> model-parameter overrides (the open choices: neighbour rule, sector
+  frame, u1_sign, cable direction, F0, curvature, alpha edge, ...); `{}` is the config's default;
+- `scenes`: scene name -> an experiment block without seeds/hours/record (`substrate`, optional
+  `set:` and `grid:`): the three substrates, and the ends of the Fmax and Fcable sweeps;
+- `seeds`, `hours`, `record`: shared by every scene; `score:` the sanity limits (below).
+
+Every (choice, scene) pair is an ordinary experiment named `variants/{choice}/{scene}`
+(`leadercells.experiments.variant_blocks`): the scene's `set:` merged with the choice's overrides,
+fanned out over substrate x grid x seed, simulated and measured by the experiments' own rules into
+`results/variants/{choice}/{scene}/runs/*.nc` and `.../summary.csv`. The scores
+(`leadercells.measure.claims`) go to `results/variants/scores.csv`.
+
+This module only reads the config (like `leadercells.experiments`).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from .experiments import _SAFE, validate_experiments, variant_blocks, variant_experiment
+from .params import ConfigError
+
+__all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",
+           "variant_experiments", "validate_variants"]
+
+VARIANT_KEYS = ("seeds", "hours", "record", "scenes", "choices", "score")
+SCENE_KEYS = ("substrate", "set", "grid")
+#: Scenes the scores read, by role: the substrates scene and the two sweeps.
+REQUIRED_SCENES = ("substrates", "fmax", "fcable")
+SCORE_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range", "alpha")
+
+
+def variant_names(config: Mapping) -> list[str]:
+    """The choices of the study, in config order ([] without a `variants:` block)."""
+    return list((config.get("variants") or {}).get("choices") or {})
+
+
+def scene_names(config: Mapping) -> list[str]:
+    return list((config.get("variants") or {}).get("scenes") or {})
+
+
+def variant_experiments(config: Mapping) -> list[str]:
+    """Every `variants/{choice}/{scene}` experiment name, choices outer."""
+    return [variant_experiment(c, s) for c in variant_names(config) for s in scene_names(config)]
+
+
+def _describe(v: Any) -> str:
+    return f"{v!r} ({type(v).__name__})"
+
+
+def validate_variants(config: Mapping) -> None:
+    """Check the `variants:` block; raise ConfigError naming the offending key.
+
+    Structure first, then every (choice, scene) block through the experiments' own validation
+    (parameter names and types, substrates, seeds, hours), its message re-labelled to the
+    variants key.
+    """
+    study = config.get("variants")
+    if study is None:
+        return
+    if not isinstance(study, Mapping):
+        raise ConfigError(f"variants: expected a mapping of {', '.join(VARIANT_KEYS)}, "
+                          f"got {_describe(study)}")
+    for key in study:
+        if key not in VARIANT_KEYS:
+            raise ConfigError(f"variants.{key}: unknown key (allowed: {', '.join(VARIANT_KEYS)})")
+    for key in ("seeds", "hours", "scenes", "choices"):
+        if key not in study:
+            raise ConfigError(f"variants.{key}: missing")
+    for key in ("scenes", "choices"):
+        if not isinstance(study[key], Mapping) or not study[key]:
+            raise ConfigError(f"variants.{key}: expected a non-empty mapping, got "
+                              f"{_describe(study[key])}")
+    for name in REQUIRED_SCENES:
+        if name not in study["scenes"]:
+            raise ConfigError(f"variants.scenes.{name}: missing (the scores need the scenes "
+                              f"{', '.join(REQUIRED_SCENES)})")
+    for name, scene in study["scenes"].items():
+        if not _SAFE.match(str(name)):
+            raise ConfigError(f"variants.scenes.{name}: the name must match {_SAFE.pattern}")
+        if not isinstance(scene, Mapping):
+            raise ConfigError(f"variants.scenes.{name}: expected a mapping of "
+                              f"{', '.join(SCENE_KEYS)}, got {_describe(scene)}")
+        for key in scene:
+            if key not in SCENE_KEYS:
+                raise ConfigError(f"variants.scenes.{name}.{key}: unknown key (allowed: "
+                                  f"{', '.join(SCENE_KEYS)})")
+        if "substrate" not in scene:
+            raise ConfigError(f"variants.scenes.{name}.substrate: missing")
+    for name, choice in study["choices"].items():
+        if not _SAFE.match(str(name)):
+            raise ConfigError(f"variants.choices.{name}: the name must match {_SAFE.pattern} "
+                              "(it becomes a directory name)")
+        if choice is not None and not isinstance(choice, Mapping):
+            raise ConfigError(f"variants.choices.{name}: expected a mapping of parameter -> "
+                              f"value (or {{}}), got {_describe(choice)}")
+        for scene, sc in study["scenes"].items():
+            for key in choice or {}:
+                if key in (sc.get("grid") or {}):
+                    raise ConfigError(f"variants.choices.{name}.{key}: {key!r} is a grid key of "
+                                      f"scene {scene!r}; a choice may not override what a scene varies")
+    score = study.get("score") or {}
+    if not isinstance(score, Mapping):
+        raise ConfigError(f"variants.score: expected a mapping, got {_describe(score)}")
+    for key in score:
+        if key not in SCORE_KEYS:
+            raise ConfigError(f"variants.score.{key}: unknown key (allowed: {', '.join(SCORE_KEYS)})")
+    for name, block in variant_blocks(config).items():
+        label = "experiments." + name.replace("/", ".")
+        try:
+            validate_experiments({**config, "experiments": {label.split(".", 1)[1]: block}})
+        except ConfigError as err:
+            _, choice, scene = name.split("/")
+            msg = str(err).replace(label, f"variants (choice {choice}, scene {scene})")
+            raise ConfigError(msg) from None

@@ -1,0 +1,77 @@
+# The variant study (docs/reproduction.md): every choice of config `variants:` through every scene.
+# Not part of the default run: `snakemake --cores 2 variants`. The (choice, scene) pairs are
+# ordinary experiments named variants/{choice}/{scene}: the simulate and summary rules of
+# simulate.smk and analysis.smk make their run files and summary.csv.
+VARIANTS = variant_names(config)
+VARIANT_SCORE = {**SANITY_DEFAULTS, **(config.get("variants", {}).get("score") or {})}
+
+
+def variant_summaries(wildcards):
+    return [f"results/{e}/summary.csv" for e in variant_experiments(config)]
+
+
+rule variant_scores:
+    """Score every choice on claims 1-6 and 11 and on the monolayer sanity checks."""
+    input:
+        summaries=variant_summaries,
+        table1="results/figures/table1.csv",
+    output:
+        scores=report("results/variants/scores.csv", caption="../report/variants.rst",
+                      category="Variant study"),
+    params:
+        limits=VARIANT_SCORE,
+    log:
+        "results/logs/variants/scores.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/variant_scores.py"
+
+
+rule variant_heatmap:
+    """Choices against claims as a heat map, the morphology columns beside."""
+    input:
+        scores="results/variants/scores.csv",
+    output:
+        png=report("results/figures/variants.png", caption="../report/variants.rst",
+                   category="Variant study"),
+        pdf="results/figures/variants.pdf",
+    params:
+        limits=VARIANT_SCORE,
+        seeds=config.get("variants", {}).get("seeds"),
+    log:
+        "results/logs/variants/heatmap.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/variant_heatmap.py"
+
+
+rule variant_frames:
+    """The 16 h monolayers (seed 0) of the best-scoring choices beside the default."""
+    input:
+        scores="results/variants/scores.csv",
+        runs=lambda wc: [r.path for c in VARIANTS
+                         for r in experiment_runs(config, variant_experiment(c, "substrates"))
+                         if r.seed == 0],
+    output:
+        png=report("results/figures/variants_frames.png", caption="../report/variants.rst",
+                   category="Variant study"),
+        pdf="results/figures/variants_frames.pdf",
+    params:
+        best=3,
+        t=config["analysis"]["measure_time"],
+    log:
+        "results/logs/variants/frames.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/variant_frames.py"
+
+
+rule variants:
+    """Named target: the whole variant study."""
+    input:
+        "results/variants/scores.csv",
+        "results/figures/variants.png",
+        "results/figures/variants_frames.png",

@@ -1,0 +1,19 @@
+"""Rule variant_scores: claims 1-6 and 11 and the sanity checks, one row per choice."""
+import pandas as pd
+
+from leadercells.experiments import variant_experiment
+from leadercells.measure.claims import variant_scores
+from leadercells.variants import scene_names, variant_names
+from wfutil import logged, write_csv
+
+with logged(snakemake.log[0]):
+    config = snakemake.config
+    limits = dict(snakemake.params.limits)
+    summaries = {c: {s: pd.read_csv(f"results/{variant_experiment(c, s)}/summary.csv")
+                     for s in scene_names(config)} for c in variant_names(config)}
+    table1 = pd.read_csv(snakemake.input.table1)
+    scores = variant_scores(summaries, config["variants"]["choices"], table1,
+                            {k: v for k, v in limits.items() if k != "alpha"},
+                            alpha=float(limits.get("alpha", 0.05)))
+    print(scores.to_string(), flush=True)
+    write_csv(scores, snakemake.output.scores)
