@@ -40,6 +40,7 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/numerics.smk"
 include: "workflow/rules/variants.smk"
+include: "workflow/rules/reproduction.smk"
 
 
 rule all:
@@ -54,3 +55,4 @@ rule all:
         ),
         FIGURE_TARGETS,
         NUMERICS_TARGETS,
+        CLAIMS_TARGETS,
