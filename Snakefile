@@ -12,6 +12,7 @@ from snakemake.utils import min_version, validate
 import leadercells
 from leadercells.experiments import expand_experiments, validate_experiments
 from leadercells.numerics import validate_numerics
+from leadercells.variants import validate_variants
 
 min_version("9.0")
 
@@ -24,6 +25,7 @@ configfile: "config/config.yaml"
 validate(config, "workflow/schemas/config.schema.yaml")
 try:
     validate_experiments(config)
+    validate_variants(config)  # the variant study (snakemake --cores 2 variants)
     if "numerics" in config:  # the numerics study (docs/numerics.md)
         validate_numerics(config)
 except leadercells.ConfigError as err:
@@ -39,6 +41,8 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/events.smk"
 include: "workflow/rules/numerics.smk"
+include: "workflow/rules/variants.smk"
+include: "workflow/rules/reproduction.smk"
 
 
 rule all:
@@ -54,3 +58,4 @@ rule all:
         FIGURE_TARGETS,
         EVENTS_TARGETS,
         NUMERICS_TARGETS,
+        CLAIMS_TARGETS,
