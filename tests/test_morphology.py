@@ -186,3 +186,27 @@ def test_morphology_of_run_equals_the_array_functions_on_its_frame():
     assert got["border_spacing"] == m.border_spacing(loop)
     assert m.morphology_of_run(ds, 0.5)["off_sheet_pct"] == \
         100 * m.off_sheet_fraction(f["xy"], 35.0)  # the default contact distance
+
+
+def test_a_spike_of_border_cells_is_no_finger_but_a_wide_bump_is():
+    """One cell standing proud of a circle cuts off a piece with no interior cell; a bump three
+    cells wide holds interior cells. Only the second counts once interior cells are required."""
+    from leadercells.measure.morphology import fingers
+    theta = np.linspace(0, 2 * np.pi, 80, endpoint=False)
+    R = 200.0
+    loop = np.column_stack([R * np.cos(theta), R * np.sin(theta)])
+    spike = loop.copy()
+    spike[0] *= (R + 40.0) / R                          # one border cell 40 um proud
+    # interior cells: a lattice inside the circle (none in the spike's thin triangle)
+    g = np.arange(-R, R + 1, 18.0)
+    X, Y = np.meshgrid(g, g)
+    inner = np.column_stack([X.ravel(), Y.ravel()])
+    inner = inner[np.hypot(*inner.T) < R - 10.0]
+    assert fingers(spike, depth=20, window=150)["n"] == 1
+    assert fingers(spike, depth=20, window=150, cells_xy=inner, min_cells=2)["n"] == 0
+    # a bump 60 um wide and 50 um tall filled with cells
+    r = R + 50.0 * np.exp(-0.5 * ((theta - np.pi) * R / 25.0) ** 2)
+    bump = np.column_stack([r * np.cos(theta), r * np.sin(theta)])
+    fill = np.array([[-(R + dr), dy] for dr in (12.0, 28.0) for dy in (-14.0, 0.0, 14.0)])
+    n = fingers(bump, depth=20, window=150, cells_xy=np.vstack([inner, fill]), min_cells=2)["n"]
+    assert n == 1

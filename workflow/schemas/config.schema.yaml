@@ -47,6 +47,7 @@ properties:
       piv_grid: {type: number, exclusiveMinimum: 0, description: "um, PIV bin size"}
       finger_depth: {type: number, exclusiveMinimum: 0, description: "um, a finger reaches this far beyond the local front (default 20)"}
       finger_window: {type: number, exclusiveMinimum: 0, description: "um, diameter of the disc that opens the sheet into its local front (default 150)"}
+      finger_min_cells: {type: number, minimum: 0, description: "interior cells a finger must hold (default 2)"}
       contact_distance: {type: number, exclusiveMinimum: 0, description: "um, cells farther than this from the sheet are off it (default 35)"}
       events:
         description: "Leader onsets and divisions of the substrates experiment (docs/events.md)."

@@ -35,7 +35,8 @@ MORPHOLOGY = ("n_fingers", "finger_mean_depth", "leader_finger_pct", "facet", "p
 #: runs without fingers or leaders).
 TESTED = ("n_fingers", "facet", "psi6", "off_sheet_pct", "border_spacing")
 #: Defaults of the analysis keys this module reads (config analysis: block).
-DEFAULTS = {"finger_depth": 20.0, "finger_window": 150.0, "contact_distance": 35.0}
+DEFAULTS = {"finger_depth": 20.0, "finger_window": 150.0, "finger_min_cells": 2,
+            "contact_distance": 35.0}
 
 
 def _closed(loop_xy) -> np.ndarray:
@@ -83,7 +84,7 @@ def sheet_raster(loop_xy, grid: float = 2.0, margin: float = 0.0):
 
 
 def fingers(loop_xy, leader=None, depth: float = 20.0, window: float = 150.0,
-            grid: float = 2.0) -> dict:
+            grid: float = 2.0, cells_xy=None, min_cells: int = 1) -> dict:
     """Fingers of a border loop (L, 2) um (its vertices are the border cells).
 
     The local front is the sheet opened by a disc of diameter `window`: the union of every disc of
@@ -93,6 +94,11 @@ def fingers(loop_xy, leader=None, depth: float = 20.0, window: float = 150.0,
     falls into connected pieces; a finger is a piece whose farthest point stands at least `depth`
     um beyond the front. Computed on a raster of `grid` um (Euclidean distance transforms).
     leader: optional (L,) bool, the loop vertices that are leaders.
+    cells_xy: optional (N, 2) um, the interior cells (attached, not on the loop); with it a finger
+    must also hold at least `min_cells` of them (centres in the piece or within 1.5 pixels of
+    it). The outline joins cell centres, so one cell standing proud of its neighbours, or a
+    single-file chain of cells, makes a piece whose cells are all border cells: a spike, not a
+    multicellular finger.
     Returns a dict: n (number of fingers), mean_depth (um, mean over fingers of their largest
     distance from the front; NaN without fingers), on_finger ((L,) bool, vertices within 1.5
     grid of a finger), leader_fraction (leaders on a finger / leaders; NaN without leaders or
@@ -114,7 +120,17 @@ def fingers(loop_xy, leader=None, depth: float = 20.0, window: float = 150.0,
             pieces, k = ndimage.label(inside & ~front)
             if k:
                 tip = ndimage.maximum(beyond, pieces, index=np.arange(1, k + 1))
-                deep = np.flatnonzero(tip >= depth) + 1
+                ok = tip >= depth
+                if cells_xy is not None and min_cells > 0:
+                    pts = np.asarray(cells_xy, dtype=np.float64).reshape(-1, 2)
+                    pc = np.rint((pts - lo) / grid).astype(int)
+                    inb = ((pc >= 0) & (pc < np.array(inside.shape[::-1]))).all(axis=1)
+                    # a cell near the base sits on the piece's edge: count it within 1.5 pixels
+                    grown = ndimage.grey_dilation(pieces, size=(3, 3))
+                    held = grown[pc[inb, 1], pc[inb, 0]]
+                    count = np.bincount(held, minlength=k + 1)[1:]
+                    ok &= count >= min_cells
+                deep = np.flatnonzero(ok) + 1
                 out["n"] = len(deep)
                 if len(deep):
                     out["mean_depth"] = float(tip[deep - 1].mean())
@@ -239,7 +255,9 @@ def morphology_of_run(ds, t: float = 16.0, analysis: Mapping | None = None,
     on = np.flatnonzero(f["border_rank"] >= 0)
     order = on[np.argsort(f["border_rank"][on], kind="stable")]
     loop = border_polygon(f["xy"], f["border_rank"])
-    fing = fingers(loop, f["leader"][order], a["finger_depth"], a["finger_window"])
+    interior = f["xy"][(f["border_rank"] < 0) & ~f["detached"]]
+    fing = fingers(loop, f["leader"][order], a["finger_depth"], a["finger_window"],
+                   cells_xy=interior, min_cells=int(round(a["finger_min_cells"])))
     return {
         "n_fingers": int(fing["n"]),
         "finger_mean_depth": fing["mean_depth"],
