@@ -122,3 +122,10 @@ numerics:
     significance: 0.05         # Bonferroni over the measurements
   order_fit: {min_ratio: 4, max_dt: 1/24}    # dt range of the observed-order fits (x smallest dt, h)
   step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # benchmarks/step_cost.py
+
+# The supplementary videos (results/videos/<name>.mp4), each one run of the substrates experiment
+# (seed: default its first seed); quantity: a field of leadercells.measure.fields.field_frame.
+videos:
+  video1: {substrate: 21kPa, quantity: vorticity, arrows: true, fps: 12}
+  video2: {substrate: 33kPa, quantity: order, leaders: true, fps: 12}
+  video3: {substrate: 9.4kPa, quantity: density_rel, leaders: true, fps: 12}

@@ -18,6 +18,8 @@ dependencies:
   - matplotlib-base >=3.8
   - seaborn-base >=0.13
   - statsmodels >=0.14
+  - imageio >=2.31
+  - imageio-ffmpeg >=0.4.9
   - pip
   - pip:
       - -e ../..

@@ -131,6 +131,22 @@ properties:
           repeats: {type: integer, minimum: 1}
           steps: {type: integer, minimum: 1}
 
+  videos:
+    description: "The supplementary videos (leadercells.figures.video_plan): name -> one run of the substrates experiment and what to draw."
+    type: object
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [substrate, quantity]
+      properties:
+        substrate: {$ref: "#/$defs/name"}
+        quantity: {enum: [vorticity, divergence, order, density_rel, speed]}
+        seed: {type: integer, minimum: 0, description: "default: the substrates experiment's first seed"}
+        fps: {type: integer, minimum: 1, description: "frames per second of the video (one frame per record_interval of the run)"}
+        arrows: {type: boolean, description: "PIV velocity arrows over the field"}
+        leaders: {type: boolean, description: "leader cells marked in magenta"}
+
 $defs:
   scheme: {enum: [exponential, euler_maruyama, heun]}
   timestep:
