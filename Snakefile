@@ -36,6 +36,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/figures_events.smk"
 include: "workflow/rules/numerics.smk"
 
 
@@ -50,4 +51,5 @@ rule all:
             table=["summary.csv", "stats.csv", "boxplot.png"],
         ),
         FIGURE_TARGETS,
+        EVENT_FIGURE_TARGETS,
         NUMERICS_TARGETS,

@@ -1,0 +1,7 @@
+"""Rule fig5: leader trajectories and tortuosity per substrate, from the onset table and runs."""
+from leadercells.figures import fig5
+from wfutil import atomic, logged
+
+with logged(snakemake.log[0]):
+    with atomic(snakemake.output.png, snakemake.output.pdf) as (png, pdf):
+        fig5.make(snakemake.input.onsets, list(snakemake.input.runs), png, pdf)
