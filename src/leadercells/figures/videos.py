@@ -8,7 +8,8 @@ attrs ``time`` (h). Optionally each frame comes with its cells: a dict with ``xy
 
 The colour limits and the axis extent are fixed over the whole video (taken from all frames before
 the first one is drawn), so a colour means the same value in every frame. One matplotlib figure
-is built once and its artists are updated frame by frame; the RGB frames are piped to ffmpeg by
+is built once, its static part (axes, ticks, colour bar) drawn once, and only the field, arrows,
+leaders and time stamp are redrawn frame by frame; the RGB frames are piped to ffmpeg by
 imageio (H.264, yuv420p) into a temporary file that is renamed onto the target when complete.
 """
 
@@ -120,7 +121,7 @@ class FrameDrawer:
             cmap = matplotlib.colormaps[cmap].with_extremes(bad=(0, 0, 0, 0))  # no cells: grey axes
             self.image = ax.imshow(np.full((2, 2), np.nan), origin="lower", cmap=cmap,
                                    vmin=clim[0], vmax=clim[1], interpolation="nearest",
-                                   extent=limits)
+                                   extent=limits, animated=True)
             ax.set_facecolor("0.88")
             self.fig.colorbar(self.image, cax=cax, label=label)
             ax.set_xlim(limits[0], limits[1])
@@ -131,11 +132,16 @@ class FrameDrawer:
             ax.set_title(title)
             self.stamp = ax.text(0.02, 0.97, "", transform=ax.transAxes, ha="left", va="top",
                                  fontsize=11, fontweight="bold",
-                                 bbox=dict(facecolor="white", alpha=0.8, edgecolor="none"))
+                                 bbox=dict(facecolor="white", alpha=0.8, edgecolor="none"),
+                                 animated=True)
             self.leaders = ax.scatter(np.empty(0), np.empty(0), s=28, facecolor=style.LEADER_COLOR,
                                       edgecolor="black", linewidth=0.5, zorder=4,
-                                      label="leader cells")
+                                      label="leader cells", animated=True)
             self.quiver = None
+            # The static part (axes, ticks, colour bar, title) is drawn once; each frame restores
+            # it and draws only the animated artists on top (text drawing is most of the cost).
+            self.canvas.draw()
+            self.background = self.canvas.copy_from_bbox(self.fig.bbox)
 
     def draw(self, frame: xr.Dataset, cells: dict | None = None) -> np.ndarray:
         """Draw one field frame (and its cells); returns the frame as (H, W, 3) uint8."""
@@ -149,7 +155,10 @@ class FrameDrawer:
             xy = pos[np.asarray(cells["leader"], bool)]
         self.leaders.set_offsets(xy)
         self.stamp.set_text(f"t = {float(frame.attrs['time']):5.2f} h")
-        self.canvas.draw()
+        self.canvas.restore_region(self.background)
+        for artist in (self.image, self.quiver, self.leaders, self.stamp):
+            if artist is not None:
+                self.ax.draw_artist(artist)
         return np.asarray(self.canvas.buffer_rgba())[..., :3].copy()
 
     def _draw_arrows(self, frame: xr.Dataset) -> None:
@@ -164,7 +173,7 @@ class FrameDrawer:
         step = _grid_step(frame["x"].values) * s
         self.quiver = self.ax.quiver(X[ok], Y[ok], vx[ok], vy[ok], angles="xy", scale_units="xy",
                                      scale=self.arrow_speed / step, width=0.0025, color="black",
-                                     zorder=3)
+                                     zorder=3, animated=True)
 
 
 def render(frames: Iterable[xr.Dataset], out_mp4, quantity: str, *,
