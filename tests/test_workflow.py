@@ -83,8 +83,10 @@ def test_dry_run_plans_every_default_job(tmp_path):
     assert jobs["simulate"] == 132  # 3 substrates x 6 + 10 Fmax x 6 + 9 Fcable x 6
     for rule in ("summary", "stats", "boxplot"):
         assert jobs[rule] == 3, rule
-    for rule in ("fig1", "fig2", "fig3", "fig4", "all"):
+    for rule in ("fig1", "fig2", "fig3", "fig4", "fig5", "all"):
         assert jobs[rule] == 1, rule
+    assert jobs["event_map_figure"] == 3  # figs 6-8
+    assert jobs["video"] == 3  # videos: video1-video3
 
 
 def test_dry_run_plans_an_added_experiment_without_code_change(tmp_path):
@@ -170,6 +172,17 @@ def test_tiny_workflow_end_to_end(tmp_path):
     for n in (1, 2, 3, 4):
         assert _is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
+    for n in (5, 6, 7, 8):  # the event figures, "no events" panels where a tiny run has none
+        assert _is_png(figures / f"fig{n}.png"), n
+        assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
+    import imageio.v2 as imageio
+
+    n_frames = round(2.5 / cfg["model"]["record_interval"]) + 1
+    skipped = round(cfg["analysis"]["piv_interval"] / cfg["model"]["record_interval"])
+    for name in cfg["videos"]:
+        reader = imageio.get_reader(work / "results" / "videos" / f"{name}.mp4")
+        assert reader.count_frames() == n_frames - skipped, name
+        assert reader.get_meta_data()["size"] == (640, 560), name
     table1 = pd.read_csv(figures / "table1.csv")
     assert len(table1) >= 1 and len(table1.columns) >= 2
 
