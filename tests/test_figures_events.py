@@ -77,10 +77,15 @@ def test_maps_are_drawn_outward_up_with_the_event_values():
 
 def test_one_colour_scale_per_figure_centred_where_the_spec_says():
     maps = eventdata.maps(substrates=("21kPa", "33kPa"))
-    limits = {im.get_clim() for im in eventmaps.figure(maps, fig8.SPEC).findobj(AxesImage)}
+    limits = {im.get_clim() for im in eventmaps.figure(maps, fig7.SPEC).findobj(AxesImage)}
     assert len(limits) == 1
     low, high = limits.pop()
-    assert low + high == pytest.approx(2.0) and high > 1.0  # symmetric about rho/rho0 = 1
+    assert low == pytest.approx(-high) and high > 0.05  # divergence: symmetric about 0
+    limits = {im.get_clim() for im in eventmaps.figure(maps, fig8.SPEC).findobj(AxesImage)}
+    assert len(limits) == 1  # density: the 2nd-98th percentile of every drawn value
+    values = np.concatenate([maps[name].sel(event="onset", lag=[-120.0, -60.0, -30.0, -15.0])
+                             .values.ravel() for name in ("density_rel", "example_density_rel")])
+    assert limits.pop() == pytest.approx(tuple(np.nanpercentile(values, [2, 98])))
     limits = {im.get_clim() for im in eventmaps.figure(maps, fig6.SPEC).findobj(AxesImage)}
     assert limits == {(-1.0, 1.0)}
 
@@ -91,6 +96,10 @@ def test_a_substrate_without_onsets_gets_no_events_panels():
     assert found.count(eventmaps.NO_EVENTS) == 12  # the 9.4 kPa block: 3 rows x 4 lags
     assert found.count("n = 0 onsets, 0 runs") == 4
     assert found.count("n = 7 onsets, 3 runs") == 4
+    # an example chosen, but no field value in its disc at one lag: "no data", not "no events"
+    maps["example_order"].loc[dict(event="onset", substrate="21kPa", lag=-30.0)] = np.nan
+    found = texts(eventmaps.figure(maps, fig6.SPEC))
+    assert found.count(eventmaps.NO_DATA) == 1 and found.count(eventmaps.NO_EVENTS) == 12
     # nothing anywhere (a tiny run without leaders): every panel says so, no colour bar
     empty = eventdata.maps({(e, s): 0 for e in ("onset", "division") for s in ("21kPa",)},
                            substrates=("21kPa",))
@@ -108,8 +117,8 @@ def test_the_event_table_difference_is_printed_under_the_average():
              event_mean=1.1, control_mean=1.0, difference=0.1, ci_low=0.0, ci_high=0.2,
              n_events=7, n_runs=3)])
     found = texts(eventmaps.figure(maps, fig6.SPEC, table))
-    assert sum("Δ = +0.25 [0.1, 0.4]" in t for t in found) == 1
-    assert not any("+0.1 [" in t for t in found)  # another quantity's row
+    assert sum("Δ = +0.250 [0.100, 0.400]" in t for t in found) == 1
+    assert not any("+0.100 [" in t for t in found)  # another quantity's row
 
 
 def test_bad_maps_are_refused_naming_what_is_wrong():

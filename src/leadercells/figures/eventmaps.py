@@ -12,7 +12,8 @@ and ``example_time`` (h) over (event, substrate). NaN marks no data (outside the
 event). Optionally the event table (``results/figures/events.csv``) supplies the event-minus-control
 difference and its 95 % interval printed under each average.
 
-A panel without data says "no events" instead of drawing an empty map.
+A panel without data says "no events" (none at this substrate and lag) or "no data" (events,
+but no field value in the disc) instead of drawing an empty map.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ MAP_DIMS = ("event", "substrate", "lag", "group", "v", "u")
 COUNT_DIMS = ("event", "substrate", "lag", "group")
 RADIUS = 100.0  # um, the disc of the maps
 NO_EVENTS = "no events"
+NO_DATA = "no data"  # events, but no field value within the disc at this lag
 ROWS = ("example", "event", "control")
 
 
@@ -40,8 +42,9 @@ class MapSpec:
     """What one event-map figure draws.
 
     event: "onset" | "division"; quantity: a map variable; lags: minutes, one column each;
-    label: colour-bar label with units; centre: the colour scale is symmetric about it, or
-    clim: fixed (low, high); arrows: velocity arrows (vx, vy) over the field; summary: the
+    label: colour-bar label with units; centre: the colour scale is symmetric about it (at the
+    98th percentile of the distance to it), None: from the 2nd to the 98th percentile of the
+    drawn values (use a sequential cmap), or clim: fixed (low, high); arrows: velocity arrows (vx, vy) over the field; summary: the
     quantity of the event table whose difference is printed under each average (or None);
     noun: what an event is called in the n text ("onsets", "divisions").
     """
@@ -52,7 +55,7 @@ class MapSpec:
     label: str
     title: str
     claim: str
-    centre: float = 0.0
+    centre: float | None = 0.0
     clim: tuple[float, float] | None = None
     arrows: bool = False
     summary: str | None = None
@@ -92,7 +95,7 @@ def _difference_text(table: pd.DataFrame | None, spec: MapSpec, substrate: str, 
     if row.empty or not np.isfinite(float(row["difference"].iloc[0])):
         return ""
     r = row.iloc[0]
-    return f"Δ = {r['difference']:+.3g} [{r['ci_low']:.3g}, {r['ci_high']:.3g}]"
+    return f"Δ = {r['difference']:+.3f} [{r['ci_low']:.3f}, {r['ci_high']:.3f}]"
 
 
 def _select(ds: xr.Dataset, spec: MapSpec, substrate: str, lag: float) -> dict:
@@ -118,8 +121,14 @@ def _norm(ds: xr.Dataset, spec: MapSpec, substrates) -> Normalize:
     parts = [np.asarray(ds[name].sel(event=spec.event, substrate=list(substrates),
                                      lag=list(spec.lags)).values, float).ravel()
              for name in (spec.quantity, f"example_{spec.quantity}")]
-    dev = np.abs(np.concatenate(parts) - spec.centre)
-    dev = dev[np.isfinite(dev)]
+    values = np.concatenate(parts)
+    values = values[np.isfinite(values)]
+    if spec.centre is None:  # a sequential scale over the 2nd-98th percentile
+        if not values.size:
+            return Normalize(0.0, 1.0)
+        low, high = (float(v) for v in np.percentile(values, [2, 98]))
+        return Normalize(low, high) if high > low else Normalize(low - 0.5, low + 0.5)
+    dev = np.abs(values - spec.centre)
     half = float(np.percentile(dev, 98)) if dev.size else 1.0
     half = half if half > 0 else 1.0
     return Normalize(spec.centre - half, spec.centre + half)
@@ -142,13 +151,13 @@ def no_events(ax, text: str = NO_EVENTS) -> None:
 
 
 def draw_map(ax, field: xr.DataArray, norm: Normalize, cmap: str, velocity=None,
-             arrow_scale: float = 1.0):
+             arrow_scale: float = 1.0, empty: str = NO_EVENTS):
     """One map (v, u) in the event's frame: outward up, the event cell magenta at the centre, the
     100 um circle dashed, optional velocity arrows (vx along u, vy along v). Returns the image,
-    or None (and a "no events" panel) when the map has no finite value."""
+    or None (and a panel saying ``empty``) when the map has no finite value."""
     values = np.asarray(field.transpose("v", "u").values, float)
     if not np.isfinite(values).any():
-        no_events(ax)
+        no_events(ax, empty)
         return None
     u, v = np.asarray(field["u"].values, float), np.asarray(field["v"].values, float)
     du = float(np.median(np.diff(u))) if u.size > 1 else 1.0
@@ -172,6 +181,14 @@ def draw_map(ax, field: xr.DataArray, norm: Normalize, cmap: str, velocity=None,
     ax.set_xticks([-100, 0, 100])
     ax.set_yticks([-100, 0, 100])
     return image
+
+
+def _has_no_events(ds: xr.Dataset, spec: MapSpec, substrate: str, maps_at: dict, row: str) -> bool:
+    """True if a panel is empty for want of events (not of data): no example event was chosen,
+    or no event (control) counts at this lag."""
+    if row == "example":
+        return not _example_text(ds, spec, substrate).startswith("example:")
+    return maps_at[f"n_{row}"] == 0
 
 
 def lag_title(lag: float) -> str:
@@ -211,8 +228,12 @@ def figure(maps, spec: MapSpec, events_csv=None):
                 maps_at = _select(ds, spec, substrate, float(lag))
                 for row, name in enumerate(ROWS):
                     ax = axes[row, col]
+                    empty = NO_EVENTS if _has_no_events(ds, spec, substrate, maps_at, name) \
+                        else NO_DATA
                     images.append(draw_map(ax, maps_at[name], norm, spec.cmap,
-                                           maps_at.get(f"{name}_v"), scale))
+                                           maps_at.get(f"{name}_v"), scale, empty))
+                    # tick labels on the outer panels only (they are most of the drawing time)
+                    ax.tick_params(labelbottom=row == len(ROWS) - 1, labelleft=col == 0)
                     if name != "example":
                         n, runs = maps_at[f"n_{name}"], maps_at[f"runs_{name}"]
                         what = spec.noun if name == "event" else "controls"
@@ -241,4 +262,8 @@ def figure(maps, spec: MapSpec, events_csv=None):
 
 def make(maps, spec: MapSpec, out_png, out_pdf, events_csv=None) -> list[str]:
     """Write the event-map figure as PNG and PDF (atomically); returns the written paths."""
-    return style.save_figure(figure(maps, spec, events_csv), out_png, out_pdf)
+    fig = figure(maps, spec, events_csv)
+    # Lay the 36 panels out once, not once per file (the layout is half the drawing time).
+    fig.get_layout_engine().execute(fig)
+    fig.set_layout_engine("none")
+    return style.save_figure(fig, out_png, out_pdf)

@@ -9,7 +9,7 @@ from . import eventmaps
 
 SPEC = eventmaps.MapSpec(
     event="onset", quantity="density_rel", lags=(-120.0, -60.0, -30.0, -15.0),
-    label="relative density ρ/ρ0 (1)", centre=1.0, summary="density_behind", noun="onsets",
+    label="relative density ρ/ρ0 (1)", centre=None, cmap="viridis", summary="density_behind", noun="onsets",
     title="Fig. 8 (reproduction): relative density around future leaders before onset",
     claim="Paper (claim 10): the density rises behind a future leader (the lower half-circle here) "
           "about 2 h before it emerges. Δ: event minus control density in the half-circle behind, "
