@@ -155,6 +155,13 @@ def config(config_path):
     return yaml.safe_load(config_path.read_text())
 
 
+def test_the_config_loader_accepts_the_videos_block(config_path):
+    # the benchmarks and the CLI read the config through load_config, which refuses unknown keys
+    import leadercells
+
+    assert "video1" in leadercells.load_config(config_path)["videos"]
+
+
 def test_the_shipped_videos(config):
     plan = video_plan.video_plan(config)
     assert {name: (v.substrate, v.quantity, v.seed, v.arrows, v.leaders) for name, v in plan.items()} \

@@ -167,7 +167,7 @@ def resolve_overrides(base: Params, overrides: Mapping[str, Any], where: str = "
 
 # --- config files --------------------------------------------------------------------------------
 
-TOP_KEYS = ("model", "substrates", "analysis", "experiments", "numerics")
+TOP_KEYS = ("model", "substrates", "analysis", "experiments", "numerics", "videos")
 
 
 def load_config(path: str | Path | Mapping | None = None) -> dict:
