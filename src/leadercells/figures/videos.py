@@ -102,8 +102,9 @@ class FrameDrawer:
     """One figure for a whole video; :meth:`draw` updates its artists and returns the RGB frame.
 
     quantity: a key of :data:`QUANTITIES`; clim: fixed (low, high) colour limits; limits: the fixed
-    (xmin, xmax, ymin, ymax) um window; arrows: draw the velocity (vx, vy) as arrows, every
-    ``arrow_stride``-th grid point, an arrow of speed ``arrow_speed`` um/h one grid step long.
+    (xmin, xmax, ymin, ymax) um window; arrows: draw the velocity (vx, vy) as arrows at every
+    ``arrow_stride``-th grid point, an arrow of speed ``arrow_speed`` um/h as long as the spacing
+    of the arrows (``arrow_stride`` grid steps).
     """
 
     def __init__(self, quantity: str, clim: tuple[float, float], limits, *, title: str = "",
