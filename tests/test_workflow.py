@@ -131,7 +131,9 @@ def test_tiny_workflow_end_to_end(tmp_path):
     """The real workflow (simulator, measurements, statistics, figures) on a tiny config."""
     cfg = tiny_config()
     work = workdir(tmp_path, cfg)
-    result = snakemake(work, "--cores", "2", timeout=170)
+    # 300 s: the event analysis, Figs 5-8 and the three videos add 8 jobs (about 190 s in all on
+    # a loaded 2-core machine, 170 s was the limit before them)
+    result = snakemake(work, "--cores", "2", timeout=300)
     log = result.stdout + result.stderr
     assert result.returncode == 0, log[-5000:]
 
