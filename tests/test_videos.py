@@ -188,12 +188,13 @@ def test_a_bad_video_entry_names_its_key(config, change, match):
         video_plan.video_plan(cfg)
 
 
-def test_videos_need_the_substrates_experiment(config):
+def test_no_videos_without_the_substrates_experiment(config):
+    # a config that replaces the experiments keeps the default videos: block; nothing to draw
     cfg = copy.deepcopy(config)
-    del cfg["experiments"]["substrates"]
-    with pytest.raises(ConfigError, match="substrates"):
-        video_plan.video_plan(cfg)
+    cfg["experiments"] = {"tiny": {"substrate": "33kPa", "seeds": 1, "hours": 2.0,
+                                   "record": "snapshots"}}
+    assert video_plan.video_plan(cfg) == {}
+    cfg = copy.deepcopy(config)
     del cfg["videos"]["video1"]["quantity"]
-    cfg["experiments"]["substrates"] = config["experiments"]["substrates"]
     with pytest.raises(ConfigError, match=r"videos.video1.quantity: missing"):
         video_plan.video_plan(cfg)

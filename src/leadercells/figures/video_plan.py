@@ -52,7 +52,8 @@ def _flag(where: str, value) -> bool:
 
 
 def video_plan(config: Mapping) -> dict[str, Video]:
-    """{name: Video} for every entry of the config's ``videos:`` block ({} without one).
+    """{name: Video} for every entry of the config's ``videos:`` block ({} without one, and {}
+    if the config has no ``substrates`` experiment).
 
     Raises ConfigError naming the key on an unknown key, a missing substrate or quantity, a
     substrate or seed that the ``substrates`` experiment does not run, or a bad fps/flag.
@@ -60,9 +61,10 @@ def video_plan(config: Mapping) -> dict[str, Video]:
     block = config.get("videos") or {}
     if not isinstance(block, Mapping):
         raise ConfigError(f"videos: expected a mapping of video name -> settings, got {block!r}")
-    if block and EXPERIMENT not in (config.get("experiments") or {}):
-        raise ConfigError(f"videos: the videos are drawn from the {EXPERIMENT!r} experiment, "
-                          f"which the config does not have")
+    if EXPERIMENT not in (config.get("experiments") or {}):
+        # like the figures, planned only with the experiment they need (a config that replaces
+        # the experiments still carries the default videos: block)
+        return {}
     runs = experiment_runs(config, EXPERIMENT) if block else []
     plan = {}
     for name, spec in block.items():
