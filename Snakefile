@@ -40,6 +40,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/events.smk"
+include: "workflow/rules/figures_events.smk"
 include: "workflow/rules/numerics.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/reproduction.smk"
@@ -57,5 +58,6 @@ rule all:
         ),
         FIGURE_TARGETS,
         EVENTS_TARGETS,
+        EVENT_FIGURE_TARGETS,
         NUMERICS_TARGETS,
         CLAIMS_TARGETS,
