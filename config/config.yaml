@@ -112,10 +112,15 @@ variants:
     fcable: {substrate: 33kPa, set: {Fmax: 1900.0}, grid: {Fcable: [100.0, 900.0]}}
   choices:
     default: {}
+    sectors_velocity: {sector_frame: velocity}
+    sectors_random: {sector_frame: random}
     delaunay: {neighbours: delaunay}
     symmetric: {symmetric: true}
     cable_inward: {cable_direction: inward}
+    random_inward: {sector_frame: random, cable_direction: inward}
+    velocity_inward: {sector_frame: velocity, cable_direction: inward}
     u1_printed: {u1_sign: 1}
+    random_u1_printed: {sector_frame: random, u1_sign: 1}
     stencil2: {curvature_stencil: 2}
     stencil3: {curvature_stencil: 3}
     tangent: {curvature_method: tangent}
@@ -123,15 +128,14 @@ variants:
     edge35_rcut35: {border_edge_max: 35.0, r_cut: 35.0}
     edge35_rcut45: {border_edge_max: 35.0}
     edge45_rcut35: {r_cut: 35.0}
-    F0_200: {F0: 200.0}
+    random_edge35_rcut35: {sector_frame: random, border_edge_max: 35.0, r_cut: 35.0}
     F0_400: {F0: 400.0}
-    flat_eps_0.005: {cable_flat_eps: 0.005}
     flat_eps_0.01: {cable_flat_eps: 0.01}
   score:                       # sanity limits (docs/reproduction.md gives their reasons)
     min_fingers: 1.0           # fingers per sheet, mean over seeds, on every substrate
     max_off_sheet_pct: 2.0     # % of cells off the main sheet at analysis.contact_distance
-    max_psi6: 0.15             # global |<psi6>|; a disordered sheet of ~600 cells is near 0.05
-    max_facet: 0.06            # six-fold facet measure of the outline
+    max_psi6: 0.10             # global |<psi6>|: 600 random points 0.020, lab-frame sheets about 0.3
+    max_facet: 0.06            # six-fold facet measure: noisy circle 0.002, regular hexagon 0.058
     area_range: [1.3, 3.5]     # A(16 h)/A(0) on every substrate
     alpha: 0.05
 
