@@ -8,7 +8,7 @@ from leadercells.model import forces
 from leadercells.model.border import border_geometry, detect_border
 from leadercells.model.density import pair_density
 from leadercells.model.neighbours import find_neighbours
-from leadercells.simulate import ou_update
+from leadercells.model.noise import ou_update
 
 from conftest import CONFIG, ellipse
 
@@ -186,7 +186,7 @@ def test_friction_and_alignment_split_adds_up_to_eq1():
 
 
 def test_coarse_noise_reproduces_the_fine_ou_path():
-    from leadercells.simulate import coarse_noise
+    from leadercells.model.noise import coarse_noise
     rng = np.random.default_rng(0)
     tau, dtf, m = 1.39, 0.001, 20
     xi = rng.standard_normal((400, 7, 2))

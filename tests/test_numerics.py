@@ -12,7 +12,7 @@ import yaml
 
 import leadercells as lc
 from leadercells import numerics as nm
-from leadercells.simulate import coarse_noise
+from leadercells.model.noise import coarse_noise
 
 from conftest import CONFIG
 

@@ -6,7 +6,7 @@ Declared by the `numerics:` block of the config (config/README.md) and run by th
 * **pathwise error** (all substrates of `numerics.pathwise`): every scheme x dt of the ladder, and
   every shortcut variant at the default dt, runs over a short window (division off, T0 = 1e12, so
   the cell count is fixed) from the same Table 1 seeding and with the *same* Ornstein-Uhlenbeck
-  noise path (standard normals drawn on the finest dt, combined by `simulate.coarse_noise` for a
+  noise path (standard normals drawn on the finest dt, combined by `model.noise.coarse_noise` for a
   coarser one). Error = RMS over cells of the position difference at the window end (um), and of
   the velocity difference (um/h), against two references at the finest dt with the reference
   scheme: the *ladder reference* (the same shortcuts, at the same physical refresh interval:

@@ -16,8 +16,9 @@ import numpy as np
 import pandas as pd
 
 from ..measure.observables import frame, measure_run
+from ..model.noise import coarse_noise
 from ..params import resolve_params
-from ..simulate import NumericalInstability, coarse_noise, simulate
+from ..simulate import NumericalInstability, simulate
 from .errors import pathwise_error, pathwise_error_stats
 from .plan import (NOISE_STREAM, PATHWISE_T0, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
                    stat_frames, stat_stream, study_plan)

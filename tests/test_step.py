@@ -1,0 +1,88 @@
+"""The step function and the run loop around it: purity, and the loop as a plain sequence of
+steps."""
+
+import copy
+
+import numpy as np
+
+import leadercells as lc
+from leadercells.model.noise import rng_streams
+from leadercells.model.seeding import seed_monolayer
+from leadercells.params import resolve_params
+from leadercells.step import Caches, StepNoise, step
+
+from conftest import CONFIG
+
+# a small disc that divides often, sectors at random angles: every stream is drawn from
+OVER = dict(n_cells=120, diameter=190.0, T0=1.0, sector_frame="random")
+
+
+def _params(**extra):
+    return resolve_params(CONFIG, "21kPa", dict(OVER, **extra))
+
+
+def _arrays(st):
+    return [st.x, st.v, st.eta, st.ids, st.parent, st.birth, st.sector_angle]
+
+
+def test_step_is_a_pure_function_of_its_arguments():
+    p = _params()
+    rngs = rng_streams(3, "21kPa")
+    st, caches = seed_monolayer(p, rngs["seeding"]), Caches()
+    for _ in range(7):                          # a Verlet list, a border and a density to reuse
+        st, caches, _ = step(st, caches, p, StepNoise(rngs["noise"].standard_normal(st.eta.shape),
+                                                      rngs["division"]))
+    xi = rngs["noise"].standard_normal(st.eta.shape)
+    before = [a.copy() for a in _arrays(st)]
+    rho_before = caches.density.copy()
+    gen = rngs["division"]
+    runs = [step(st, caches, p, StepNoise(xi, copy.deepcopy(gen))) for _ in range(2)]
+    (a, ca, da), (b, cb, db) = runs
+    for u, w in zip(_arrays(a), _arrays(b)):
+        np.testing.assert_array_equal(u, w)
+    assert a.t == b.t == 8 * p.dt and ca.step == cb.step == 8
+    np.testing.assert_array_equal(ca.density, cb.density)
+    assert da.displacement == db.displacement and da.n_clipped == db.n_clipped
+    assert a.n > st.n                           # the step divided (T0 = 1 h): both draws agree
+    for u, w in zip(before, _arrays(st)):       # the arguments are left as they were
+        np.testing.assert_array_equal(u, w)
+    np.testing.assert_array_equal(rho_before, caches.density)
+    assert caches.step == 7 and st.t == 7 * p.dt
+    # the division generator is the step's only other random input: another draw, another state
+    c, _, _ = step(st, caches, p, StepNoise(xi, np.random.default_rng(99)))
+    assert c.n != a.n or not np.array_equal(c.x, a.x)
+
+
+def test_simulate_is_the_sequence_of_steps_fed_by_the_three_streams():
+    hours, seed = 0.5, 2
+    p = _params()
+    ds = lc.simulate("21kPa", seed, hours=hours, params=p, record=[0.0, hours])
+    # re-compose: seeding stream -> State, then per step noise-stream normals and the division
+    # generator, nothing else
+    rngs = rng_streams(seed, "21kPa")
+    st, caches = seed_monolayer(p, rngs["seeding"]), Caches()
+    births = []
+    for _ in range(int(round(hours / p.dt))):
+        nxt, caches, _ = step(st, caches, p, StepNoise(
+            rngs["noise"].standard_normal(st.eta.shape), rngs["division"]))
+        births += [t for t in nxt.birth if t > 0 and t not in births]
+        st = nxt
+    assert st.n > p.n_cells and int(ds.n_cells[-1]) == st.n
+    np.testing.assert_array_equal(ds.x.values[-1, st.ids], st.x[:, 0].astype(np.float32))
+    np.testing.assert_array_equal(ds.vy.values[-1, st.ids], st.v[:, 1].astype(np.float32))
+    np.testing.assert_array_equal(ds.parent.values[st.ids], st.parent)
+    np.testing.assert_array_equal(ds.birth_time.values[st.ids], st.birth)
+    assert ds.attrs["neighbour_rebuilds"] >= caches.neighbour_rebuilds > 0
+
+
+def test_a_non_finite_step_is_returned_undivided_for_the_guard():
+    p = _params()
+    rngs = rng_streams(0, "21kPa")
+    st = seed_monolayer(p, rngs["seeding"])
+    st.v[5] = np.nan                                         # one cell's velocity is lost
+    xi = rngs["noise"].standard_normal(st.eta.shape)
+    gen = np.random.default_rng(1)
+    state_before = copy.deepcopy(gen.bit_generator.state)
+    new, caches, diag = step(st, Caches(), p, StepNoise(xi, gen))
+    assert not np.isfinite(diag.displacement) and new.n == st.n and caches.step == 0
+    assert gen.bit_generator.state == state_before          # no division was drawn
