@@ -63,6 +63,14 @@ class Recorder:
                                 leader=lead, detached=detached.astype(np.int8), H=Hc,
                                 density=rho.astype(np.float32)))
 
+    def summarise(self, t: float, st: State, loop: np.ndarray, leader: np.ndarray,
+                  detached: np.ndarray, max_step: float, n_clipped: int) -> None:
+        """The summary at time t (h): counts of st's cells, of the border loop (L,), of its
+        leaders (L,) bool and of detached (N,) bool cells; max_step (um) and n_clipped since the
+        previous summary; the mean speed (um/h) of st."""
+        self.summary.append((t, st.n, len(loop), int(leader.sum()), int(detached.sum()),
+                             max_step, float(np.hypot(*st.v.T).mean()), n_clipped))
+
     def to_dataset(self, st: State, p: Params, substrate: str, seed: int, stream: int,
                    record_mode: str, n_steps: int, wall: float) -> xr.Dataset:
         """The run's Dataset (docs/netcdf.md); st: the final state (its next_id = cell count)."""

@@ -107,14 +107,7 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     for k in range(n_steps + 1):
         clock.start()
         if k < n_steps:
-            if noise_xi is None:
-                xi = rngs["noise"].standard_normal(st.eta.shape)
-            elif noise_xi.shape[1] != st.n:
-                raise ConfigError(f"noise_xi: holds increments for {noise_xi.shape[1]} cells, "
-                                  f"but {st.n} are alive at step {k}; switch division off "
-                                  f"(T0 large)")
-            else:
-                xi = noise_xi[k]
+            xi = _normals(rngs["noise"], noise_xi, k, st.n)
             clock.lap("forces")
             new, caches, diag = step(st, caches, p, StepNoise(xi, rngs["division"]), clock)
             ctx = diag.context
@@ -123,12 +116,11 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
         band_fallbacks += ctx.band_fallback
         t = k * p.dt
         brd, H = ctx.border, ctx.geometry.H
+        lead = border_mod.leaders(H, p)
         if k in frame_steps:
-            rec.frame(t, st, ctx.density, brd.loop, H, brd.detached, border_mod.leaders(H, p))
+            rec.frame(t, st, ctx.density, brd.loop, H, brd.detached, lead)
         if k % every == 0:
-            rec.summary.append((t, st.n, len(brd.loop), int(border_mod.leaders(H, p).sum()),
-                                int(brd.detached.sum()), max_disp,
-                                float(np.hypot(*st.v.T).mean()), clipped))
+            rec.summarise(t, st, brd.loop, lead, brd.detached, max_disp, clipped)
             max_disp, clipped = 0.0, 0
         clock.lap("recording")
         if k == n_steps:
@@ -156,6 +148,16 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     ds.attrs["neighbour_rebuilds"] = caches.neighbour_rebuilds
     ds.attrs["border_band_fallbacks"] = int(band_fallbacks)
     return ds
+
+
+def _normals(noise: np.random.Generator, noise_xi, k: int, n: int) -> np.ndarray:
+    """The (n, 2) standard normals of step k: from the noise stream, or row k of noise_xi."""
+    if noise_xi is None:
+        return noise.standard_normal((n, 2))
+    if noise_xi.shape[1] != n:
+        raise ConfigError(f"noise_xi: holds increments for {noise_xi.shape[1]} cells, but {n} "
+                          f"are alive at step {k}; switch division off (T0 large)")
+    return noise_xi[k]
 
 
 def _raise_instability(p, k, t, disp, allowed, spacing, v_new, speed_trace):
