@@ -16,7 +16,7 @@ from leadercells.model.neighbours import find_neighbours, sector_frame_angles
 from leadercells.params import ConfigError, Params
 
 # exact density and full triangulation: the lab-grid density would break rotation invariance
-P = Params(n_cells=150, diameter=213.0, density_method="pairs", border_method="full")
+P = Params(n_cells=150, diameter=213.0, density_method="pairs", border_method="full").replace(sector_frame="lab")  # the lab frame; the tests set the others
 
 
 @pytest.fixture(scope="module")

@@ -245,7 +245,7 @@ def test_neighbour_rules_in_a_one_step_run_against_brute_force(rule):
     from scipy.spatial import Delaunay
     rng = np.random.default_rng(4)
     x = hex_patch(16.0, 9) + rng.normal(0, 2.5, (81, 2))
-    over = quiet_overrides(integrator="euler_maruyama", neighbours=rule.split()[0],
+    over = quiet_overrides(integrator="euler_maruyama", sector_frame="lab", neighbours=rule.split()[0],
                            symmetric=rule.endswith("symmetric"), r_cut=30.0)
     p = lc.resolve_params(CONFIG, "21kPa", over)          # dt below Euler's bound at beta = 30
     ds = lc.simulate("21kPa", 0, hours=p.dt, params=p, record=[0.0, p.dt], initial=state_at(x))

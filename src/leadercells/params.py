@@ -108,7 +108,7 @@ class Params:
     sigma_G: float = _f(35.0, "um, width of the Gaussian density kernel", 0.0, True)
     # the choices the paper leaves open (docs/model.md section 11)
     neighbours: str = _f("sectors", "sectors | delaunay")
-    sector_frame: str = _f("lab", "lab | velocity | random: where each cell's sectors start")
+    sector_frame: str = _f("random", "lab | velocity | random: where each cell's sectors start (random: docs/reproduction.md)")
     r_cut: float = _f(45.0, "um, neighbour cutoff", 0.0, True)
     symmetric: bool = _f(False, "symmetrise the sector-neighbour relation")
     u1_sign: int = _f(-1, "-1 (U1 attractive, default) or +1 (Eq 2 as printed)")

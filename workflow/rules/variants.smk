@@ -4,16 +4,13 @@
 # simulate.smk and analysis.smk make their run files and summary.csv.
 VARIANTS = variant_names(config)
 VARIANT_SCORE = {**SANITY_DEFAULTS, **(config.get("variants", {}).get("score") or {})}
-
-
-def variant_summaries(wildcards):
-    return [f"results/{e}/summary.csv" for e in variant_experiments(config)]
+VARIANT_SUMMARIES = [f"results/{e}/summary.csv" for e in variant_experiments(config)]
 
 
 rule variant_scores:
     """Score every choice on claims 1-6 and 11 and on the monolayer sanity checks."""
     input:
-        summaries=variant_summaries,
+        summaries=VARIANT_SUMMARIES,
         table1="results/figures/table1.csv",
     output:
         scores=report("results/variants/scores.csv", caption="../report/variants.rst",

@@ -9,7 +9,7 @@
 # written as fractions 'a/b' (e.g. dt: 1/60); they are parsed, never evaluated.
 model:
   neighbours: sectors          # sectors | delaunay
-  sector_frame: lab            # lab | velocity | random: where each cell's six sectors start
+  sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/reproduction.md)
   r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
   symmetric: false             # symmetrise the sector-neighbour relation
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed

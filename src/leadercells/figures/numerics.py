@@ -231,7 +231,11 @@ def _panel_statistical(ax, s: pd.DataFrame) -> None:
     ax.plot([], [], "o", color="0.5", mfc="white", label="open: some measurement differs")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    top = float(np.nanmax(st["stat_error_max"])) if len(st) else 1.0
+    # an error over a reference without spread (sd_ref = 0, e.g. no detached cell in any seed) is
+    # infinite: it is not drawn (log axis) and does not set the axis
+    finite = st["stat_error_max"].to_numpy(float)
+    finite = finite[np.isfinite(finite)]
+    top = float(finite.max()) if finite.size else 1.0
     ax.set_ylim(0.05, max(top, 3.0) * 2.0)
     ax.set_xlabel(f"cost of a {_HOURS} run (s of time-loop wall time per simulated h, 1 core)")
     ax.set_ylabel("largest |mean - mean_ref| / sd_ref over the measurements")

@@ -72,10 +72,11 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
         ax.set_title("Variant study: claims of the paper (green reproduced, yellow partly, grey not; "
                      "p under the verdict) and monolayer sanity at 16 h (green: within the limit)"
                      f"{seeds}", fontsize=8)
-        fig.text(0.0, 0.0, f"limits: fingers >= {limits['min_fingers']} per sheet, off sheet < "
+        fig.text(0.01, 0.002, f"limits: fingers >= {limits['min_fingers']} per sheet, off sheet < "
                  f"{limits['max_off_sheet_pct']} % (contact criterion), |<psi6>| <= {limits['max_psi6']}, "
-                 f"facet <= {limits['max_facet']}, area ratio in {limits['area_range']}; score = "
-                 "reproduced + 0.5 partly over claims 1-6 and 11", fontsize=6, color=style.NOTE_COLOR)
+                 f"facet <= {limits['max_facet']}, area ratio in {limits['area_range']};\nscore = "
+                 "reproduced + 0.5 partly over claims 1-6 and 11 (last column green: every sanity check "
+                 "passes)", fontsize=6, color=style.NOTE_COLOR, ha="left", va="bottom")
         return style.save_figure(fig, out_png, out_pdf)
 
 
