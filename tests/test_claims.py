@@ -163,3 +163,9 @@ def test_sanity_and_scores():
     assert list(scores["variant"]) == ["good", "lattice"]
     assert scores.loc[0, "score"] == scores.loc[1, "score"] == 6.0
     assert scores.loc[1, "knobs"] == "sector_frame=lab"
+
+
+def test_markdown_tables_carry_the_verdicts():
+    t = substrates_table({"leader_pct_border": {"9.4kPa": 4.0, "21kPa": 9.0, "33kPa": 4.0}}, sd=0.3)
+    md = C.claims_markdown(pd.DataFrame([C.claim_1(t)]))
+    assert md.splitlines()[2].startswith("| 1 | reproduced |")

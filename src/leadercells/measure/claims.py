@@ -494,3 +494,36 @@ def variant_scores(summaries: Mapping[str, Mapping[str, pd.DataFrame]], choices:
         rows.append(row)
     out = pd.DataFrame(rows)
     return out.sort_values(["sane", "score", "sanity_passed"], ascending=False, kind="stable").reset_index(drop=True)
+
+
+# --------------------------------------------------------------------------------------------
+# Markdown for the docs (docs/reproduction.md and the README quote these tables)
+
+
+def claims_markdown(table: pd.DataFrame) -> str:
+    """The claims table (`claims_table`) as a markdown table: claim, verdict, p, ours, detail."""
+    lines = ["| claim | verdict | p | ours | what decided it |", "|---|---|---|---|---|"]
+    for _, r in table.iterrows():
+        p = "" if pd.isna(r["p"]) else f"{r['p']:.2g}"
+        lines.append(f"| {r['claim']} | {r['verdict']} | {p} | {r['ours']} | {r['detail']} |")
+    return "\n".join(lines)
+
+
+def scores_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
+    """The variant scores (`variant_scores`) as a markdown table, per-substrate values 9.4/21/33."""
+    claims = [c for c in scores.columns if c.startswith("claim") and not c.endswith("_p")]
+    short = {REPRODUCED: "yes", PARTLY: "partly", NOT: "no"}
+    head = ("| choice | overrides | score | sanity | " + " | ".join(c.replace("claim", "C") for c in claims)
+            + " | fingers | off sheet % | psi6 | facet | area | leaders % |")
+    lines = [head, "|" + "---|" * (10 + len(claims))]
+    def per(r, k, f):
+        return " / ".join(f.format(r.get(f"{k}_{s}", float("nan"))) for s in SUBSTRATES)
+    for _, r in (scores if rows is None else scores.head(rows)).iterrows():
+        knobs = r["knobs"] if isinstance(r["knobs"], str) and r["knobs"] else "(defaults)"
+        lines.append(f"| {r['variant']} | {knobs} | {r['score']:g} | {int(r['sanity_passed'])}/4 | "
+                     + " | ".join(short.get(r[c], "?") for c in claims) + " | "
+                     + " | ".join([per(r, "n_fingers", "{:.1f}"), per(r, "off_sheet_pct", "{:.1f}"),
+                                   per(r, "psi6", "{:.2f}"), per(r, "facet", "{:.3f}"),
+                                   per(r, "normalised_area", "{:.2f}"),
+                                   per(r, "leader_pct_border", "{:.1f}")]) + " |")
+    return "\n".join(lines)
