@@ -11,7 +11,7 @@ model:
   neighbours: sectors          # sectors | delaunay
   sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/reproduction.md)
   r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
-  symmetric: false             # symmetrise the sector-neighbour relation
+  symmetric: true              # symmetrise the sector-neighbour relation (true: the variant study, docs/reproduction.md)
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells
   cable_direction: outward     # outward | inward
@@ -111,25 +111,21 @@ variants:
     fmax: {substrate: 33kPa, set: {Fcable: 800.0}, grid: {Fmax: [1600.0, 2500.0]}}
     fcable: {substrate: 33kPa, set: {Fmax: 1900.0}, grid: {Fcable: [100.0, 900.0]}}
   choices:
-    # The first study ran against sector_frame: lab as the default; its best-scoring choice that
-    # passed the most sanity checks, sector_frame: random, is the default now (docs/reproduction.md).
-    default: {}                                  # sector_frame: random
-    lab_frame: {sector_frame: lab}               # the former default
+    # Round 1 ran against sector_frame: lab, round 2 against sector_frame: random (directed); round 2's
+    # best-scoring choice that passed every sanity check, symmetric: true, is the default now
+    # (docs/reproduction.md). Each choice below changes the current defaults.
+    default: {}                                  # sector_frame: random, symmetric: true
+    directed: {symmetric: false}                 # round 2's default
+    lab_frame: {sector_frame: lab, symmetric: false}   # the original default
+    lab_symmetric: {sector_frame: lab}
     sectors_velocity: {sector_frame: velocity}
     delaunay: {neighbours: delaunay}
-    lab_symmetric: {sector_frame: lab, symmetric: true}
-    symmetric: {symmetric: true}
-    lab_cable_inward: {sector_frame: lab, cable_direction: inward}
     cable_inward: {cable_direction: inward}
-    velocity_inward: {sector_frame: velocity, cable_direction: inward}
-    lab_u1_printed: {sector_frame: lab, u1_sign: 1}
     u1_printed: {u1_sign: 1}
-    lab_stencil2: {sector_frame: lab, curvature_stencil: 2}
     stencil2: {curvature_stencil: 2}
     stencil3: {curvature_stencil: 3}
     tangent: {curvature_method: tangent}
     smooth3: {curvature_smoothing: 3}
-    lab_edge35_rcut35: {sector_frame: lab, border_edge_max: 35.0, r_cut: 35.0}
     edge35_rcut35: {border_edge_max: 35.0, r_cut: 35.0}
     edge35_rcut45: {border_edge_max: 35.0}
     edge45_rcut35: {r_cut: 35.0}

@@ -16,7 +16,7 @@ from leadercells import geometry as g
 from leadercells.model import border as bm
 from leadercells.model.seeding import random_disc_points
 
-P = lc.resolve_params(None, "33kPa")
+P = lc.resolve_params(None, "33kPa", {"symmetric": False})  # the band applies to directed sector neighbours
 
 
 def rsa_disc(n, radius, d_min, seed):
@@ -71,7 +71,7 @@ def test_thin_band_falls_back_to_the_full_triangulation(sheet, monkeypatch):
 
 @pytest.mark.parametrize("over", [{}, {"r_cut": 35.0, "border_edge_max": 35.0}])
 def test_band_equals_full_on_every_frame_of_a_run(over):
-    p = lc.resolve_params(None, "9.4kPa", over)
+    p = lc.resolve_params(None, "9.4kPa", {"symmetric": False, **over})   # where the band applies
     ds = lc.simulate("9.4kPa", seed=2, hours=6.0, params=p)
     fallbacks = 0
     for k in range(ds.sizes["time"]):

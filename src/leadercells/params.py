@@ -110,7 +110,7 @@ class Params:
     neighbours: str = _f("sectors", "sectors | delaunay")
     sector_frame: str = _f("random", "lab | velocity | random: where each cell's sectors start (random: docs/reproduction.md)")
     r_cut: float = _f(45.0, "um, neighbour cutoff", 0.0, True)
-    symmetric: bool = _f(False, "symmetrise the sector-neighbour relation")
+    symmetric: bool = _f(True, "symmetrise the sector-neighbour relation (true: docs/reproduction.md)")
     u1_sign: int = _f(-1, "-1 (U1 attractive, default) or +1 (Eq 2 as printed)")
     F0: float = _f(0.0, "um/h^2, Eq 6 force where H > 0")
     cable_direction: str = _f("outward", "outward | inward")

@@ -11,7 +11,7 @@ model:
   neighbours: sectors          # sectors | delaunay
   sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/reproduction.md)
   r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
-  symmetric: false             # symmetrise the sector-neighbour relation
+  symmetric: true              # symmetrise the sector-neighbour relation (true: the variant study, docs/reproduction.md)
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells
   cable_direction: outward     # outward | inward
