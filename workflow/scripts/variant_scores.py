@@ -9,7 +9,8 @@ from wfutil import logged, write_csv
 with logged(snakemake.log[0]):
     config = snakemake.config
     limits = dict(snakemake.params.limits)
-    summaries = {c: {s: pd.read_csv(f"results/{variant_experiment(c, s)}/summary.csv")
+    tables = {path: pd.read_csv(path) for path in snakemake.input.summaries}
+    summaries = {c: {s: tables[f"results/{variant_experiment(c, s)}/summary.csv"]
                      for s in scene_names(config)} for c in variant_names(config)}
     table1 = pd.read_csv(snakemake.input.table1)
     scores = variant_scores(summaries, config["variants"]["choices"], table1,

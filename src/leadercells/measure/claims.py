@@ -23,7 +23,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 from scipy import stats as sps
-from statsmodels.stats.power import TTestIndPower
+
+from .stats import detectable_ttest
 
 REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
@@ -54,8 +55,8 @@ def _values(df: pd.DataFrame, group: str, level, value: str) -> np.ndarray:
     return v.dropna().to_numpy(float)
 
 
-def _welch(a: np.ndarray, b: np.ndarray) -> float:
-    """Two-sided two-sample t-test p (pooled variance, as the sweep statistics use)."""
+def _ttest(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-sided two-sample Student t-test p (pooled variance, as the sweep statistics use)."""
     if len(a) < 2 or len(b) < 2:
         return float("nan")
     if np.ptp(np.r_[a, b]) == 0:
@@ -66,15 +67,13 @@ def _welch(a: np.ndarray, b: np.ndarray) -> float:
 def detectable_difference(a: np.ndarray, b: np.ndarray, alpha: float, power: float = 0.8) -> float:
     """Smallest difference of means a two-sample t-test at `alpha` detects with `power`.
 
-    Cohen's d from statsmodels' TTestIndPower for the two group sizes, times the pooled sd.
+    `measure.stats.detectable_ttest` for the two group sizes and their pooled sd.
     """
     na, nb = len(a), len(b)
     if na < 2 or nb < 2:
         return float("nan")
     sd = math.sqrt(((na - 1) * np.var(a, ddof=1) + (nb - 1) * np.var(b, ddof=1)) / (na + nb - 2))
-    d = TTestIndPower().solve_power(effect_size=None, nobs1=na, alpha=alpha, power=power,
-                                    ratio=nb / na, alternative="two-sided")
-    return float(d * sd)
+    return detectable_ttest(na, nb, sd, alpha, power)
 
 
 def _anova(df: pd.DataFrame, group: str, value: str, levels: Sequence) -> float:
@@ -103,7 +102,7 @@ def _pairs(df, group, value, levels, alpha):
     out = {}
     for a, b in pairs:
         va, vb = _values(df, group, a, value), _values(df, group, b, value)
-        p = _welch(va, vb)
+        p = _ttest(va, vb)
         out[(a, b)] = out[(b, a)] = {
             "p": min(1.0, p * m) if np.isfinite(p) else p,
             "diff": float(np.mean(va) - np.mean(vb)) if len(va) and len(vb) else float("nan"),
