@@ -114,16 +114,24 @@ def delaunay_edges(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def padded_lists(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:
-    """Directed pairs i -> j as an (n, K) array of j per row, padded with -1."""
+    """Directed pairs i -> j as an (n, K) array of j per row, padded with -1 (pair order kept
+    within a row)."""
     if len(i) == 0:
         return np.full((n, 1), -1, dtype=np.intp)
     order = np.argsort(i, kind="stable")
-    i, j = i[order], j[order]
+    return sorted_padded(i[order], j[order], n)
+
+
+def sorted_padded(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:
+    """`padded_lists` for pairs already sorted by i (non-decreasing): no sort needed."""
+    if len(i) == 0:
+        return np.full((n, 1), -1, dtype=np.intp)
     counts = np.bincount(i, minlength=n)
-    k = max(int(counts.max()), 1)
-    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    col = np.arange(len(i)) - start[i]
-    out = np.full((n, k), -1, dtype=np.intp)
+    start = np.cumsum(counts)
+    start -= counts
+    col = np.arange(len(i))
+    col -= start[i]
+    out = np.full((n, max(int(counts.max()), 1)), -1, dtype=np.intp)
     out[i, col] = j
     return out
 

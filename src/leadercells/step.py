@@ -35,7 +35,7 @@ from .model import border as border_mod
 from .model import forces
 from .model.density import local_density
 from .model.division import divide, dividing_cells
-from .model.neighbours import (NeighbourList, extend_for_division, find_neighbours,
+from .model.neighbours import (NeighbourList, extend_for_division, neighbour_search,
                                sector_frame_angles)
 from .model.noise import ou_update
 from .params import Params
@@ -154,14 +154,14 @@ def refresh(state: State, caches: Caches, p: Params, neighbours: bool = True,
     k = caches.step
     verlet, brd, rho = caches.verlet, caches.border, caches.density
     detect = brd is None or k % p.border_interval == 0
-    nb = None
+    nb = sectors = None
     if neighbours or detect:
-        nb, verlet = find_neighbours(state.x, p, verlet,
-                                     sector_frame_angles(p, state.v, state.sector_angle))
+        nb, verlet, sectors = neighbour_search(state.x, p, verlet,
+                                               sector_frame_angles(p, state.v, state.sector_angle))
     lap("neighbours")
     fallback = False
     if detect:
-        brd = border_mod.detect_border(state.x, p, nb)
+        brd = border_mod.detect_border(state.x, p, sectors)
         fallback = brd.method != "band" and border_mod.band_applies(p)
     geo = border_mod.border_geometry(state.x, brd.loop, p)
     lap("border")

@@ -43,15 +43,17 @@ def border_band(neighbours: np.ndarray, rings: int = BAND_RINGS) -> tuple[np.nda
 
 
 def band_applies(p: Params) -> bool:
-    """The band triangulation needs sector neighbours and border_edge_max <= r_cut."""
-    return (p.border_method == "band" and p.neighbours == "sectors" and not p.symmetric
+    """The band triangulation needs sector neighbours and border_edge_max <= r_cut (directed or
+    symmetric: the band is found from the directed sector array either way)."""
+    return (p.border_method == "band" and p.neighbours == "sectors"
             and p.border_edge_max <= p.r_cut)
 
 
 def detect_border(x: np.ndarray, p: Params, neighbours: np.ndarray | None = None) -> Border:
     """Alpha-shape border of the largest connected piece; cells outside that piece are detached.
 
-    x: (N, 2) um. With border_method "band" and the current sector `neighbours` (N, 6), only the
+    x: (N, 2) um. With border_method "band" and the current directed sector array `neighbours`
+    (N, 6) (`model.neighbours.neighbour_search`'s sectors, before any symmetrising), only the
     band of cells near an edge (`border_band`) is triangulated and the pieces come from the
     sector graph (`geometry.neighbour_components`); a band whose outer loop reaches its frontier
     (too thin to hold the true border) falls back to the full triangulation, as does any setting

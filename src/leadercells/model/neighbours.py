@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..geometry import delaunay_edges, padded_lists, sector_neighbours
+from ..geometry import delaunay_edges, padded_lists, sector_neighbours, sorted_padded
 from ..params import Params
 
 
@@ -58,14 +58,26 @@ class NeighbourList:
 
 
 def symmetrise(nb: np.ndarray) -> np.ndarray:
-    """Union of i -> j and j -> i of a padded neighbour array."""
-    n = nb.shape[0]
-    i = np.repeat(np.arange(n), nb.shape[1])
-    j = nb.ravel()
-    ok = j >= 0
-    i, j = i[ok], j[ok]
-    key = np.unique(np.concatenate([i * n + j, j * n + i]))
-    return padded_lists(key // n, key % n, n)
+    """Union of i -> j and j -> i of a padded neighbour array, each row sorted by j.
+
+    The keys i n + j of both directions are sorted once and duplicates (mutual pairs) dropped;
+    the sorted keys are already grouped by row, so the padded layout needs no second sort.
+    """
+    n, k = nb.shape
+    flat = nb.ravel()
+    ok = flat >= 0
+    j = flat[ok]
+    i = np.repeat(np.arange(n), k)[ok]
+    key = np.concatenate([i * n + j, j * n + i])
+    if len(key) == 0:
+        return np.full((n, 1), -1, dtype=np.intp)
+    key.sort()
+    keep = np.empty(len(key), dtype=bool)
+    keep[0] = True
+    np.not_equal(key[1:], key[:-1], out=keep[1:])
+    key = key[keep]
+    rows = key // n
+    return sorted_padded(rows, key - rows * n, n)
 
 
 def sector_frame_angles(p: Params, v: np.ndarray, sector_angle: np.ndarray | None):
@@ -89,21 +101,34 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
                     frame: np.ndarray | None = None):
     """(N, K) neighbour indices padded with -1, and the (possibly rebuilt) cache.
 
-    frame: (N,) sector start angles (radians, `sector_frame_angles`), None for the lab axes.
-    Pass cache=None to build from scratch. After a division the simulator keeps the cache valid
-    with `extend_for_division` (no rebuild); a cache built for another number of cells, or one
-    whose cells moved more than half the skin since its build, is rebuilt here.
+    `neighbour_search` without the sector array.
+    """
+    nb, cache, _ = neighbour_search(x, p, cache, frame)
+    return nb, cache
+
+
+def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = None,
+                     frame: np.ndarray | None = None):
+    """The neighbours of every cell: (nb (N, K) padded with -1, cache, sectors).
+
+    sectors: the (N, 6) nearest cell per sector (directed, -1 = empty sector) under
+    `neighbours: sectors`, None under delaunay; nb is sectors itself, or its `symmetrise`d
+    union under `symmetric`. frame: (N,) sector start angles (radians, `sector_frame_angles`),
+    None for the lab axes. Pass cache=None to build from scratch. After a division the simulator
+    keeps the cache valid with `extend_for_division` (no rebuild); a cache built for another
+    number of cells, or one whose cells moved more than half the skin since its build, is
+    rebuilt here.
     """
     n = len(x)
     if p.neighbours == "delaunay":
         if n < 3:
-            return np.full((n, 1), -1, dtype=np.intp), None
+            return np.full((n, 1), -1, dtype=np.intp), None, None
         e, _ = delaunay_edges(x)
         r = np.hypot(*(x[e[:, 0]] - x[e[:, 1]]).T)
         e = e[r < p.r_cut]
         nb = padded_lists(np.concatenate([e[:, 0], e[:, 1]]),
                           np.concatenate([e[:, 1], e[:, 0]]), n)
-        return nb, None
+        return nb, None, None
     skin = p.neighbour_skin
     if cache is None or len(cache.x_built) != n or skin <= 0:
         drift2 = np.inf
@@ -116,10 +141,8 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
             np.empty((0, 2), dtype=np.intp)
         cache = NeighbourList.build(pairs, x.copy(), rebuilds + 1, tree)
-    nb = sector_neighbours(x, p.r_cut, cache.pairs, frame)
-    if p.symmetric:
-        nb = symmetrise(nb)
-    return nb, cache
+    sectors = sector_neighbours(x, p.r_cut, cache.pairs, frame)
+    return (symmetrise(sectors) if p.symmetric else sectors), cache, sectors
 
 
 def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.ndarray,
