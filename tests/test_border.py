@@ -16,7 +16,7 @@ from leadercells import geometry as g
 from leadercells.model import border as bm
 from leadercells.model.seeding import random_disc_points
 
-P = lc.resolve_params(None, "33kPa", {"symmetric": False})  # the band applies to directed sector neighbours
+P = lc.resolve_params(None, "33kPa")  # the band applies to sector neighbours, directed or symmetric
 
 
 def rsa_disc(n, radius, d_min, seed):
@@ -24,7 +24,11 @@ def rsa_disc(n, radius, d_min, seed):
 
 
 def both(x, p=P):
-    nb = g.sector_neighbours(x, p.r_cut)
+    """The band and the full detection; the band from sectors in p's frame (random frames: a
+    seeded draw per cell, as a run's sector angles)."""
+    frame = (np.random.default_rng(len(x)).uniform(0, 2 * np.pi, len(x))
+             if p.sector_frame == "random" else None)
+    nb = g.sector_neighbours(x, p.r_cut, frame=frame)
     return bm.detect_border(x, p, nb), bm.detect_border(x, p.replace(border_method="full"))
 
 
@@ -69,9 +73,12 @@ def test_thin_band_falls_back_to_the_full_triangulation(sheet, monkeypatch):
     assert_same(band, full)
 
 
-@pytest.mark.parametrize("over", [{}, {"r_cut": 35.0, "border_edge_max": 35.0}])
+@pytest.mark.parametrize("over", [{}, {"symmetric": False},
+                                  {"r_cut": 35.0, "border_edge_max": 35.0, "sector_frame": "lab"}])
 def test_band_equals_full_on_every_frame_of_a_run(over):
-    p = lc.resolve_params(None, "9.4kPa", {"symmetric": False, **over})   # where the band applies
+    """Every recorded frame of a default run (and of directed and lab-frame ones): the band's
+    loop and detached cells are the full triangulation's."""
+    p = lc.resolve_params(None, "9.4kPa", over)
     ds = lc.simulate("9.4kPa", seed=2, hours=6.0, params=p)
     fallbacks = 0
     for k in range(ds.sizes["time"]):
@@ -85,8 +92,8 @@ def test_band_equals_full_on_every_frame_of_a_run(over):
 
 def test_band_is_not_used_where_it_does_not_apply(sheet):
     nb = g.sector_neighbours(sheet, P.r_cut)
-    for over in ({"border_edge_max": 50.0}, {"neighbours": "delaunay"}, {"symmetric": True},
-                 {"border_method": "full"}):
+    assert bm.band_applies(P) and bm.band_applies(P.replace(symmetric=False))
+    for over in ({"border_edge_max": 50.0}, {"neighbours": "delaunay"}, {"border_method": "full"}):
         p = P.replace(**over)
         assert not bm.band_applies(p)
         assert bm.detect_border(sheet, p, nb).method == "full"

@@ -36,7 +36,7 @@ from .model import forces
 from .model.density import local_density
 from .model.division import divide, dividing_cells
 from .model.neighbours import (NeighbourList, extend_for_division, neighbour_search,
-                               sector_frame_angles)
+                               sector_frame_vectors)
 from .model.noise import ou_update
 from .params import Params
 from .state import State
@@ -157,7 +157,7 @@ def refresh(state: State, caches: Caches, p: Params, neighbours: bool = True,
     nb = sectors = None
     if neighbours or detect:
         nb, verlet, sectors = neighbour_search(state.x, p, verlet,
-                                               sector_frame_angles(p, state.v, state.sector_angle))
+                                               sector_frame_vectors(p, state.v, state.sector_angle))
     lap("neighbours")
     fallback = False
     if detect:

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..geometry import delaunay_edges, padded_lists, sector_neighbours, sorted_padded
+from ..geometry import (delaunay_edges, frame_vectors, padded_lists, sector_neighbours,
+                        sorted_padded)
 from ..params import Params
 
 
@@ -97,27 +98,43 @@ def sector_frame_angles(p: Params, v: np.ndarray, sector_angle: np.ndarray | Non
     return sector_angle
 
 
+def sector_frame_vectors(p: Params, v: np.ndarray, sector_angle: np.ndarray | None):
+    """(cos, sin) (N,) each of where each cell's first sector starts, or None for the lab axes.
+
+    `sector_frame_angles` as unit vectors, the form the sector search uses: velocity frames
+    take v / |v| directly ((1, 0) for a cell at rest), random frames the cosine and sine of
+    their angles.
+    """
+    if p.sector_frame == "velocity":
+        speed = np.hypot(v[:, 0], v[:, 1])
+        moving = speed > 0
+        safe = np.where(moving, speed, 1.0)
+        return np.where(moving, v[:, 0] / safe, 1.0), v[:, 1] / safe
+    return frame_vectors(sector_frame_angles(p, v, sector_angle))
+
+
 def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None,
                     frame: np.ndarray | None = None):
     """(N, K) neighbour indices padded with -1, and the (possibly rebuilt) cache.
 
-    `neighbour_search` without the sector array.
+    `neighbour_search` without the sector array; frame: (N,) sector start angles (radians,
+    `sector_frame_angles`) or None for the lab axes.
     """
-    nb, cache, _ = neighbour_search(x, p, cache, frame)
+    nb, cache, _ = neighbour_search(x, p, cache, frame_vectors(frame))
     return nb, cache
 
 
 def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = None,
-                     frame: np.ndarray | None = None):
+                     frame_cs: tuple[np.ndarray, np.ndarray] | None = None):
     """The neighbours of every cell: (nb (N, K) padded with -1, cache, sectors).
 
     sectors: the (N, 6) nearest cell per sector (directed, -1 = empty sector) under
     `neighbours: sectors`, None under delaunay; nb is sectors itself, or its `symmetrise`d
-    union under `symmetric`. frame: (N,) sector start angles (radians, `sector_frame_angles`),
-    None for the lab axes. Pass cache=None to build from scratch. After a division the simulator
-    keeps the cache valid with `extend_for_division` (no rebuild); a cache built for another
-    number of cells, or one whose cells moved more than half the skin since its build, is
-    rebuilt here.
+    union under `symmetric`. frame_cs: (cos, sin) of each cell's sector start angle
+    (`sector_frame_vectors`), None for the lab axes. Pass cache=None to build from scratch.
+    After a division the simulator keeps the cache valid with `extend_for_division` (no
+    rebuild); a cache built for another number of cells, or one whose cells moved more than
+    half the skin since its build, is rebuilt here.
     """
     n = len(x)
     if p.neighbours == "delaunay":
@@ -141,7 +158,7 @@ def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = Non
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
             np.empty((0, 2), dtype=np.intp)
         cache = NeighbourList.build(pairs, x.copy(), rebuilds + 1, tree)
-    sectors = sector_neighbours(x, p.r_cut, cache.pairs, frame)
+    sectors = sector_neighbours(x, p.r_cut, cache.pairs, frame_cs=frame_cs)
     return (symmetrise(sectors) if p.symmetric else sectors), cache, sectors
 
 

@@ -1,0 +1,142 @@
+"""Sector neighbours: the nearest cell in each of six 60-degree sectors around every cell.
+
+A sector is a half-open cone of directions: sector k of cell i holds the directions at angles
+[60 k, 60 k + 60) degrees from i's frame (the lab x axis, or a per-cell start angle). Which
+sector a direction falls in is decided by three comparisons with tan 60 = sqrt 3 in the
+cell's frame (`sector_index`), not by an arctangent: the same sectors as floor(atan2 3 / pi)
+except for directions within rounding (about 1e-16 rad) of a sector edge, and about ten times
+cheaper. Positions in um, angles in radians.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+N_SECTORS = 6
+_SQRT3 = np.sqrt(3.0)
+# sector of the opposite direction: k -> k + 3 (mod 6)
+_OPPOSITE = np.array([3, 4, 5, 0, 1, 2], dtype=np.int8)
+
+
+def candidate_pairs(xy: np.ndarray, radius: float) -> np.ndarray:
+    """(P, 2) int array of unordered pairs i < j closer than `radius` (um)."""
+    if len(xy) < 2:
+        return np.empty((0, 2), dtype=np.intp)
+    return cKDTree(xy).query_pairs(radius, output_type="ndarray")
+
+
+def sector_index(u: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """(P,) int8 sector 0..5 of the directions (u, w) (components in the cell's frame).
+
+    Sector k is [60 k, 60 k + 60) degrees. Three comparisons place a direction: below the u
+    axis (w < 0), and on which side of the lines at 60 and 120 degrees (w = sqrt3 u and
+    w = -sqrt3 u); upper half: k = 1 - [w < sqrt3 u] + [w < -sqrt3 u], lower half: 3 more and the
+    two brackets swapped. A zero vector falls in sector 0.
+    """
+    t = u * _SQRT3
+    lower = (w < 0).view(np.int8)
+    k = (w >= t).view(np.int8)                   # 1 - [w < sqrt3 u]
+    np.negative(t, out=t)
+    k -= (w >= t).view(np.int8)                  # - (1 - [w < -sqrt3 u])
+    flip = lower * np.int8(-2)
+    flip += 1                                    # +1 upper, -1 lower
+    k *= flip
+    k += 1
+    k += 3 * lower
+    return k
+
+
+def frame_vectors(frame: np.ndarray | None) -> tuple[np.ndarray, np.ndarray] | None:
+    """(cos, sin) of per-cell sector start angles (N,) radians, or None for the lab axes."""
+    if frame is None:
+        return None
+    return np.cos(frame), np.sin(frame)
+
+
+def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = None,
+                      frame: np.ndarray | None = None, frame_cs=None) -> np.ndarray:
+    """Nearest cell in each 60-degree sector within `r_cut`, sectors lab-fixed or per cell.
+
+    xy: (N, 2) um. pairs: optional (P, 2) candidate pairs i != j (a superset of the pairs within
+    r_cut, e.g. a Verlet list). frame: optional (N,) angle (radians) at which each cell's first
+    sector starts; None = 0 for every cell (the lab axes). frame_cs: optional (cos, sin) of frame
+    (N,) each, when the caller has them (`frame_vectors`). Returns (N, 6) int array, column s =
+    the nearest cell whose direction from i lies in sector s (`sector_index`), -1 where the
+    sector holds no cell within r_cut (exact distance ties: the later pair in `pairs` wins).
+    """
+    n = len(xy)
+    if pairs is None:
+        pairs = candidate_pairs(xy, r_cut)
+    if len(pairs) == 0:
+        return np.full((n, N_SECTORS), -1, dtype=np.intp)
+    px = np.ascontiguousarray(xy[:, 0])
+    py = np.ascontiguousarray(xy[:, 1])
+    a, b = pairs[:, 0], pairs[:, 1]
+    # gathers with mode="clip" skip the bounds check (every index here is valid): twice as fast
+    dx = np.take(px, b, mode="clip")
+    dx -= np.take(px, a, mode="clip")               # from a to b; b sees a at the opposite
+    dy = np.take(py, b, mode="clip")
+    dy -= np.take(py, a, mode="clip")
+    r2 = dx * dx
+    r2 += dy * dy
+    if frame_cs is None:
+        frame_cs = frame_vectors(frame)
+    if frame_cs is None:
+        s_ab = sector_index(dx, dy)
+        s_ba = np.take(_OPPOSITE, s_ab)
+    else:
+        c, s = frame_cs
+        s_ab = sector_index(*_rotate(dx, dy, np.take(c, a, mode="clip"), np.take(s, a, mode="clip")))
+        s_ba = np.take(_OPPOSITE, sector_index(*_rotate(dx, dy, np.take(c, b, mode="clip"),
+                                                         np.take(s, b, mode="clip"))))
+    key_ab = a * N_SECTORS                           # slot (a, sector of b seen from a)
+    key_ab += s_ab
+    key_ba = b * N_SECTORS                           # slot (b, sector of a seen from b)
+    key_ba += s_ba
+    # start every slot at the largest double below r_cut^2: a candidate at or beyond r_cut can
+    # then never equal its slot's minimum, and one just inside still wins an otherwise empty slot
+    best = np.full(n * N_SECTORS, np.nextafter(r_cut * r_cut, 0.0))
+    np.minimum.at(best, key_ab, r2)
+    np.minimum.at(best, key_ba, r2)
+    out = np.full(n * N_SECTORS, -1, dtype=np.intp)
+    win = np.flatnonzero(r2 == np.take(best, key_ab, mode="clip"))
+    out[key_ab[win]] = b[win]
+    win = np.flatnonzero(r2 == np.take(best, key_ba, mode="clip"))
+    out[key_ba[win]] = a[win]
+    return out.reshape(n, N_SECTORS)
+
+
+def _rotate(dx, dy, c, s):
+    """Components (u, w) of (dx, dy) in a frame at angle phi (c = cos phi, s = sin phi):
+    u = dx c + dy s, w = dy c - dx s. c and s are gathered per pair and overwritten."""
+    u = dx * c
+    w = dy * c
+    np.multiply(dy, s, out=c)
+    u += c
+    np.multiply(dx, s, out=c)
+    w -= c
+    return u, w
+
+
+def padded_lists(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:
+    """Directed pairs i -> j as an (n, K) array of j per row, padded with -1 (pair order kept
+    within a row)."""
+    if len(i) == 0:
+        return np.full((n, 1), -1, dtype=np.intp)
+    order = np.argsort(i, kind="stable")
+    return sorted_padded(i[order], j[order], n)
+
+
+def sorted_padded(i: np.ndarray, j: np.ndarray, n: int) -> np.ndarray:
+    """`padded_lists` for pairs already sorted by i (non-decreasing): no sort needed."""
+    if len(i) == 0:
+        return np.full((n, 1), -1, dtype=np.intp)
+    counts = np.bincount(i, minlength=n)
+    start = np.cumsum(counts)
+    start -= counts
+    col = np.arange(len(i))
+    col -= start[i]
+    out = np.full((n, max(int(counts.max()), 1)), -1, dtype=np.intp)
+    out[i, col] = j
+    return out
