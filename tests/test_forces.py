@@ -200,3 +200,44 @@ def test_coarse_noise_reproduces_the_fine_ou_path():
     np.testing.assert_allclose(coarse, fine, atol=1e-12)
     big = coarse_noise(rng.standard_normal((50 * 2000, 1, 1)), 50, dtf, tau)
     assert big.var() == pytest.approx(1.0, rel=0.1)                # still standard normal
+
+
+@pytest.mark.parametrize("frame", ["lab", "random"])
+def test_symmetric_edges_sum_like_the_padded_relation(frame):
+    """The step's symmetric Neighbourhood (undirected edges, each pair term computed once and
+    acting on both cells) gives the same Eq 2 and alignment sums as the same relation listed
+    both ways in a padded array, and a brute-force double loop."""
+    from leadercells.model.neighbours import neighbour_search, sector_frame_vectors, symmetrise
+    from leadercells import geometry as g
+    p, x = monolayer(2)
+    p = p.replace(sector_frame=frame)
+    rng = np.random.default_rng(9)
+    v = rng.normal(0, 5, x.shape)
+    angle = rng.uniform(0, 2 * np.pi, len(x)) if frame == "random" else None
+    nh, _, sectors = neighbour_search(x, p, None, sector_frame_vectors(p, v, angle))
+    assert nh.symmetric and np.all(nh.i < nh.j) and np.all(np.diff(nh.i * len(x) + nh.j) > 0)
+    padded = symmetrise(sectors)
+    f_edges, f_padded = forces.interaction_force(x, nh, p), forces.interaction_force(x, padded, p)
+    m_edges, m_padded = (forces.neighbour_mean_velocity(v, nh),
+                         forces.neighbour_mean_velocity(v, padded))
+    np.testing.assert_allclose(f_edges, f_padded, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(m_edges, m_padded, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(nh.count, (padded >= 0).sum(axis=1))
+    # brute force over the same relation
+    want_f, want_m = np.zeros_like(x), np.zeros_like(x)
+    for i, row in enumerate(padded):
+        js = row[row >= 0]
+        d = x[i] - x[js]
+        r = np.hypot(d[:, 0], d[:, 1])
+        want_f[i] = (forces.interaction_magnitude(r, p)[:, None] * d / r[:, None]).sum(axis=0)
+        want_m[i] = v[js].mean(axis=0) if len(js) else 0.0
+    np.testing.assert_allclose(f_edges, want_f, rtol=1e-10, atol=1e-8)
+    np.testing.assert_allclose(m_edges, want_m, rtol=1e-10, atol=1e-10)
+    # the directed relation from the same search, as the step prepares it
+    directed = p.replace(symmetric=False)
+    nh_d, _, sec_d = neighbour_search(x, directed, None, sector_frame_vectors(directed, v, angle))
+    assert not nh_d.symmetric
+    np.testing.assert_array_equal(sec_d, sectors)
+    np.testing.assert_allclose(forces.interaction_force(x, nh_d, p),
+                               forces.interaction_force(x, sectors, p), rtol=1e-12, atol=1e-9)
+    assert g.N_SECTORS == sectors.shape[1]

@@ -38,7 +38,7 @@ def test_distance_to_polyline_closes_the_loop_and_chunks(monkeypatch):
     loop = circle(50, 37) + rng.normal(0, 3, (37, 2))
     pts = rng.uniform(-80, 80, (300, 2))
     brute = np.array([min(_seg_dist(p, loop[k], loop[(k + 1) % 37]) for k in range(37)) for p in pts])
-    monkeypatch.setattr(geometry, "_CHUNK", 100)   # forces many chunks
+    monkeypatch.setattr(geometry.polygons, "_CHUNK", 100)   # forces many chunks
     np.testing.assert_allclose(obs.distance_to_polyline(pts, loop), brute, rtol=1e-12, atol=1e-12)
 
 

@@ -35,8 +35,8 @@ from .model import border as border_mod
 from .model import forces
 from .model.density import local_density
 from .model.division import divide, dividing_cells
-from .model.neighbours import (NeighbourList, extend_for_division, neighbour_search,
-                               sector_frame_vectors)
+from .model.neighbours import (NeighbourList, Neighbourhood, extend_for_division,
+                               neighbour_search, sector_frame_vectors)
 from .model.noise import ou_update
 from .params import Params
 from .state import State
@@ -98,7 +98,8 @@ class Caches:
 class Context:
     """What a state looks like at its step, as the forces and the recorder see it.
 
-    neighbours: (N, K) neighbour indices padded with -1, or None when not needed (`refresh`)
+    neighbours: the `model.neighbours.Neighbourhood` (the relation as pairs), or None when not
+        needed (`refresh`)
     border: the `Border` in force (loop (L,), detached (N,) bool)
     geometry: the loop's `BorderGeometry` at the current positions (H (L,) 1/um, d2H, normals)
     density: (N,) 1/um^2
@@ -106,7 +107,7 @@ class Context:
         border_method band applies
     """
 
-    neighbours: np.ndarray | None
+    neighbours: Neighbourhood | None
     border: border_mod.Border
     geometry: border_mod.BorderGeometry
     density: np.ndarray
@@ -188,7 +189,7 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
 
     sigma, n_clip = forces.noise_amplitude(rho, p)
     eta_next = ou_update(state.eta, p.dt, p.tau, noise.xi)
-    nh = forces.neighbourhood(ctx.neighbours)
+    nh = ctx.neighbours
     c, R = forces.total_force(state.x, state.v, state.eta, nh, sigma, brd.loop, geo.normals,
                               geo.H, geo.d2H, p)
 

@@ -12,13 +12,13 @@ from .curves import (circle_curvature, outward_normals, second_derivative_along,
                      tangent_curvature)
 from .polygons import distance_to_polyline, points_in_polygon, polygon_area
 from .sectors import (N_SECTORS, candidate_pairs, frame_vectors, padded_lists, sector_index,
-                      sector_neighbours, sorted_padded)
+                      sector_neighbours, sector_search, sorted_padded)
 from .triangulation import alpha_shape_loops, cycles, delaunay_edges, neighbour_components
 
 __all__ = [
     "N_SECTORS", "alpha_shape_loops", "candidate_pairs", "circle_curvature", "cycles",
     "delaunay_edges", "distance_to_polyline", "frame_vectors", "neighbour_components",
     "outward_normals", "padded_lists", "points_in_polygon", "polygon_area",
-    "second_derivative_along", "sector_index", "sector_neighbours", "smooth_circular",
+    "second_derivative_along", "sector_index", "sector_neighbours", "sector_search", "smooth_circular",
     "sorted_padded", "tangent_curvature",
 ]

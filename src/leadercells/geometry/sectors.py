@@ -58,18 +58,29 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
                       frame: np.ndarray | None = None, frame_cs=None) -> np.ndarray:
     """Nearest cell in each 60-degree sector within `r_cut`, sectors lab-fixed or per cell.
 
+    The (N, 6) array of `sector_search`, which documents the arguments.
+    """
+    if pairs is None:
+        pairs = candidate_pairs(xy, r_cut)
+    return sector_search(xy, r_cut, pairs, frame, frame_cs)[0]
+
+
+def sector_search(xy: np.ndarray, r_cut: float, pairs: np.ndarray, frame: np.ndarray | None = None,
+                  frame_cs=None) -> tuple[np.ndarray, np.ndarray]:
+    """Nearest cell in each 60-degree sector within `r_cut`, and the candidate pair it came from.
+
     xy: (N, 2) um. pairs: optional (P, 2) candidate pairs i != j (a superset of the pairs within
     r_cut, e.g. a Verlet list). frame: optional (N,) angle (radians) at which each cell's first
     sector starts; None = 0 for every cell (the lab axes). frame_cs: optional (cos, sin) of frame
     (N,) each, when the caller has them (`frame_vectors`). Returns (N, 6) int array, column s =
     the nearest cell whose direction from i lies in sector s (`sector_index`), -1 where the
-    sector holds no cell within r_cut (exact distance ties: the later pair in `pairs` wins).
+    sector holds no cell within r_cut (exact distance ties: the later pair in `pairs` wins), and
+    (N * 6,) the index into `pairs` of each slot's winner (-1 for an empty sector).
     """
     n = len(xy)
-    if pairs is None:
-        pairs = candidate_pairs(xy, r_cut)
     if len(pairs) == 0:
-        return np.full((n, N_SECTORS), -1, dtype=np.intp)
+        return (np.full((n, N_SECTORS), -1, dtype=np.intp),
+                np.full(n * N_SECTORS, -1, dtype=np.intp))
     px = np.ascontiguousarray(xy[:, 0])
     py = np.ascontiguousarray(xy[:, 1])
     a, b = pairs[:, 0], pairs[:, 1]
@@ -100,11 +111,14 @@ def sector_neighbours(xy: np.ndarray, r_cut: float, pairs: np.ndarray | None = N
     np.minimum.at(best, key_ab, r2)
     np.minimum.at(best, key_ba, r2)
     out = np.full(n * N_SECTORS, -1, dtype=np.intp)
+    slot_pair = np.full(n * N_SECTORS, -1, dtype=np.intp)
     win = np.flatnonzero(r2 == np.take(best, key_ab, mode="clip"))
     out[key_ab[win]] = b[win]
+    slot_pair[key_ab[win]] = win
     win = np.flatnonzero(r2 == np.take(best, key_ba, mode="clip"))
     out[key_ba[win]] = a[win]
-    return out.reshape(n, N_SECTORS)
+    slot_pair[key_ba[win]] = win
+    return out.reshape(n, N_SECTORS), slot_pair
 
 
 def _rotate(dx, dy, c, s):

@@ -1,16 +1,16 @@
 """Forces of Eq 1: small pure functions of (state arrays, params, neighbours) -> arrays.
 
 Units: positions um, velocities um/h, accelerations (called forces, as in the paper) um/h^2.
-`neighbours` is an (N, K) int array of neighbour indices padded with -1.
+`neighbours` is a `Neighbourhood` (the relation as a list of pairs, what a step prepares) or an
+(N, K) int array of neighbour indices padded with -1.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..params import Params
+from .neighbours import Neighbourhood
 
 
 def interaction_magnitude(r: np.ndarray, p: Params) -> np.ndarray:
@@ -38,46 +38,37 @@ def equilibrium_distance(p: Params) -> float:
     return float(brentq(lambda s: float(interaction_magnitude(s, p)), r[k], r[k + 1]))
 
 
-@dataclass(frozen=True)
-class Neighbourhood:
-    """A padded neighbour array (N, K) prepared once per step for every force that reads it.
-
-    Slot-major, so that sums over neighbours run over the first axis (elementwise, fast):
-    j: (K, N) neighbour indices with each padding slot pointing at the cell itself; valid: (K, N)
-    bool; count: (N,) number of neighbours N_i. Gathers through j need no masking for sums whose
-    self terms are removed (see `neighbour_mean_velocity`).
-    """
-
-    j: np.ndarray
-    valid: np.ndarray
-    count: np.ndarray
-
-
 def neighbourhood(neighbours) -> Neighbourhood:
     """The `Neighbourhood` of an (N, K) neighbour array padded with -1 (returned as is if given)."""
     if isinstance(neighbours, Neighbourhood):
         return neighbours
-    nbT = np.ascontiguousarray(neighbours.T)
-    valid = nbT >= 0
-    j = np.where(valid, nbT, np.arange(len(neighbours)))
-    return Neighbourhood(j, valid, valid.sum(axis=0))
+    return Neighbourhood.from_padded(np.asarray(neighbours))
 
 
 def interaction_force(x: np.ndarray, neighbours, p: Params) -> np.ndarray:
     """Sum over neighbours of F_int(r_ij) e_ij (Eq 2), (N, 2) um/h^2.
 
-    neighbours: (N, K) padded with -1, or its `Neighbourhood`.
+    neighbours: (N, K) padded with -1, or its `Neighbourhood`. Coincident cells (r = 0) exert
+    no force on each other.
     """
     nh = neighbourhood(neighbours)
-    px, py = x[:, 0], x[:, 1]
-    dx = px - px[nh.j]                                           # (K, N), from j to i
-    dy = py - py[nh.j]
-    r = np.sqrt(dx * dx + dy * dy)
-    ok = nh.valid & (r > 0)                                      # padding sits at r = 0
+    px = np.ascontiguousarray(x[:, 0])
+    py = np.ascontiguousarray(x[:, 1])
+    dx = np.take(px, nh.i, mode="clip")
+    dx -= np.take(px, nh.j, mode="clip")                       # from j to i
+    dy = np.take(py, nh.i, mode="clip")
+    dy -= np.take(py, nh.j, mode="clip")
+    r = dx * dx
+    r += dy * dy
+    np.sqrt(r, out=r)
+    ok = r > 0
     safe = np.where(ok, r, 1.0)
-    w = interaction_magnitude(safe, p) / safe
+    w = interaction_magnitude(safe, p)
+    w /= safe
     w *= ok
-    return np.stack([(w * dx).sum(axis=0), (w * dy).sum(axis=0)], axis=1)
+    dx *= w
+    dy *= w
+    return np.stack([nh.sum_over(dx), nh.sum_over(dy)], axis=1)
 
 
 def neighbour_count(neighbours) -> np.ndarray:
@@ -88,11 +79,16 @@ def neighbour_count(neighbours) -> np.ndarray:
 def neighbour_mean_velocity(v: np.ndarray, neighbours) -> np.ndarray:
     """(N, 2) mean velocity of each cell's neighbours (0 where it has none), um/h."""
     nh = neighbourhood(neighbours)
-    k = nh.j.shape[0]
-    pad = (k - nh.count)[:, None]                                # self terms in the gathered sum
-    s = np.stack([v[:, 0][nh.j].sum(axis=0), v[:, 1][nh.j].sum(axis=0)], axis=1) - pad * v
+    vx = np.ascontiguousarray(v[:, 0])
+    vy = np.ascontiguousarray(v[:, 1])
+    if nh.symmetric:
+        sx = nh.sum_over(np.take(vx, nh.j, mode="clip"), np.take(vx, nh.i, mode="clip"))
+        sy = nh.sum_over(np.take(vy, nh.j, mode="clip"), np.take(vy, nh.i, mode="clip"))
+    else:
+        sx = nh.sum_over(np.take(vx, nh.j, mode="clip"))
+        sy = nh.sum_over(np.take(vy, nh.j, mode="clip"))
+    s = np.stack([sx, sy], axis=1)
     s /= np.maximum(nh.count, 1)[:, None]
-    s[nh.count == 0] = 0.0
     return s
 
 

@@ -14,9 +14,59 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..geometry import (delaunay_edges, frame_vectors, padded_lists, sector_neighbours,
+from ..geometry import (delaunay_edges, frame_vectors, padded_lists, sector_search,
                         sorted_padded)
 from ..params import Params
+
+
+@dataclass(frozen=True)
+class Neighbourhood:
+    """The neighbour relation of one step as a list of pairs, prepared once for every force.
+
+    i, j: (M,) cell indices, each pair meaning j is a neighbour of i. symmetric: the pairs are
+    the relation's undirected edges, each listed once (i < j, sorted), and i is a neighbour of
+    j as well: a pair term is computed once and acts on both cells (Newton's third law for
+    Eq 2, both ends' sums for the alignment). count: (N,) neighbours N_i of each cell.
+    """
+
+    i: np.ndarray
+    j: np.ndarray
+    count: np.ndarray
+    symmetric: bool = False
+
+    @property
+    def n(self) -> int:
+        return len(self.count)
+
+    @classmethod
+    def from_edges(cls, i: np.ndarray, j: np.ndarray, n: int) -> "Neighbourhood":
+        """A symmetric relation from its undirected edges i < j (E,) among n cells."""
+        count = np.bincount(i, minlength=n)
+        count += np.bincount(j, minlength=n)
+        return cls(i, j, count, True)
+
+    @classmethod
+    def from_padded(cls, neighbours: np.ndarray) -> "Neighbourhood":
+        """A directed relation from an (N, K) array of neighbour indices padded with -1 (row by
+        row, in column order)."""
+        n, k = neighbours.shape
+        flat = neighbours.ravel()
+        ok = flat >= 0
+        i = np.repeat(np.arange(n), k)[ok]
+        return cls(i, flat[ok], np.bincount(i, minlength=n))
+
+    def sum_over(self, term_i: np.ndarray, term_j: np.ndarray | None = None) -> np.ndarray:
+        """(N,) per-cell sums of pair terms (M,): cell i gets term_i of each of its pairs; in a
+        symmetric relation cell j gets term_j as well (None: -term_i, an antisymmetric term)."""
+        if len(self.i) == 0:                     # (bincount of nothing is an int array)
+            return np.zeros(self.n)
+        out = np.bincount(self.i, term_i, self.n)
+        if self.symmetric:
+            if term_j is None:
+                out -= np.bincount(self.j, term_i, self.n)
+            else:
+                out += np.bincount(self.j, term_j, self.n)
+        return out
 
 
 @dataclass
@@ -117,20 +167,25 @@ def find_neighbours(x: np.ndarray, p: Params, cache: NeighbourList | None = None
                     frame: np.ndarray | None = None):
     """(N, K) neighbour indices padded with -1, and the (possibly rebuilt) cache.
 
-    `neighbour_search` without the sector array; frame: (N,) sector start angles (radians,
-    `sector_frame_angles`) or None for the lab axes.
+    The relation of `neighbour_search` as a padded array (symmetric relations with each row
+    sorted); frame: (N,) sector start angles (radians, `sector_frame_angles`) or None for the
+    lab axes.
     """
-    nb, cache, _ = neighbour_search(x, p, cache, frame_vectors(frame))
-    return nb, cache
+    nh, cache, sectors = neighbour_search(x, p, cache, frame_vectors(frame))
+    if sectors is None:
+        return (padded_lists(np.concatenate([nh.i, nh.j]), np.concatenate([nh.j, nh.i]), len(x)),
+                cache)
+    return (symmetrise(sectors) if p.symmetric else sectors), cache
 
 
 def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = None,
                      frame_cs: tuple[np.ndarray, np.ndarray] | None = None):
-    """The neighbours of every cell: (nb (N, K) padded with -1, cache, sectors).
+    """The neighbours of every cell: (`Neighbourhood`, cache, sectors).
 
     sectors: the (N, 6) nearest cell per sector (directed, -1 = empty sector) under
-    `neighbours: sectors`, None under delaunay; nb is sectors itself, or its `symmetrise`d
-    union under `symmetric`. frame_cs: (cos, sin) of each cell's sector start angle
+    `neighbours: sectors`, None under delaunay. The Neighbourhood is the sector relation itself
+    (directed), or under `symmetric` the union of i -> j and j -> i as undirected edges, or the
+    Delaunay edges shorter than r_cut. frame_cs: (cos, sin) of each cell's sector start angle
     (`sector_frame_vectors`), None for the lab axes. Pass cache=None to build from scratch.
     After a division the simulator keeps the cache valid with `extend_for_division` (no
     rebuild); a cache built for another number of cells, or one whose cells moved more than
@@ -139,13 +194,12 @@ def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = Non
     n = len(x)
     if p.neighbours == "delaunay":
         if n < 3:
-            return np.full((n, 1), -1, dtype=np.intp), None, None
-        e, _ = delaunay_edges(x)
-        r = np.hypot(*(x[e[:, 0]] - x[e[:, 1]]).T)
-        e = e[r < p.r_cut]
-        nb = padded_lists(np.concatenate([e[:, 0], e[:, 1]]),
-                          np.concatenate([e[:, 1], e[:, 0]]), n)
-        return nb, None, None
+            e = np.empty((0, 2), dtype=np.intp)
+        else:
+            e, _ = delaunay_edges(x)
+            r = np.hypot(*(x[e[:, 0]] - x[e[:, 1]]).T)
+            e = e[r < p.r_cut]
+        return Neighbourhood.from_edges(e[:, 0], e[:, 1], n), None, None
     skin = p.neighbour_skin
     if cache is None or len(cache.x_built) != n or skin <= 0:
         drift2 = np.inf
@@ -158,8 +212,41 @@ def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = Non
         pairs = tree.query_pairs(p.r_cut + skin, output_type="ndarray") if n > 1 else \
             np.empty((0, 2), dtype=np.intp)
         cache = NeighbourList.build(pairs, x.copy(), rebuilds + 1, tree)
-    sectors = sector_neighbours(x, p.r_cut, cache.pairs, frame_cs=frame_cs)
-    return (symmetrise(sectors) if p.symmetric else sectors), cache, sectors
+    pairs = cache.pairs
+    sectors, slot_pair = sector_search(x, p.r_cut, pairs, frame_cs=frame_cs)
+    if not p.symmetric:
+        return Neighbourhood.from_padded(sectors), cache, sectors
+    return union_edges(pairs, slot_pair, n), cache, sectors
+
+
+def union_edges(pairs: np.ndarray, slot_pair: np.ndarray, n: int) -> Neighbourhood:
+    """The symmetric union of the sector relation as undirected edges, sorted, each once.
+
+    pairs: (P, 2) the candidate pairs; slot_pair: (N * 6,) the pair that won each sector slot
+    (-1 for none; `geometry.sector_search`). A pair that won a slot of either of its cells is
+    an edge. The edges are sorted by (i, j): their order, and so the order of every force sum,
+    depends on the relation alone, not on the candidate list (which may hold a pair twice
+    after divisions, or in either orientation).
+    """
+    won = slot_pair[slot_pair >= 0]
+    if len(won) == 0:
+        e = np.empty(0, dtype=np.intp)
+        return Neighbourhood.from_edges(e, e, n)
+    a = np.take(pairs[:, 0], won, mode="clip")
+    b = np.take(pairs[:, 1], won, mode="clip")
+    lo = np.minimum(a, b)
+    hi = np.maximum(a, b)
+    key = lo.astype(np.int32) if n * n < 2 ** 31 else lo
+    key = key * n
+    key += hi
+    key.sort()
+    keep = np.empty(len(key), dtype=bool)
+    keep[0] = True
+    np.not_equal(key[1:], key[:-1], out=keep[1:])
+    key = key[keep].astype(np.intp)
+    i = key // n
+    key -= i * n
+    return Neighbourhood.from_edges(i, key, n)
 
 
 def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.ndarray,
