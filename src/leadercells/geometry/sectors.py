@@ -69,7 +69,7 @@ def sector_search(xy: np.ndarray, r_cut: float, pairs: np.ndarray, frame: np.nda
                   frame_cs=None) -> tuple[np.ndarray, np.ndarray]:
     """Nearest cell in each 60-degree sector within `r_cut`, and the candidate pair it came from.
 
-    xy: (N, 2) um. pairs: optional (P, 2) candidate pairs i != j (a superset of the pairs within
+    xy: (N, 2) um. pairs: (P, 2) candidate pairs i != j (a superset of the pairs within
     r_cut, e.g. a Verlet list). frame: optional (N,) angle (radians) at which each cell's first
     sector starts; None = 0 for every cell (the lab axes). frame_cs: optional (cos, sin) of frame
     (N,) each, when the caller has them (`frame_vectors`). Returns (N, 6) int array, column s =
@@ -83,16 +83,46 @@ def sector_search(xy: np.ndarray, r_cut: float, pairs: np.ndarray, frame: np.nda
                 np.full(n * N_SECTORS, -1, dtype=np.intp))
     px = np.ascontiguousarray(xy[:, 0])
     py = np.ascontiguousarray(xy[:, 1])
-    a, b = pairs[:, 0], pairs[:, 1]
+    if frame_cs is None:
+        frame_cs = frame_vectors(frame)
+    first, second = pairs[:, 0], pairs[:, 1]
+    m = len(pairs)
+    key_ab = np.empty(m, dtype=np.intp)              # slot (a, sector of b seen from a)
+    key_ba = np.empty(m, dtype=np.intp)              # slot (b, sector of a seen from b)
+    r2 = np.empty(m)
+    # start every slot at the largest double below r_cut^2: a candidate at or beyond r_cut can
+    # then never equal its slot's minimum, and one just inside still wins an otherwise empty slot
+    best = np.full(n * N_SECTORS, np.nextafter(r_cut * r_cut, 0.0))
+    for lo in range(0, m, _CHUNK):                   # chunks whose temporaries stay in cache
+        hi = min(lo + _CHUNK, m)
+        _slots(px, py, first[lo:hi], second[lo:hi], frame_cs, key_ab[lo:hi], key_ba[lo:hi],
+               r2[lo:hi])
+        np.minimum.at(best, key_ab[lo:hi], r2[lo:hi])
+        np.minimum.at(best, key_ba[lo:hi], r2[lo:hi])
+    out = np.full(n * N_SECTORS, -1, dtype=np.intp)
+    slot_pair = np.full(n * N_SECTORS, -1, dtype=np.intp)
+    win = np.flatnonzero(r2 == np.take(best, key_ab, mode="clip"))
+    out[key_ab[win]] = second[win]
+    slot_pair[key_ab[win]] = win
+    win = np.flatnonzero(r2 == np.take(best, key_ba, mode="clip"))
+    out[key_ba[win]] = first[win]
+    slot_pair[key_ba[win]] = win
+    return out.reshape(n, N_SECTORS), slot_pair
+
+
+_CHUNK = 32768  # pairs per pass of the sector search: its temporaries then fit in the L2 cache
+
+
+def _slots(px, py, a, b, frame_cs, key_ab, key_ba, r2):
+    """Fill key_ab, key_ba (the sector slots 6 i + s each pair falls in, seen from a and from
+    b) and r2 (squared distances, um^2) for the pairs (a, b) of one chunk."""
     # gathers with mode="clip" skip the bounds check (every index here is valid): twice as fast
     dx = np.take(px, b, mode="clip")
     dx -= np.take(px, a, mode="clip")               # from a to b; b sees a at the opposite
     dy = np.take(py, b, mode="clip")
     dy -= np.take(py, a, mode="clip")
-    r2 = dx * dx
+    np.multiply(dx, dx, out=r2)
     r2 += dy * dy
-    if frame_cs is None:
-        frame_cs = frame_vectors(frame)
     if frame_cs is None:
         s_ab = sector_index(dx, dy)
         s_ba = np.take(_OPPOSITE, s_ab)
@@ -101,24 +131,10 @@ def sector_search(xy: np.ndarray, r_cut: float, pairs: np.ndarray, frame: np.nda
         s_ab = sector_index(*_rotate(dx, dy, np.take(c, a, mode="clip"), np.take(s, a, mode="clip")))
         s_ba = np.take(_OPPOSITE, sector_index(*_rotate(dx, dy, np.take(c, b, mode="clip"),
                                                          np.take(s, b, mode="clip"))))
-    key_ab = a * N_SECTORS                           # slot (a, sector of b seen from a)
+    np.multiply(a, N_SECTORS, out=key_ab)
     key_ab += s_ab
-    key_ba = b * N_SECTORS                           # slot (b, sector of a seen from b)
+    np.multiply(b, N_SECTORS, out=key_ba)
     key_ba += s_ba
-    # start every slot at the largest double below r_cut^2: a candidate at or beyond r_cut can
-    # then never equal its slot's minimum, and one just inside still wins an otherwise empty slot
-    best = np.full(n * N_SECTORS, np.nextafter(r_cut * r_cut, 0.0))
-    np.minimum.at(best, key_ab, r2)
-    np.minimum.at(best, key_ba, r2)
-    out = np.full(n * N_SECTORS, -1, dtype=np.intp)
-    slot_pair = np.full(n * N_SECTORS, -1, dtype=np.intp)
-    win = np.flatnonzero(r2 == np.take(best, key_ab, mode="clip"))
-    out[key_ab[win]] = b[win]
-    slot_pair[key_ab[win]] = win
-    win = np.flatnonzero(r2 == np.take(best, key_ba, mode="clip"))
-    out[key_ba[win]] = a[win]
-    slot_pair[key_ba[win]] = win
-    return out.reshape(n, N_SECTORS), slot_pair
 
 
 def _rotate(dx, dy, c, s):
