@@ -16,7 +16,18 @@ RestFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 def _phi(c: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """exp(-c dt), phi1 = (1 - e^{-c dt})/c, phi2 = (dt - phi1)/c, stable as c -> 0."""
+    """exp(-c dt), phi1 = (1 - e^{-c dt})/c, phi2 = (dt - phi1)/c, stable as c -> 0.
+
+    Where c takes only two values (friction plus the alignment self-term does), they are
+    evaluated for those two and spread by `np.where`: the same numbers, without the
+    transcendental functions over every cell."""
+    if c.ndim == 1 and len(c) > 2:
+        lo, hi = c.min(), c.max()
+        two = c == hi
+        if np.all(two | (c == lo)):
+            e, phi1, phi2 = _phi(np.array([lo, hi]), dt)
+            return np.where(two, e[1], e[0]), np.where(two, phi1[1], phi1[0]), \
+                np.where(two, phi2[1], phi2[0])
     cdt = c * dt
     e = np.exp(-cdt)
     small = cdt < 1e-8

@@ -76,6 +76,8 @@ class Caches:
     verlet:  the Verlet list of candidate pairs (`model.neighbours.NeighbourList`), or None
     border:  the last detected `model.border.Border` (loop (L,), detached (N,) bool), or None
     density: (N,) 1/um^2, the last refreshed density (daughters inherit the mother's), or None
+    frame:   (cos, sin) (N,) each of the cells' sector start angles under sector_frame random
+             (`model.neighbours.sector_frame_vectors`), kept through divisions, or None
 
     A step never changes the arrays of the caches it is given, with one exception kept for speed:
     a division appends the daughters' pairs to the Verlet list's buffer past its used rows
@@ -87,6 +89,7 @@ class Caches:
     verlet: NeighbourList | None = None
     border: border_mod.Border | None = None
     density: np.ndarray | None = None
+    frame: tuple[np.ndarray, np.ndarray] | None = None
 
     @property
     def neighbour_rebuilds(self) -> int:
@@ -153,12 +156,13 @@ def refresh(state: State, caches: Caches, p: Params, neighbours: bool = True,
     """
     lap = clock.lap if clock is not None else _no_lap
     k = caches.step
-    verlet, brd, rho = caches.verlet, caches.border, caches.density
+    verlet, brd, rho, frame = caches.verlet, caches.border, caches.density, caches.frame
     detect = brd is None or k % p.border_interval == 0
     nb = sectors = None
     if neighbours or detect:
-        nb, verlet, sectors = neighbour_search(state.x, p, verlet,
-                                               sector_frame_vectors(p, state.v, state.sector_angle))
+        if frame is None or p.sector_frame != "random":
+            frame = sector_frame_vectors(p, state.v, state.sector_angle)
+        nb, verlet, sectors = neighbour_search(state.x, p, verlet, frame)
     lap("neighbours")
     fallback = False
     if detect:
@@ -169,7 +173,7 @@ def refresh(state: State, caches: Caches, p: Params, neighbours: bool = True,
     if rho is None or k % p.density_interval == 0:
         rho = local_density(state.x, p)
     lap("density")
-    return (Caches(k, verlet, brd, rho),
+    return (Caches(k, verlet, brd, rho, frame if p.sector_frame == "random" else None),
             Context(nb, brd, geo, rho, bool(fallback)))
 
 
@@ -210,7 +214,7 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
     if not (np.isfinite(disp) and vmax < np.inf):
         return st, caches, diag
 
-    verlet, brd = caches.verlet, caches.border
+    verlet, brd, frame = caches.verlet, caches.border, caches.frame
     mothers = dividing_cells(rho, p.dt, p, noise.division)
     if len(mothers):
         n_before = st.n
@@ -219,6 +223,17 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
                                      p.r_cut + p.neighbour_skin)
         rho = np.concatenate([rho, rho[mothers]])
         brd = border_mod.Border(brd.loop, np.concatenate([brd.detached, brd.detached[mothers]]))
+        if frame is not None:                    # the daughters' new sector angles
+            frame = tuple(_redrawn(f, fn, st.sector_angle, mothers, n_before)
+                          for f, fn in zip(frame, (np.cos, np.sin)))
     st.t = (caches.step + 1) * p.dt
     lap("division")
-    return st, Caches(caches.step + 1, verlet, brd, rho), diag
+    return st, Caches(caches.step + 1, verlet, brd, rho, frame), diag
+
+
+def _redrawn(values: np.ndarray, fn, angle: np.ndarray, mothers: np.ndarray, n_before: int):
+    """fn of the angles of cells redrawn at division (the mothers' indices and the cells from
+    n_before on), the other cells' values kept: `values` (n_before,) -> (N,)."""
+    out = np.concatenate([values, fn(angle[n_before:])])
+    out[mothers] = fn(angle[mothers])
+    return out

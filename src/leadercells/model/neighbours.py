@@ -243,17 +243,17 @@ def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = Non
     sectors[order] = np.where(local >= 0, order[local], -1)
     if not p.symmetric:
         return Neighbourhood.from_padded(sectors), cache, sectors
-    return union_edges(order[cache.local_pairs[:, 0]], order[cache.local_pairs[:, 1]], slot_pair,
-                       n), cache, sectors
+    return union_edges(cache.local_pairs, slot_pair, n, order), cache, sectors
 
 
-def union_edges(first: np.ndarray, second: np.ndarray, slot_pair: np.ndarray,
-                n: int) -> Neighbourhood:
+def union_edges(pairs: np.ndarray, slot_pair: np.ndarray, n: int,
+                order: np.ndarray | None = None) -> Neighbourhood:
     """The symmetric union of the sector relation as undirected edges, sorted, each once.
 
-    first, second: (P,) the candidate pairs' cells; slot_pair: (N * 6,) the pair that won each
-    sector slot (-1 for none; `geometry.sector_search`), in any numbering of the slots. A pair
-    that won a slot of either of its cells is an edge. The edges are sorted by (i, j): their order, and so the order of every force sum,
+    pairs: (P, 2) the candidate pairs; slot_pair: (N * 6,) the pair that won each sector slot
+    (-1 for none; `geometry.sector_search`), in any numbering of the slots; order: (N,) the cell
+    each number in `pairs` stands for (`NeighbourList.order`), None if they are cell indices. A
+    pair that won a slot of either of its cells is an edge. The edges are sorted by (i, j): their order, and so the order of every force sum,
     depends on the relation alone, not on the candidate list (which may hold a pair twice
     after divisions, or in either orientation).
     """
@@ -261,8 +261,11 @@ def union_edges(first: np.ndarray, second: np.ndarray, slot_pair: np.ndarray,
     if len(won) == 0:
         e = np.empty(0, dtype=np.intp)
         return Neighbourhood.from_edges(e, e, n)
-    a = np.take(first, won, mode="clip")
-    b = np.take(second, won, mode="clip")
+    a = np.take(pairs[:, 0], won, mode="clip")
+    b = np.take(pairs[:, 1], won, mode="clip")
+    if order is not None:
+        a = np.take(order, a, mode="clip")
+        b = np.take(order, b, mode="clip")
     lo = np.minimum(a, b)
     hi = np.maximum(a, b)
     key = lo.astype(np.int32) if n * n < 2 ** 31 else lo
