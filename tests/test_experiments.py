@@ -341,3 +341,17 @@ def test_bad_morphology_analysis_key_is_named(config):
     cfg["analysis"]["finger_window"] = -5
     with pytest.raises(ConfigError, match=r"analysis\.finger_window: expected a number > 0"):
         validate_experiments(cfg)
+
+
+def test_scheme_names_are_written_once():
+    """The schema, the parameter choices, the numerics study and the figures' colours all list
+    the integrators of leadercells.integrators.SCHEMES."""
+    from leadercells import integrators, numerics, params
+    from leadercells.figures import numerics as fig
+
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    names = list(integrators.SCHEMES)
+    assert schema["$defs"]["scheme"]["enum"] == names
+    assert schema["$defs"]["model_keys"]["properties"]["integrator"] == {"$ref": "#/$defs/scheme"}
+    assert list(params._CHOICES["integrator"]) == names == list(numerics.SCHEMES)
+    assert list(fig.SCHEME_COLORS) == names and list(fig.SCHEME_LABELS) == names

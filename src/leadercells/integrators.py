@@ -3,11 +3,15 @@
 c: (N,) linear rate (1/h); R: (N, 2) the rest of the acceleration (um/h^2), evaluated at the
 start of the step with the noise of the step start. `rest_fn(x, v)` re-evaluates R at other
 (x, v) with neighbours, border and the end-of-step noise held fixed (used by `heun`).
-All return (x_new, v_new). Their linear stability bounds are in `numerics.stability`.
+All return (x_new, v_new). `SCHEMES` maps each scheme's config name to its function (the one
+place the names are written); `stability_bound` gives the linear stability bound of each, from
+the stiffest rate of friction + alignment (`stiffest_rate`), and `check_time_step` warns before
+a run whose dt exceeds it (the linear stability theory beyond that is `numerics.stability`).
 """
 
 from __future__ import annotations
 
+import warnings
 from typing import Callable
 
 import numpy as np
@@ -68,4 +72,34 @@ def heun(x, v, c, R, dt: float, rest_fn: RestFn | None = None):
 
 
 SCHEMES = {"exponential": exponential, "euler_maruyama": euler_maruyama, "heun": heun}
+#: The schemes' config names, in the order the docs and figures list them.
+SCHEME_NAMES = tuple(SCHEMES)
+#: The explicit schemes: stable only below 2 / (alpha + 2 beta).
+EXPLICIT = ("euler_maruyama", "heun")
 
+
+def stiffest_rate(p) -> float:
+    """alpha + 2 beta (1/h): the largest eigenvalue magnitude of friction + alignment, reached
+    by the alternating mode (each cell against the mean of its neighbours, eigenvalue -1 of M in
+    `numerics.stability.velocity_operator`)."""
+    return p.alpha + 2.0 * p.beta
+
+
+def stability_bound(scheme: str, lambda_max: float) -> float | None:
+    """Largest stable dt (h) of the linear part for a stiffest rate lambda_max (1/h), or None.
+
+    Euler and Heun on the real-negative axis: dt < 2 / lambda_max. Exponential: no linear bound.
+    """
+    if scheme in EXPLICIT:
+        return 2.0 / lambda_max
+    return None
+
+
+def check_time_step(p) -> None:
+    """Warn when dt exceeds the known linear stability bound of the scheme (p: a `Params`)."""
+    bound = stability_bound(p.integrator, stiffest_rate(p))
+    if bound is not None and p.dt > bound:
+        warnings.warn(f"dt = {p.dt:.4g} h exceeds the {p.integrator} stability bound "
+                      f"2/(alpha + 2 beta) = {bound:.4g} h; expect a blow-up. Use dt <= "
+                      f"{0.9 * bound:.4g} h or integrator: exponential", RuntimeWarning,
+                      stacklevel=3)

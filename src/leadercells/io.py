@@ -12,9 +12,7 @@ from pathlib import Path
 import pandas as pd
 import xarray as xr
 
-
-class RunFileError(OSError):
-    """A run file that is missing, truncated or not netCDF; the one-line message names the file."""
+from .errors import RunFileError  # noqa: F401 (re-exported: leadercells.io.RunFileError)
 
 
 def encoding_for(ds: xr.Dataset) -> dict:

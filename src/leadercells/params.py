@@ -18,9 +18,8 @@ from typing import Any, Mapping
 
 import yaml
 
-
-class ConfigError(ValueError):
-    """A bad configuration value or key; the message names the key, expected and given."""
+from .errors import ConfigError  # noqa: F401 (re-exported: leadercells.params.ConfigError)
+from .integrators import SCHEME_NAMES
 
 
 # --- numbers as a user types them --------------------------------------------------------------
@@ -65,7 +64,7 @@ _CHOICES = {
     "sector_frame": ("lab", "velocity", "random"),
     "cable_direction": ("outward", "inward"),
     "curvature_method": ("circle", "tangent"),
-    "integrator": ("exponential", "euler_maruyama", "heun"),
+    "integrator": SCHEME_NAMES,
     "density_method": ("grid", "pairs"),
     "border_method": ("band", "full"),
 }

@@ -17,23 +17,12 @@ from .model import border as border_mod
 from .model import forces
 from .model.noise import rng_streams
 from .model.seeding import seed_monolayer
-from .numerics.stability import check_time_step, stability_bound, stiffest_rate
-from .params import ConfigError, Params, resolve_params
+from .errors import ConfigError, NumericalInstability
+from .integrators import check_time_step, stability_bound, stiffest_rate
+from .params import Params, resolve_params
 from .record import Recorder
 from .state import State
 from .step import Caches, Clock, StepNoise, refresh, step
-
-
-class NumericalInstability(RuntimeError):
-    """A run went unstable: the message names the step, time, dt, displacement and a dt to try.
-
-    Attributes: step, t (h), dt (h), max_displacement (um), suggested_dt (h), and speed_trace, a
-    (steps, 2) array of (time h, largest |v| um/h) for every step up to the failure.
-    """
-
-    def __init__(self, message, **info):
-        super().__init__(message)
-        self.__dict__.update(info)
 
 
 def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,

@@ -334,7 +334,7 @@ $defs:
       division_distance: {$ref: "#/$defs/positive", description: "um"}
       clip_density_ratio: {type: boolean}
       dt: {$ref: "#/$defs/timestep"}
-      integrator: {enum: [exponential, euler_maruyama, heun]}
+      integrator: {$ref: "#/$defs/scheme"}
       record_interval: {$ref: "#/$defs/timestep"}
       max_step_fraction: {$ref: "#/$defs/positive"}
       density_method: {enum: [grid, pairs]}

@@ -22,8 +22,9 @@ import pandas as pd
 
 from . import style
 
+# one colour and one label per integrator (leadercells.integrators.SCHEME_NAMES; a test checks the keys)
 SCHEME_COLORS = {"exponential": "#1f77b4", "euler_maruyama": "#d62728", "heun": "#2ca02c"}
-SCHEME_NAMES = {"exponential": "exponential Euler", "euler_maruyama": "Euler-Maruyama",
+SCHEME_LABELS = {"exponential": "exponential Euler", "euler_maruyama": "Euler-Maruyama",
                 "heun": "Heun"}
 SHORTCUT_COLOR = "#9467bd"
 SUBSTRATE_MARKERS = {"9.4kPa": "o", "21kPa": "s", "33kPa": "^"}
@@ -117,7 +118,7 @@ def _panel_cost_error(ax, s: pd.DataFrame, err: str, front_col: str, what: str) 
         g = g.sort_values("dt")
         col = SCHEME_COLORS.get(scheme)
         ax.plot(g["cost_s_per_h"], g[err], "-o", color=col, ms=4, lw=0.8, alpha=0.85,
-                label=f"{SCHEME_NAMES.get(scheme, scheme)}, dt ladder")
+                label=f"{SCHEME_LABELS.get(scheme, scheme)}, dt ladder")
         for k, (_, r) in enumerate(g.iterrows()):
             if scheme == "exponential" or k in (0, len(g) - 1):
                 ax.annotate(r["dt_label"], (r["cost_s_per_h"], r[err]),
@@ -155,7 +156,7 @@ def _panel_error_dt(ax, s: pd.DataFrame, orders: pd.DataFrame) -> None:
     for scheme, g in lad.groupby("scheme", sort=False):
         g = g.sort_values("dt")
         col = SCHEME_COLORS.get(scheme)
-        name = SCHEME_NAMES.get(scheme, scheme)
+        name = SCHEME_LABELS.get(scheme, scheme)
         ax.plot(g["dt"], g["pathwise_dt_error_um"], "-o", color=col, ms=4, lw=1.0,
                 label=f"{name}: {_order_text(orders, scheme)}")
         ax.plot(g["dt"], g["pathwise_dt_median_um"], "--", color=col, marker="o", mfc="white",
@@ -201,7 +202,7 @@ def _panel_statistical(ax, s: pd.DataFrame) -> None:
         ax.plot(r["cost_16h_s_per_h"], r["stat_error_max"], marker, color=col,
                 mfc=("gold" if r["default"] else col) if filled else "white", ms=ms,
                 mec="black" if r["default"] else col)
-        text = (f"{SCHEME_NAMES.get(r['scheme'], r['scheme'])} {r['dt_label']}" if not shortcut
+        text = (f"{SCHEME_LABELS.get(r['scheme'], r['scheme'])} {r['dt_label']}" if not shortcut
                 else _short(r["shortcut"]))
         ax.annotate(text, (r["cost_16h_s_per_h"], r["stat_error_max"]),
                     textcoords="offset points", xytext=(5, 3), fontsize=6.5, color=col)
@@ -218,12 +219,12 @@ def _panel_statistical(ax, s: pd.DataFrame) -> None:
     ref = s[is_ref]
     if len(ref):
         r = ref.iloc[0]
-        ax.text(0.99, 0.02, f"reference: {SCHEME_NAMES.get(r['scheme'], r['scheme'])} "
+        ax.text(0.99, 0.02, f"reference: {SCHEME_LABELS.get(r['scheme'], r['scheme'])} "
                 f"{r['dt_label']} h, {r['cost_16h_s_per_h']:.3g} s/h",
                 transform=ax.transAxes, ha="right", fontsize=6.5, color="0.3")
     unstable = s[s["stable_statistical"].eq(False)] if "stable_statistical" in s else s.iloc[:0]
     if len(unstable):
-        names = ", ".join(f"{SCHEME_NAMES.get(r['scheme'], r['scheme'])} {r['dt_label']}"
+        names = ", ".join(f"{SCHEME_LABELS.get(r['scheme'], r['scheme'])} {r['dt_label']}"
                           for _, r in unstable.iterrows())
         ax.text(0.99, 0.06, f"failed within {_HOURS}: {names}", transform=ax.transAxes,
                 ha="right", va="bottom", fontsize=6.5, color="0.3")
@@ -290,7 +291,7 @@ def _panel_limits(ax, stab: pd.DataFrame) -> None:
                 ax.hlines(r["graph_bound_dt"], x - width / 2, x + width / 2, color="black",
                           lw=1.2, ls="--")
             ax.plot(x, r["largest_stable_dt"], "o", color=col, ms=7,
-                    label=SCHEME_NAMES.get(scheme, scheme) if i == 0 else None)
+                    label=SCHEME_LABELS.get(scheme, scheme) if i == 0 else None)
             if np.isfinite(r["smallest_failing_dt"]):
                 ax.plot(x, r["smallest_failing_dt"], "x", color=col, ms=8, mew=2)
     st = stab[stab["part"] == "statistical"]
@@ -337,7 +338,7 @@ def _panel_traces(ax, stab: pd.DataFrame, traces: list) -> None:
         longest = max(longest, len(a))
         ax.plot(steps, a[:, 1], "-", marker=SUBSTRATE_MARKERS.get(r["substrate"], "o"), ms=3,
                 color=SCHEME_COLORS.get(r["scheme"]), lw=1.0,
-                label=f"{SCHEME_NAMES.get(r['scheme'], r['scheme'])}, {r['substrate']}, "
+                label=f"{SCHEME_LABELS.get(r['scheme'], r['scheme'])}, {r['substrate']}, "
                       f"dt {_frac(r['smallest_failing_dt'])} h: fails at {r['fail_t_h']:.2f} h")
         shown += 1
     ax.set_yscale("log")
@@ -367,7 +368,7 @@ def _panel_growth(ax, table: pd.DataFrame) -> None:
     for (scheme, sub), g in f.groupby(["scheme", "substrate"], sort=False):
         ax.plot(g[pred], g["growth_factor"], SUBSTRATE_MARKERS.get(sub, "o"),
                 color=SCHEME_COLORS.get(scheme), ms=6, mfc="white" if sub != "33kPa" else None,
-                label=f"{SCHEME_NAMES.get(scheme, scheme)}, {sub}")
+                label=f"{SCHEME_LABELS.get(scheme, scheme)}, {sub}")
     if len(f):
         lo = min(f[pred].min(), f["growth_factor"].min()) / 1.3
         hi = max(f[pred].max(), f["growth_factor"].max()) * 1.3

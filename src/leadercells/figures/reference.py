@@ -28,6 +28,8 @@ import os
 
 import yaml
 
+from ..errors import ReferenceValueError  # noqa: F401 (re-exported here)
+
 SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
 
 #: measurements with per-substrate experimental values (Figs 3 and 4)
@@ -67,9 +69,6 @@ CLAIMS = {
 NO_VALUES_NOTE = "no experimental values transcribed (config/reference.yaml)"
 EXP_LABEL = "experiment (paper)"
 
-
-class ReferenceValueError(ValueError):
-    """A bad value or key in the reference file; the message names the key."""
 
 
 def _value_template():

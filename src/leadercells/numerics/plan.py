@@ -16,9 +16,10 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
+from ..integrators import SCHEME_NAMES
 from ..params import ConfigError, parse_number, resolve_params
 
-SCHEMES = ("exponential", "euler_maruyama", "heun")
+SCHEMES = SCHEME_NAMES
 #: The step shortcuts the study varies (model knobs); the table has one column each.
 SHORTCUT_KEYS = ("border_interval", "border_method", "density_interval", "density_method",
                  "density_grid", "neighbour_skin", "bending")

@@ -14,40 +14,13 @@ Units: 1/h for rates, h for time steps.
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
+from ..integrators import check_time_step, stability_bound, stiffest_rate  # noqa: F401
 from ..model import forces
 from ..model.neighbours import find_neighbours
 from ..params import Params
-
-
-def stiffest_rate(p: Params) -> float:
-    """alpha + 2 beta (1/h): the largest eigenvalue magnitude of friction + alignment, reached
-    by the alternating mode (each cell against the mean of its neighbours, eigenvalue -1 of M in
-    `velocity_operator`)."""
-    return p.alpha + 2.0 * p.beta
-
-
-def stability_bound(scheme: str, lambda_max: float) -> float | None:
-    """Largest stable dt (h) of the linear part for a stiffest rate lambda_max (1/h), or None.
-
-    Euler and Heun on the real-negative axis: dt < 2 / lambda_max. Exponential: no linear bound.
-    """
-    if scheme in ("euler_maruyama", "heun"):
-        return 2.0 / lambda_max
-    return None
-
-
-def check_time_step(p: Params) -> None:
-    """Warn when dt exceeds the known linear stability bound of the scheme."""
-    bound = stability_bound(p.integrator, stiffest_rate(p))
-    if bound is not None and p.dt > bound:
-        warnings.warn(f"dt = {p.dt:.4g} h exceeds the {p.integrator} stability bound "
-                      f"2/(alpha + 2 beta) = {bound:.4g} h; expect a blow-up. Use dt <= "
-                      f"{0.9 * bound:.4g} h or integrator: exponential", RuntimeWarning,
-                      stacklevel=3)
 
 
 def amplification(scheme: str, dt: float, alpha: float, beta: float) -> float:
