@@ -178,17 +178,19 @@ def refresh(state: State, caches: Caches, p: Params, neighbours: bool = True,
 
 
 def step(state: State, caches: Caches, params: Params, noise: StepNoise,
-         clock: Clock | None = None) -> tuple[State, Caches, Diagnostics]:
+         clock: Clock | None = None, search=None) -> tuple[State, Caches, Diagnostics]:
     """Advance `state` (at t = caches.step dt) by one step of params.dt (h).
 
     Returns the state at the next step (t = (k + 1) dt; daughters born in this step carry the
     birth time t + dt), the caches for it (step k + 1) and the step's `Diagnostics`. The caches
     are not returned inside the state because a run holds both: a step is a pure function of its
     four arguments, the division generator's position included. `clock` only times the parts.
+    `search` replaces `refresh` (same signature): `numerics.reference.plain_refresh` finds the
+    same neighbours and border the plain way, for the reference step.
     """
     p = params
     lap = clock.lap if clock is not None else _no_lap
-    caches, ctx = refresh(state, caches, p, clock=clock)
+    caches, ctx = (search or refresh)(state, caches, p, clock=clock)
     brd, geo, rho = ctx.border, ctx.geometry, ctx.density
 
     sigma, n_clip = forces.noise_amplitude(rho, p)
