@@ -72,3 +72,21 @@ def test_help_documents_every_option():
     res = run_cli("simulate", "--help")
     for opt in ("--substrate", "--seed", "--out", "--config", "--hours", "--set", "--record"):
         assert opt in res.stdout
+
+
+def test_import_leadercells_is_light():
+    """`import leadercells` loads neither the simulator's scipy nor pandas, xarray, statsmodels or
+    matplotlib; a run brings scipy, its Dataset xarray and pandas, still no statsmodels or
+    matplotlib."""
+    import subprocess
+    import sys
+
+    code = ("import sys, leadercells as lc\n"
+            "heavy = ('pandas', 'xarray', 'statsmodels', 'matplotlib', 'scipy', 'netCDF4')\n"
+            "print(sorted(m for m in heavy if m in sys.modules))\n"
+            "lc.simulate('9.4kPa', seed=0, hours=1 / 60, overrides={'n_cells': 30, 'diameter': 100.0})\n"
+            "print(sorted(m for m in heavy if m in sys.modules))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    first, second = out.stdout.strip().splitlines()
+    assert first == "[]"
+    assert second == "['netCDF4', 'pandas', 'scipy', 'xarray']" or second == "['pandas', 'scipy', 'xarray']"

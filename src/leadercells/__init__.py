@@ -2,13 +2,30 @@
 
     import leadercells as lc
     ds = lc.simulate(substrate="33kPa", seed=3, hours=20.0)   # xarray.Dataset (docs/netcdf.md)
+
+`import leadercells` loads numpy and PyYAML only: the simulator (scipy) loads at the first
+`lc.simulate(...)`, the run files (xarray, pandas) with `lc.io` or the first Dataset, the
+measurements with `leadercells.measure`.
 """
 
 __version__ = "0.1.0"
 
-from . import io  # noqa: E402
-from .params import ConfigError, Params, load_config, parse_set, resolve_params  # noqa: E402
-from .simulate import NumericalInstability, simulate  # noqa: E402
+from .errors import ConfigError, NumericalInstability, RunFileError  # noqa: E402
+from .params import Params, load_config, parse_set, resolve_params  # noqa: E402
+from .simulate import simulate  # noqa: E402
 
-__all__ = ["ConfigError", "NumericalInstability", "Params", "io", "load_config", "parse_set",
-           "resolve_params", "simulate", "__version__"]
+__all__ = ["ConfigError", "NumericalInstability", "Params", "RunFileError", "io", "load_config",
+           "parse_set", "resolve_params", "simulate", "__version__"]
+
+
+def __getattr__(name):
+    """`io` (xarray, pandas) is imported on first use (PEP 562)."""
+    if name == "io":
+        import importlib
+
+        return importlib.import_module(".io", __name__)
+    raise AttributeError(f"module 'leadercells' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | {"io"})

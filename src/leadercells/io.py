@@ -8,11 +8,14 @@ import os
 import secrets
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import pandas as pd
 import xarray as xr
 
 from .errors import RunFileError  # noqa: F401 (re-exported: leadercells.io.RunFileError)
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def encoding_for(ds: xr.Dataset) -> dict:

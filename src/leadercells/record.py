@@ -10,12 +10,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import xarray as xr
 
 from . import __version__
 from .params import Params
 from .state import State
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 @dataclass
@@ -92,6 +96,8 @@ class Recorder:
                                       {"units": units, "long_name": long})
         cnt = lambda k, long: (("summary_time",), summ[:, k].astype(np.int32),  # noqa: E731
                                {"units": "1", "long_name": long})
+        import xarray as xr   # here, not at import: `import leadercells` stays light
+
         return xr.Dataset(
             {
                 "x": fld(grid("x", np.float32, np.nan, 0), "um", "position x"),

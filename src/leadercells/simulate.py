@@ -8,21 +8,17 @@ from __future__ import annotations
 import copy
 import sys
 import time as _time
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
-import xarray as xr
 
-from .model import border as border_mod
-from .model import forces
-from .model.noise import rng_streams
-from .model.seeding import seed_monolayer
 from .errors import ConfigError, NumericalInstability
 from .integrators import check_time_step, stability_bound, stiffest_rate
 from .params import Params, resolve_params
-from .record import Recorder
 from .state import State
-from .step import Caches, Clock, StepNoise, refresh, step
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
@@ -76,6 +72,15 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
          initial=None, noise_xi=None):
     """The loop: step k = 0 .. n_steps - 1, recording the state at t = k dt (from what its step
     saw) before the guard judges the step; the final state is seen by `refresh` alone."""
+    # the simulator proper (scipy) is imported at the first run, not with this module:
+    # `import leadercells` imports `simulate` and stays light
+    from .model import border as border_mod
+    from .model import forces
+    from .model.noise import rng_streams
+    from .model.seeding import seed_monolayer
+    from .record import Recorder
+    from .step import Caches, Clock, StepNoise, refresh, step
+
     rngs = rng_streams(seed, substrate, stream)
     st = seed_monolayer(p, rngs["seeding"]) if initial is None else copy.deepcopy(initial)
     st.t = 0.0
