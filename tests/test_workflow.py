@@ -61,6 +61,12 @@ def planned_jobs(output: str) -> dict[str, int]:
     return counts
 
 
+def simulate_jobs(counts: dict[str, int]) -> int:
+    """Jobs of the simulate rules (one rule per seed tuple, simulate_<first>_<last>; one job per
+    grid point, all its seeds)."""
+    return sum(v for k, v in counts.items() if re.fullmatch(r"simulate_\d+(_\d+)?", k))
+
+
 def _merge(base: dict, over: dict) -> dict:
     out = copy.deepcopy(base)
     for k, v in over.items():
@@ -81,7 +87,7 @@ def test_dry_run_plans_every_default_job(tmp_path):
     result = snakemake(workdir(tmp_path), "-n", "--cores", "2")
     assert result.returncode == 0, result.stderr[-3000:]
     jobs = planned_jobs(result.stdout + result.stderr)
-    assert jobs["simulate"] == 132  # 3 substrates x 6 + 10 Fmax x 6 + 9 Fcable x 6
+    assert jobs["simulate_0_5"] == simulate_jobs(jobs) == 22  # points: 3 substrates, 10 Fmax, 9 Fcable
     for rule in ("summary", "stats", "boxplot"):
         assert jobs[rule] == 3, rule
     for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "fig5", "events", "all"):
@@ -99,7 +105,7 @@ def test_dry_run_plans_an_added_experiment_without_code_change(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     out = result.stdout + result.stderr
     jobs = planned_jobs(out)
-    assert jobs["simulate"] == 132 + 18
+    assert simulate_jobs(jobs) == 22 + 3
     assert jobs["summary"] == jobs["stats"] == jobs["boxplot"] == 4
     for f in ("summary.csv", "stats.csv", "boxplot.png"):
         assert f"results/beta_21kPa/{f}" in out
@@ -151,9 +157,11 @@ def test_tiny_workflow_end_to_end(tmp_path):
             assert len(times) == round(run.hours / cfg["model"]["record_interval"]) + 1
         else:
             assert times == pytest.approx([0.0, 2.0 - cfg["analysis"]["piv_interval"], 2.0])
+        point = run.name.rsplit("_seed", 1)[0]              # one job per grid point
         assert (work / "results" / "benchmarks" / "simulate" / run.experiment
-                / f"{run.name}.tsv").stat().st_size > 0
-        assert (work / "results" / "logs" / "simulate" / run.experiment / f"{run.name}.log").exists()
+                / f"{point}.tsv").stat().st_size > 0
+        assert run.path in (work / "results" / "logs" / "simulate" / run.experiment
+                            / f"{point}.log").read_text()
 
     import pandas as pd
 
@@ -239,7 +247,7 @@ def test_truncated_run_file_fails_the_summary_with_one_line_naming_it(tmp_path):
     result = snakemake(work, "--cores", "1", "results/tiny/summary.csv")
     assert result.returncode != 0
     out = result.stdout + result.stderr
-    assert "rule simulate" not in out                    # the file was given, not re-made
+    assert "rule simulate_" not in out                   # the file was given, not re-made
     log = (work / "results" / "logs" / "summary" / "tiny.log").read_text().strip().splitlines()
     assert len(log) == 1 and run.path in log[0] and "truncated" in log[0], log
     assert log[0] in out and "Traceback" not in out
@@ -269,10 +277,10 @@ def test_slurm_profile_plans_the_default_run_with_each_rules_resources(tmp_path)
     assert result.returncode == 0, out[-3000:]
     assert "profiles/slurm" in out
     counts = planned_jobs(out)
-    assert counts.pop("total") == 166 and counts["simulate"] == 132
+    assert counts.pop("total") == 66 and counts["simulate_0_5"] == 22
     assert yaml.safe_load((profile / "config.yaml").read_text())["executor"] == "slurm"
     # the budgets docs/workflow.md derives from the measured costs: (runtime min, mem_mb)
-    measured = {"simulate": (10, 1000), "numerics_pathwise": (10, 1000),
+    measured = {"simulate_0_5": (10, 1000), "numerics_pathwise": (10, 1000),
                 "numerics_statistical": (10, 1000)}
     jobs = _planned_resources(out)
     assert sorted({rule for rule, _ in jobs}) == sorted(counts)

@@ -30,6 +30,9 @@ __all__ = [
     "experiment_runs",
     "factors",
     "find_run",
+    "point_name",
+    "point_runs",
+    "simulate_batches",
     "format_level",
     "group_column",
     "level_label",
@@ -211,6 +214,41 @@ def find_run(config: Mapping, experiment: str, name: str) -> Run:
         if run.name == name:
             return run
     raise KeyError(f"experiment {experiment!r} has no run named {name!r}")
+
+
+def point_name(run: Run) -> str:
+    """The run's grid point as a file-name stem: its name without the seed, e.g.
+    `33kPa_Fmax-2100` for `33kPa_Fmax-2100_seed3`."""
+    return _run_name(run.substrate, run.grid, 0).rsplit("_seed", 1)[0]
+
+
+def point_runs(config: Mapping, experiment: str, point: str) -> list[Run]:
+    """The runs (every seed) of one grid point of `experiment` (KeyError if there are none):
+    what one job of the workflow's simulate rule makes, in one process."""
+    runs = [run for run in experiment_runs(config, experiment) if point_name(run) == point]
+    if not runs:
+        raise KeyError(f"experiment {experiment!r} has no grid point named {point!r}")
+    return runs
+
+
+def simulate_batches(experiments: Mapping[str, list[Run]]) -> dict[tuple[int, ...], list[str]]:
+    """Experiments grouped by the seeds of their grid points: seeds tuple -> experiment names.
+
+    `experiments` maps each experiment to its runs. The workflow defines one simulate rule per
+    seed tuple, whose job makes the files of every seed of one grid point (a rule's outputs
+    are a fixed list of file patterns). Raises ConfigError if an experiment's grid points
+    differ in their seeds.
+    """
+    out: dict[tuple[int, ...], list[str]] = {}
+    for exp, runs in experiments.items():
+        per_point: dict[str, list[int]] = {}
+        for run in runs:
+            per_point.setdefault(point_name(run), []).append(run.seed)
+        seeds = {tuple(v) for v in per_point.values()}
+        if len(seeds) != 1:
+            raise ConfigError(f"experiments.{exp}: its grid points have different seeds")
+        out.setdefault(seeds.pop(), []).append(exp)
+    return out
 
 
 def snapshot_times(config: Mapping, hours: float) -> list[float]:

@@ -18,8 +18,8 @@ default-resources:
   # slurm_account: "my_account"
   # slurm_partition: "my_partition"
 set-resources:
-  simulate:                    # 132 jobs: median 2.0 s, max 4.7 s, max RSS 164 MB
-    runtime: 10
+  simulate_0_5:                # the default experiments: 22 jobs (one per grid point, 6 seeds
+    runtime: 10                #   each); other seed sets take the default resources
     mem_mb: 1000
   numerics_pathwise:           # 3 jobs: max 19 s, 172 MB
     runtime: 10
