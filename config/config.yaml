@@ -183,6 +183,19 @@ numerics:
       - {density_method: pairs}
     measurements: [leader_pct_border, normalised_area, radial_velocity, piv_velocity, n_cells, detached_pct]
     significance: 0.05         # Bonferroni over the measurements
+  timestep:                    # the time-step check, on demand: snakemake --cores 2 timestep (docs/numerics.md)
+    substrates: [9.4kPa, 21kPa, 33kPa]
+    seeds: 35                  # per arm and substrate: a difference of 1 sd at 80 % power, alpha 0.05 / 33
+    first_seed: 3000           # seeds 3000-3034: drawn by no other study or experiment
+    seeds_per_job: 12
+    hours: 16.0
+    reference: {}              # the model's defaults: exponential integrator, dt 1 min
+    candidates:                # each with the refresh intervals that keep the physical ones (5 min, 20 min)
+      dt2.5min: {dt: 1/24, border_interval: 2, density_interval: 8, record_interval: 1/12}
+      dt5min: {dt: 1/12, border_interval: 1, density_interval: 4, record_interval: 1/12}
+    alpha: 0.05                # family-wise, Bonferroni over observables x substrates
+    power: 0.8
+    effect_sd: 1.0             # the difference, in run-to-run sd, every test must be able to see
   order_fit: {min_ratio: 4, max_dt: 1/24}    # dt range of the observed-order fits (x smallest dt, h)
   step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # leadercells.numerics.cost (benchmarks/step_cost.py)
 

@@ -5,6 +5,7 @@
 import re
 
 from leadercells.numerics import job_fingerprint, study_plan
+from leadercells.numerics.timestep import timestep_plan
 
 NUMERICS = "numerics" in config
 NUMERICS_PLAN = study_plan(config) if NUMERICS else None
@@ -158,3 +159,59 @@ rule numerics_stability:
         "../envs/leadercells.yaml"
     script:
         "../scripts/numerics_figure.py"
+
+
+# The time-step check (leadercells.numerics.timestep, docs/numerics.md "Time step per experiment"):
+# not part of the default run: snakemake --cores 2 timestep.
+TIMESTEP = timestep_plan(config) if NUMERICS else None
+TIMESTEP_JOBS = (
+    [f"results/numerics/timestep/{s}_{sub}_{c}.csv" for s, sub, c in TIMESTEP.jobs()]
+    if TIMESTEP
+    else []
+)
+
+
+rule timestep_runs:
+    """One job of the time-step check: seeds of chunk {tchunk} of setting {tset} on {nsub}."""
+    output:
+        rows="results/numerics/timestep/{tset}_{nsub}_{tchunk}.csv",
+    params:
+        spec=lambda wc: {"model": config["model"], "substrate": config["substrates"][wc.nsub],
+                         "analysis": config["analysis"], "check": config["numerics"]["timestep"]},
+    wildcard_constraints:
+        tset=r"[A-Za-z0-9.+-]+",
+        tchunk=r"\d+",
+    log:
+        "results/logs/numerics/timestep/{tset}_{nsub}_{tchunk}.log",
+    benchmark:
+        "results/benchmarks/numerics/timestep/{tset}_{nsub}_{tchunk}.tsv"
+    threads: 1
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/timestep_runs.py"
+
+
+rule timestep_check:
+    """The time-step check's verdict per candidate: every observable against the reference."""
+    input:
+        rows=TIMESTEP_JOBS,
+    output:
+        runs="results/numerics/timestep_runs.csv",
+        verdicts=report("results/numerics/timestep.csv", caption="../report/timestep.rst",
+                        category="Numerics"),
+        png=report("results/figures/timestep.png", caption="../report/timestep.rst",
+                   category="Numerics"),
+    log:
+        "results/logs/numerics/timestep_check.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/timestep_check.py"
+
+
+rule timestep:
+    """Named target: the time-step check."""
+    input:
+        "results/numerics/timestep.csv",
+        "results/figures/timestep.png",

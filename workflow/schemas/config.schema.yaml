@@ -194,6 +194,30 @@ properties:
             items: {enum: [leader_pct_border, leader_pct_all, normalised_area, radial_velocity,
                            piv_velocity, n_cells, n_detached, detached_pct, n_border, n_leaders]}
           significance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      timestep:
+        description: "The time-step check (leadercells.numerics.timestep; snakemake --cores 2 timestep): candidates against the reference on every summary observable."
+        type: object
+        additionalProperties: false
+        required: [substrates, seeds, candidates]
+        properties:
+          substrates:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {$ref: "#/$defs/name"}
+          seeds: {type: integer, minimum: 2, description: "runs per arm and substrate"}
+          first_seed: {type: integer, minimum: 0, description: "seeds first_seed .. first_seed + seeds - 1"}
+          seeds_per_job: {type: integer, minimum: 1}
+          hours: {$ref: "#/$defs/positive"}
+          reference: {type: [object, "null"], description: "model overrides of the reference (default: none, the model's dt)"}
+          candidates:
+            type: object
+            minProperties: 1
+            propertyNames: {pattern: "^[A-Za-z0-9_.+-]+$"}
+            additionalProperties: {type: object}
+          alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          effect_sd: {type: number, exclusiveMinimum: 0}
       order_fit:
         type: object
         additionalProperties: false

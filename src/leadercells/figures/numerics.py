@@ -395,3 +395,43 @@ def _panel_growth(ax, table: pd.DataFrame) -> None:
     ax.set_ylabel("observed growth per step of the largest speed\n(geometric mean, last 5 steps)")
     ax.set_title("Growth of the failures of the explicit schemes\nagainst the linear prediction")
     ax.legend(loc="upper left", fontsize=6, frameon=False)
+
+
+def timestep_figure(verdicts, plan, out_png, out_pdf=None) -> list[str]:
+    """The time-step check: per candidate and substrate, each observable's difference from the
+    1-minute reference in pooled run-to-run sds, with the smallest difference its test could
+    detect at the corrected level (bars) and the effect the check must see (grey lines).
+    `verdicts` from `numerics.timestep.timestep_verdicts` (a DataFrame or CSV path)."""
+    v = style.read_table(verdicts)
+    cands = list(dict.fromkeys(v["setting"]))
+    subs = list(dict.fromkeys(v["substrate"]))
+    obs = list(dict.fromkeys(v["observable"]))
+    colors = dict(zip(subs, ("#1b9e77", "#d95f02", "#7570b3", "#e7298a")))
+    with style.style():
+        fig = style.new_figure((4.2 * len(cands), 0.32 * len(obs) + 1.6))
+        axes = np.atleast_1d(fig.subplots(1, len(cands), sharey=True))
+        y = np.arange(len(obs))
+        for ax, cand in zip(axes, cands):
+            part = v[v["setting"] == cand]
+            for k, sub in enumerate(subs):
+                rows = part[part["substrate"] == sub].set_index("observable").reindex(obs)
+                yy = y + (k - (len(subs) - 1) / 2) * 0.22
+                ax.errorbar(rows["diff_sd"], yy, xerr=rows["detectable_sd"], fmt="o", ms=3.5,
+                            lw=0.9, capsize=2, color=colors.get(sub), label=sub)
+                bad = rows["rejects"].astype(bool).to_numpy()
+                ax.plot(rows["diff_sd"][bad], yy[bad], "x", color="k", ms=7)
+            for x in (-plan.effect_sd, plan.effect_sd):
+                ax.axvline(x, color="0.6", lw=0.8, ls="--")
+            ax.axvline(0, color="0.3", lw=0.6)
+            r = part.iloc[0]
+            ax.set_title(f"{cand} ({r['verdict']}, cost x{r['cost_ratio']:.2f})", fontsize=9)
+            ax.set_xlabel("difference from the 1-min reference (pooled sd)")
+        axes[0].set_yticks(y)
+        axes[0].set_yticklabels(obs)
+        axes[0].invert_yaxis()
+        n = int(v["n"].max())
+        axes[-1].legend(loc="lower right", fontsize=7, frameon=False,
+                        title=f"n = {n} runs per arm", title_fontsize=7)
+        fig.suptitle(f"Time-step check at 16 h: bars = smallest difference detectable at 80 % "
+                     f"power, alpha {plan.alpha:g} / {len(obs) * len(subs)}; x = rejected")
+        return style.save_figure(fig, out_png, out_pdf)
