@@ -12,6 +12,10 @@ from snakemake.utils import min_version, validate
 import leadercells
 from leadercells.experiments import expand_experiments, validate_experiments
 from leadercells.numerics import validate_numerics
+from leadercells.parameter_sets import validate_parameter_sets
+from leadercells.search.calibration import validate_calibration
+from leadercells.search.sensitivity import validate_sensitivity
+from leadercells.seeds import validate_seed_ranges
 from leadercells.variants import validate_variants
 
 min_version("9.0")
@@ -24,8 +28,12 @@ configfile: "config/config.yaml"
 # the package knows: parameter names (leadercells.params.MODEL_KEYS) and per-substrate types.
 validate(config, "workflow/schemas/config.schema.yaml")
 try:
+    validate_seed_ranges(config)  # verdict seeds held out from every search (leadercells.seeds)
+    validate_parameter_sets(config)
     validate_experiments(config)
     validate_variants(config)  # the variant study (snakemake --cores 2 variants)
+    validate_sensitivity(config)  # snakemake --cores 2 sensitivity
+    validate_calibration(config)  # snakemake --cores 2 calibrate
     if "numerics" in config:  # the numerics study (docs/numerics.md)
         validate_numerics(config)
 except leadercells.ConfigError as err:
@@ -44,6 +52,8 @@ include: "workflow/rules/figures_events.smk"
 include: "workflow/rules/numerics.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/reproduction.smk"
+include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/calibration.smk"
 
 
 rule all:

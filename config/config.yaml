@@ -103,7 +103,7 @@ experiments:
 # default run: `snakemake --cores 2 variants`. Each choice is a set of model overrides ({} = the
 # defaults above); each (choice, scene) pair is an experiment variants/<choice>/<scene>.
 variants:
-  seeds: 3
+  seeds: 3                     # from the search range of seed_ranges: (10000-10002), held out from the claims table's 0-5
   hours: 16.0
   record: snapshots
   scenes:
@@ -131,6 +131,7 @@ variants:
     edge45_rcut35: {r_cut: 35.0}
     F0_400: {F0: 400.0}
     flat_eps_0.01: {cable_flat_eps: 0.01}
+    parent: {parameter_set: parent}              # Table 2's ref 12 column (parameter_sets: below)
   score:                       # sanity limits (docs/reproduction.md gives their reasons)
     min_fingers: 1.0           # fingers per sheet, mean over seeds, on every substrate
     max_off_sheet_pct: 2.0     # % of cells off the main sheet at analysis.contact_distance
@@ -138,6 +139,111 @@ variants:
     max_facet: 0.06            # six-fold facet measure: noisy circle 0.002, regular hexagon 0.058
     area_range: [1.3, 3.5]     # A(16 h)/A(0) on every substrate
     alpha: 0.05
+
+# Seeds (leadercells.seeds): inclusive ranges. Verdicts (the claims table reads the experiments:
+# blocks above, seeds 0 .. seeds-1; a robustness study of many seeds will come) are made on seeds
+# that no search uses: the variant study, the sensitivity screen and the calibration draw theirs
+# from `search`, and the ranges must not overlap (checked before any job).
+seed_ranges:
+  verdict:
+    experiments: {first: 0, last: 999}
+    robustness: {first: 1000, last: 9999}
+  search: {first: 10000, last: 19999}
+
+# Named parameter sets (leadercells.parameter_sets): alternative Table 2 columns, for every
+# substrate or per substrate, standing where the substrate block's values stand. parent: the ref
+# 12 column of Table 2, the model this paper's model extends (docs/reproduction.md).
+parameter_sets:
+  parent: {U0: 2650.0, A0: 8.0, U1: 30.0, A1: 2.0, U2: 2.0, A2: 25.0, U3: 1.0, A3: 26.0,
+           alpha: 1.42, tau: 1.39, beta: 60.0, T0: 35.0, kappa: 2.5, Fcable: 350.0, Fmax: 1250.0,
+           Hmax: 0.05, sigma0: 150.0, sigma1: 300.0, rho0: 0.0022, sigma_G: 35.0}
+
+# The sensitivity screen (docs/reproduction.md; `snakemake --cores 2 sensitivity`, not part of the
+# default run): Morris elementary effects of every 16 h observable on each substrate. factor:
+# log-uniform between the two multiples of the substrate's Table 2 value; range: uniform between
+# two values. Runs: trajectories x (parameters + 1) x substrates x seeds = 16 x 15 x 3 x 1 = 720.
+sensitivity:
+  substrates: [9.4kPa, 21kPa, 33kPa]
+  seeds: 1                     # per design point, from the search range; the same for every point
+  hours: 16.0
+  trajectories: 16             # Morris r
+  levels: 4                    # Morris p (grid levels per range)
+  chunks: 8                    # jobs the runs are split into (a killed screen loses one chunk per core)
+  design_seed: 0               # of the Morris design and the bootstrap
+  bootstrap: 1000              # resamples of the trajectories for the interval of mu_star
+  confidence: 0.95
+  set: {}                      # model overrides of every run (e.g. dt, integrator)
+  observables: [leader_pct_border, normalised_area, radial_velocity, piv_velocity, n_cells,
+                n_fingers, off_sheet_pct, psi6, facet]
+  ranges:
+    Fmax: {factor: [0.5, 2.0]}
+    Fcable: {factor: [0.5, 2.0]}
+    F0: {range: [0.0, 800.0]}
+    U1: {factor: [0.5, 2.0]}
+    U3: {factor: [0.5, 2.0]}
+    A3: {factor: [0.5, 2.0]}
+    U0: {factor: [0.5, 2.0]}
+    beta: {factor: [0.5, 2.0]}
+    sigma0: {factor: [0.5, 2.0]}
+    sigma1: {factor: [0.5, 2.0]}
+    T0: {factor: [0.5, 2.0]}
+    alpha: {factor: [0.5, 2.0]}
+    kappa: {factor: [0.5, 2.0]}
+    Hmax: {factor: [0.5, 2.0]}
+
+# The calibration (docs/reproduction.md; `snakemake --cores 2 calibrate`, not part of the default
+# run): an optuna study over the parameters the paper says it tuned. Each trial runs every scene
+# on the same seeds (common random numbers) and scores the claims margins (loss), the sanity
+# checks (constraints) and the log distance from Table 2. Runs per trial: (3 + 2 + 2) x seeds = 21.
+calibration:
+  seeds: 3                     # per condition, from the search range, the same in every trial
+  hours: 16.0
+  trials: 80                   # complete trials the study is run to (raise it and rerun to go on)
+  workers: 1                   # optuna workers sharing the storage (1: resume = straight through)
+  threads: 2                   # processes that run one trial's runs
+  sampler: tpe                 # tpe | nsga2
+  objective: front             # front: minimise (claims loss, distance); weighted: claims loss + distance_weight x distance
+  startup_trials: 10           # random trials before TPE models the history
+  population: 20               # nsga2 only
+  sampler_seed: 0
+  storage: results/calibration/study.journal   # optuna journal file (or a database URL)
+  study_name: calibration
+  set: {}                      # model overrides of every run (e.g. dt, integrator)
+  scenes:                      # the calibrated values stand below a scene's set and grid
+    substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
+    fmax: {substrate: 33kPa, grid: {Fmax: [1600.0, 2500.0]}}
+    fcable: {substrate: 33kPa, grid: {Fcable: [100.0, 900.0]}}
+  parameters:                  # factor: log-uniform multiples of Table 2; per_substrate: one per substrate
+    Fmax: {factor: [0.5, 2.0], per_substrate: true}
+    Fcable: {factor: [0.5, 2.0], per_substrate: true}
+    U1: {factor: [0.5, 2.0], per_substrate: true}
+    U3: {factor: [0.5, 2.0], per_substrate: true}
+    A3: {factor: [0.5, 2.0], per_substrate: true}
+    beta: {factor: [0.5, 2.0]}
+    sigma0: {factor: [0.5, 2.0]}
+    sigma1: {factor: [0.5, 2.0]}
+    T0: {factor: [0.5, 2.0]}
+  loss:                        # margins in pooled sd; loss = sum weight x (cap - margin clipped to [-cap, cap])
+    cap: 1.0                   # a claim holding by this many sd earns nothing more
+    tolerance: 1.0             # sd a similar pair or a flat sweep may differ by
+    distance_weight: 0.5       # per unit of log distance (ln 2 = 0.69: one value doubled or halved)
+    margins:
+      claim1_top: {kind: highest, scene: substrates, value: leader_pct_border, top: 21kPa}
+      claim1_similar: {kind: similar, scene: substrates, value: leader_pct_border, pair: [9.4kPa, 33kPa]}
+      claim2_top: {kind: highest, scene: substrates, value: normalised_area, top: 33kPa}
+      claim2_similar: {kind: similar, scene: substrates, value: normalised_area, pair: [9.4kPa, 21kPa]}
+      claim3_radial: {kind: order, scene: substrates, value: radial_velocity, order: [33kPa, 21kPa, 9.4kPa]}
+      claim3_piv: {kind: order, scene: substrates, value: piv_velocity, order: [33kPa, 21kPa, 9.4kPa]}
+      claim4_top: {kind: highest, scene: substrates, value: n_cells, top: 21kPa}
+      claim5_area: {kind: slope, scene: fmax, value: normalised_area, x: Fmax}
+      claim5_flat: {kind: flat, scene: fmax, value: leader_pct_border, x: Fmax}
+      claim6_flat: {kind: flat, scene: fcable, value: leader_pct_border, x: Fcable}
+  constraints:                 # the variant study's sanity checks (variants.score), every substrate
+    min_fingers: 1.0
+    max_off_sheet_pct: 2.0
+    max_psi6: 0.10
+    max_facet: 0.06
+    area_range: [1.3, 3.5]
 
 # The numerics study (docs/numerics.md): speed against accuracy of the time step, the integrator
 # and the step shortcuts, planned like the experiments; outputs in results/numerics/ and

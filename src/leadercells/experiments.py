@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from .params import MODEL_KEYS, ConfigError, resolve_params
+from .parameter_sets import parameter_set
+from .seeds import block_seeds, study_seeds
 
 __all__ = [
     "EXPERIMENT_KEYS",
@@ -65,7 +67,7 @@ class Run:
 
     experiment: name of the `experiments:` block.
     substrate: name of the `substrates:` block.
-    seed: random seed (0 .. seeds-1).
+    seed: random seed (`leadercells.seeds.block_seeds`: 0 .. seeds-1, or from the block's first_seed).
     grid: this run's grid levels, parameter -> value, in the block's grid order ({} without grid).
     overrides: the block's `set:` merged with `grid` (grid wins), handed to the simulator.
     hours: simulated time (h).
@@ -123,17 +125,29 @@ def variant_experiment(choice: str, scene: str) -> str:
 def variant_blocks(config: Mapping) -> dict:
     """The variant study's (choice, scene) pairs as experiment blocks (see leadercells.variants).
 
-    Each block is the scene (substrate, set, grid) with the study's seeds, hours and record and the
-    choice's overrides merged into `set:` (the choice wins; leadercells.variants.validate_variants
-    refuses a choice key that is also a grid key of the scene).
+    Each block is the scene (substrate, set, grid) with the study's seeds (from `first_seed`, by
+    default the first seed of the search range, `leadercells.seeds`), hours and record and the
+    choice's overrides merged into `set:`. A choice's `parameter_set: <name>`
+    (`leadercells.parameter_sets`) stands below the scene (the scene's set and grid win over it);
+    its other keys, the model knobs, win over the scene's set (leadercells.variants.validate_variants
+    refuses a knob that is also a grid key of the scene).
     """
     study = config.get("variants") or {}
+    seeds = study_seeds(config, "variants") if "seeds" in study else range(0)
     out = {}
     for choice, overrides in (study.get("choices") or {}).items():
+        knobs = dict(overrides or {})
+        pset_name = knobs.pop("parameter_set", None)
         for scene, sc in (study.get("scenes") or {}).items():
+            fixed = {**dict(sc.get("set") or {}), **knobs}
+            if pset_name is not None:
+                subs = substrates_of(sc)
+                pset = parameter_set(config, pset_name, subs[0])
+                fixed = {**{k: v for k, v in pset.items() if k not in (sc.get("grid") or {})},
+                         **fixed}
             block = {"substrate": sc["substrate"], "seeds": study["seeds"], "hours": study["hours"],
-                     "record": study.get("record", "snapshots"),
-                     "set": {**dict(sc.get("set") or {}), **dict(overrides or {})}}
+                     "record": study.get("record", "snapshots"), "set": fixed,
+                     "first_seed": seeds.start}
             if sc.get("grid"):
                 block["grid"] = dict(sc["grid"])
             out[variant_experiment(choice, scene)] = block
@@ -183,7 +197,7 @@ def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
     runs = []
     for substrate in substrates_of(block):
         for point in _grid_points(block):
-            for seed in range(int(block["seeds"])):
+            for seed in block_seeds(block):
                 name = _run_name(substrate, point, seed)
                 runs.append(Run(
                     experiment=experiment,

@@ -4,9 +4,12 @@ The config's `variants:` block (not part of the default run; `snakemake --cores 
 
 - `choices`: variant name -> model-parameter overrides (the open choices: neighbour rule, sector
   frame, u1_sign, cable direction, F0, curvature, alpha edge, ...); `{}` is the config's default;
+  `parameter_set: <name>` carries a named set of `parameter_sets:` (e.g. `parent`, Table 2's ref
+  12 column), which the scene's set and grid override;
 - `scenes`: scene name -> an experiment block without seeds/hours/record (`substrate`, optional
   `set:` and `grid:`): the three substrates, and the ends of the Fmax and Fcable sweeps;
-- `seeds`, `hours`, `record`: shared by every scene; `score:` the sanity limits (below).
+- `seeds`, `first_seed`, `hours`, `record`: shared by every scene (the seeds from the search range
+  of `seed_ranges:`, `leadercells.seeds`, by default its first seed on); `score:` the sanity limits (below).
 
 Every (choice, scene) pair is an ordinary experiment named `variants/{choice}/{scene}`
 (`leadercells.experiments.variant_blocks`): the scene's `set:` merged with the choice's overrides,
@@ -27,7 +30,7 @@ from .params import ConfigError
 __all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",
            "variant_experiments", "validate_variants"]
 
-VARIANT_KEYS = ("seeds", "hours", "record", "scenes", "choices", "score")
+VARIANT_KEYS = ("seeds", "first_seed", "hours", "record", "scenes", "choices", "score")
 SCENE_KEYS = ("substrate", "set", "grid")
 #: Scenes the scores read, by role: the substrates scene and the two sweeps.
 REQUIRED_SCENES = ("substrates", "fmax", "fcable")
@@ -98,9 +101,20 @@ def validate_variants(config: Mapping) -> None:
         if choice is not None and not isinstance(choice, Mapping):
             raise ConfigError(f"variants.choices.{name}: expected a mapping of parameter -> "
                               f"value (or {{}}), got {_describe(choice)}")
+        pset = (choice or {}).get("parameter_set")
+        if pset is not None:
+            sets = config.get("parameter_sets") or {}
+            if not isinstance(pset, str) or pset not in sets:
+                raise ConfigError(f"variants.choices.{name}.parameter_set: expected a name under "
+                                  f"parameter_sets: ({', '.join(sets) or 'none'}), got {_describe(pset)}")
+            per_substrate = [k for k in (sets[pset] or {}) if k in (config.get("substrates") or {})]
+            if per_substrate:
+                raise ConfigError(f"variants.choices.{name}.parameter_set: {pset!r} has per-substrate "
+                                  f"values ({', '.join(per_substrate)}); a choice carries a set shared "
+                                  "by every substrate (run a per-substrate set as a config overlay)")
         for scene, sc in study["scenes"].items():
             for key in choice or {}:
-                if key in (sc.get("grid") or {}):
+                if key != "parameter_set" and key in (sc.get("grid") or {}):
                     raise ConfigError(f"variants.choices.{name}.{key}: {key!r} is a grid key of "
                                       f"scene {scene!r}; a choice may not override what a scene varies")
     score = study.get("score") or {}
@@ -111,6 +125,7 @@ def validate_variants(config: Mapping) -> None:
             raise ConfigError(f"variants.score.{key}: unknown key (allowed: {', '.join(SCORE_KEYS)})")
     for name, block in variant_blocks(config).items():
         label = "experiments." + name.replace("/", ".")
+        block = {k: v for k, v in block.items() if k != "first_seed"}   # leadercells.seeds checks it
         try:
             validate_experiments({**config, "experiments": {label.split(".", 1)[1]: block}})
         except ConfigError as err:

@@ -11,7 +11,10 @@ from leadercells.experiments import (
     variant_experiment,
 )
 from leadercells.measure.claims import SANITY_DEFAULTS
-from leadercells.variants import variant_experiments, variant_names
+from leadercells.search.calibration import fingerprint as calibration_fingerprint
+from leadercells.search.calibration import scene_substrates as calibration_substrates
+from leadercells.seeds import study_seeds
+from leadercells.variants import scene_names, variant_experiments, variant_names
 
 EXPERIMENTS = list(config["experiments"])
 # The variant study's (choice, scene) pairs run through the same simulate and summary rules.

@@ -5,6 +5,8 @@
 VARIANTS = variant_names(config)
 VARIANT_SCORE = {**SANITY_DEFAULTS, **(config.get("variants", {}).get("score") or {})}
 VARIANT_SUMMARIES = [f"results/{e}/summary.csv" for e in variant_experiments(config)]
+# the study's first seed (from the search range of seed_ranges:, leadercells.seeds)
+VARIANT_FIRST_SEED = study_seeds(config, "variants").start if VARIANTS else None
 
 
 rule variant_scores:
@@ -50,7 +52,7 @@ rule variant_frames:
         scores="results/variants/scores.csv",
         runs=lambda wc: [r.path for c in VARIANTS
                          for r in experiment_runs(config, variant_experiment(c, "substrates"))
-                         if r.seed == 0],
+                         if r.seed == VARIANT_FIRST_SEED],
     output:
         png=report("results/figures/variants_frames.png", caption="../report/variants.rst",
                    category="Variant study"),
@@ -58,6 +60,7 @@ rule variant_frames:
     params:
         best=3,
         t=config["analysis"]["measure_time"],
+        seed=VARIANT_FIRST_SEED,
     log:
         "results/logs/variants/frames.log",
     conda:
@@ -72,3 +75,33 @@ rule variants:
         "results/variants/scores.csv",
         "results/figures/variants.png",
         "results/figures/variants_frames.png",
+
+
+rule parent_frames:
+    """The parent model (parameter set `parent`, Table 2's ref 12 column) against the default at
+    16 h on every substrate (the variant study's first seed)."""
+    input:
+        runs=lambda wc: [r.path for c in ("default", "parent")
+                         for r in experiment_runs(config, variant_experiment(c, "substrates"))
+                         if r.seed == VARIANT_FIRST_SEED],
+    output:
+        png=report("results/figures/parent_frames.png", caption="../report/variants.rst",
+                   category="Variant study"),
+        pdf="results/figures/parent_frames.pdf",
+    params:
+        t=config["analysis"]["measure_time"],
+        seed=VARIANT_FIRST_SEED,
+    log:
+        "results/logs/variants/parent_frames.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/parent_frames.py"
+
+
+rule parent:
+    """Named target: the parent model as a scene of the variant study, its summaries and frames."""
+    input:
+        [f"results/{variant_experiment('parent', s)}/summary.csv" for s in scene_names(config)]
+        if "parent" in VARIANTS else [],
+        "results/figures/parent_frames.png",

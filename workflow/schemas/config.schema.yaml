@@ -95,6 +95,7 @@ properties:
     required: [seeds, hours, scenes, choices]
     properties:
       seeds: {type: integer, minimum: 1, description: "runs per condition of every scene"}
+      first_seed: {type: integer, minimum: 0, description: "first seed (default: the first of seed_ranges.search)"}
       hours: {type: number, exclusiveMinimum: 0, description: "h simulated"}
       record: {enum: [full, snapshots]}
       scenes:
@@ -129,6 +130,133 @@ properties:
           max_facet: {$ref: "#/$defs/nonnegative"}
           area_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+
+  seed_ranges:
+    description: "Inclusive seed ranges (leadercells.seeds): verdicts are made on the verdict ranges, searches draw from search; checked disjoint before any job."
+    type: object
+    additionalProperties: false
+    required: [verdict, search]
+    properties:
+      verdict:
+        type: object
+        minProperties: 1
+        required: [experiments]
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties: {$ref: "#/$defs/seed_range"}
+      search: {$ref: "#/$defs/seed_range"}
+
+  parameter_sets:
+    description: "Named parameter sets (leadercells.parameter_sets): name -> parameter values for every substrate, and/or substrate -> values."
+    type: object
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      minProperties: 1
+      additionalProperties:
+        oneOf:
+          - $ref: "#/$defs/level"
+          - {type: object, additionalProperties: {$ref: "#/$defs/level"}}
+
+  sensitivity:
+    description: "The sensitivity screen (leadercells.search.sensitivity): Morris elementary effects. Not part of the default run: snakemake --cores 2 sensitivity."
+    type: object
+    additionalProperties: false
+    required: [substrates, seeds, hours, trajectories, ranges]
+    properties:
+      substrates: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/name"}}
+      seeds: {type: integer, minimum: 1, description: "runs per design point and substrate"}
+      first_seed: {type: integer, minimum: 0}
+      hours: {$ref: "#/$defs/positive"}
+      trajectories: {type: integer, minimum: 2, description: "Morris r"}
+      levels: {type: integer, minimum: 2, multipleOf: 2, description: "Morris p"}
+      chunks: {type: integer, minimum: 1}
+      design_seed: {type: integer, minimum: 0}
+      bootstrap: {type: integer, minimum: 1}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      set: {$ref: "#/$defs/experiment/properties/set"}
+      observables: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/observable"}}
+      ranges:
+        type: object
+        minProperties: 1
+        additionalProperties: {$ref: "#/$defs/search_range"}
+
+  calibration:
+    description: "The calibration (leadercells.search.calibration): an optuna study. Not part of the default run: snakemake --cores 2 calibrate."
+    type: object
+    additionalProperties: false
+    required: [seeds, hours, trials, scenes, parameters, loss, constraints]
+    properties:
+      seeds: {type: integer, minimum: 2, description: "runs per condition (a pooled sd needs two)"}
+      first_seed: {type: integer, minimum: 0}
+      hours: {$ref: "#/$defs/positive"}
+      trials: {type: integer, minimum: 1}
+      workers: {type: integer, minimum: 1}
+      threads: {type: integer, minimum: 1}
+      sampler: {enum: [tpe, nsga2]}
+      objective: {enum: [weighted, front]}
+      startup_trials: {type: integer, minimum: 0}
+      population: {type: integer, minimum: 2}
+      sampler_seed: {type: integer, minimum: 0}
+      storage: {type: string, minLength: 1}
+      study_name: {type: string, minLength: 1}
+      set: {$ref: "#/$defs/experiment/properties/set"}
+      scenes:
+        type: object
+        minProperties: 1
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [substrate]
+          properties:
+            substrate: {$ref: "#/$defs/experiment/properties/substrate"}
+            set: {$ref: "#/$defs/experiment/properties/set"}
+            grid:
+              type: object
+              additionalProperties: {type: array, minItems: 2, items: {type: number}}
+      parameters:
+        type: object
+        minProperties: 1
+        additionalProperties:
+          allOf:
+            - $ref: "#/$defs/search_range"
+            - required: [factor]
+      loss:
+        type: object
+        additionalProperties: false
+        required: [margins]
+        properties:
+          cap: {$ref: "#/$defs/nonnegative"}
+          tolerance: {$ref: "#/$defs/nonnegative"}
+          distance_weight: {$ref: "#/$defs/nonnegative"}
+          margins:
+            type: object
+            minProperties: 1
+            additionalProperties:
+              type: object
+              required: [kind, scene, value]
+              properties:
+                kind: {enum: [highest, order, similar, flat, slope]}
+                scene: {$ref: "#/$defs/name"}
+                value: {$ref: "#/$defs/observable"}
+                top: {$ref: "#/$defs/name"}
+                order: {type: array, minItems: 2, items: {$ref: "#/$defs/name"}}
+                pair: {type: array, minItems: 2, maxItems: 2, items: {$ref: "#/$defs/name"}}
+                x: {type: string}
+                weight: {$ref: "#/$defs/nonnegative"}
+                cap: {$ref: "#/$defs/nonnegative"}
+                tolerance: {$ref: "#/$defs/nonnegative"}
+              additionalProperties: false
+      constraints:
+        type: object
+        additionalProperties: false
+        required: [min_fingers, max_off_sheet_pct, max_psi6, max_facet, area_range]
+        properties:
+          min_fingers: {$ref: "#/$defs/nonnegative"}
+          max_off_sheet_pct: {$ref: "#/$defs/nonnegative"}
+          max_psi6: {$ref: "#/$defs/nonnegative"}
+          max_facet: {$ref: "#/$defs/nonnegative"}
+          area_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
 
   numerics:
     description: "The numerics study (docs/numerics.md; leadercells.numerics.study_plan). Time steps in h: numbers or fractions 'a/b'."
@@ -226,6 +354,27 @@ properties:
 
 $defs:
   scheme: {enum: [exponential, euler_maruyama, heun]}
+  seed_range:
+    description: "seeds first .. last (inclusive)"
+    type: object
+    additionalProperties: false
+    required: [first, last]
+    properties:
+      first: {type: integer, minimum: 0}
+      last: {type: integer, minimum: 0}
+  search_range:
+    description: "factor: [low, high] multiples of the substrate's value (log-uniform); range: [low, high] values (uniform)"
+    type: object
+    additionalProperties: false
+    minProperties: 1
+    properties:
+      factor: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}}
+      range: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+      per_substrate: {type: boolean}
+  observable:
+    enum: [leader_pct_border, leader_pct_all, normalised_area, radial_velocity, piv_velocity,
+           n_cells, n_detached, detached_pct, n_fingers, finger_mean_depth, leader_finger_pct,
+           facet, psi6, off_sheet_pct, border_spacing]
   timestep:
     description: "h: a number > 0 or a fraction such as '1/60'"
     oneOf:

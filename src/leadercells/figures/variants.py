@@ -81,8 +81,9 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
 
 
 def frames(runs_by_choice: dict[str, dict[str, str]], out_png: str, out_pdf: str | None = None,
-           t: float = 16.0) -> list[str]:
-    """runs_by_choice: choice -> {substrate: run file}; rows are choices, columns substrates."""
+           t: float = 16.0, seed: int = 0, title: str | None = None) -> list[str]:
+    """runs_by_choice: choice -> {substrate: run file} (each run of seed `seed`); rows are choices,
+    columns substrates."""
     names = list(runs_by_choice)
     with style.style():
         fig = style.new_figure((9.0, 3.0 * len(names) + 0.4))
@@ -111,6 +112,6 @@ def frames(runs_by_choice: dict[str, dict[str, str]], out_png: str, out_pdf: str
                 x0, y0 = xy.min(axis=0)
                 ax.plot([x0, x0 + 100], [y0 - 15, y0 - 15], "k-", lw=2)
                 ax.text(x0 + 50, y0 - 25, "100 µm", ha="center", va="top", fontsize=6)
-        fig.suptitle("16 h monolayers, seed 0: blue seeded, green born, magenta leaders, black the "
-                     "border loop", fontsize=8)
+        fig.suptitle(f"{title or 'The 16 h monolayers'}, seed {seed}: blue seeded, green born, "
+                     "magenta leaders, black the border loop", fontsize=8)
         return style.save_figure(fig, out_png, out_pdf)

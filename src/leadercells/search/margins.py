@@ -1,0 +1,205 @@
+"""The claims' tests as continuous margins, the monolayer's sanity checks as constraints, and the
+distance from Table 2: what the calibration minimises (docs/reproduction.md, "Calibration").
+
+Plain functions on summary tables (pandas DataFrames with the columns of
+results/<experiment>/summary.csv: `substrate`, the grid keys, the measurements). A margin is
+positive where the claim holds and negative where it fails, in units of the pooled within-group
+standard deviation of the measurement (the sd a two-sample t-test divides by), so margins of
+different measurements add up:
+
+* `highest(df, value, top)`: min over the other groups of d(top, other);
+* `order(df, value, [g1, g2, g3])`: min of d(g1, g2), d(g2, g3) (g1 > g2 > g3);
+* `similar(df, value, (a, b), tolerance)`: tolerance - |d(a, b)|;
+* `flat(df, value, x, tolerance)`: tolerance - (largest - smallest level mean) / pooled sd over
+  the levels of `x` (claim 6: leader % across Fcable 100-900);
+* `slope(df, value, x)`: the least-squares slope of `value` on `x` times the range of `x`, over the
+  pooled sd (claim 5: the area's rise across Fmax 1600-2500),
+
+with d(a, b) = (mean a - mean b) / pooled sd of a and b. Where the pooled sd is 0, a non-zero
+difference is +-inf (clipped by the loss's cap) and a zero one 0; with fewer than two finite values
+in a group the margin is NaN, which the loss counts as the worst.
+
+`claims_loss` turns margins into a loss, sum of weight x (cap - margin clipped to [-cap, cap])
+(0 when every claim holds by at least its cap), `sanity_constraints` the sanity checks into constraint values
+(feasible where <= 0) and `log_distance` measures how far a parameter set moved from Table 2.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["KINDS", "claims_loss", "flat", "highest", "log_distance", "margin", "order",
+           "pooled_sd", "sanity_constraints", "similar", "slope", "standardised_difference"]
+
+KINDS = ("highest", "order", "similar", "flat", "slope")
+
+
+def _groups(df: pd.DataFrame, group: str, value: str) -> dict:
+    """level (as text) -> finite values of `value`."""
+    y = pd.to_numeric(df[value], errors="coerce")
+    out = {}
+    for level, v in y.groupby(df[group].astype(str)):
+        v = v.to_numpy(float)
+        out[level] = v[np.isfinite(v)]
+    return out
+
+
+def pooled_sd(groups: Sequence[np.ndarray]) -> float:
+    """sqrt(sum (n_i - 1) s_i^2 / sum (n_i - 1)): the within-group sd of a t-test or an ANOVA.
+    NaN if a group has fewer than two values."""
+    if not groups or any(len(g) < 2 for g in groups):
+        return float("nan")
+    ss = sum(float(np.sum((g - g.mean()) ** 2)) for g in groups)
+    return math.sqrt(ss / sum(len(g) - 1 for g in groups))
+
+
+def _ratio(diff: float, sd: float) -> float:
+    if not (np.isfinite(diff) and np.isfinite(sd)):
+        return float("nan")
+    if sd == 0:
+        return 0.0 if diff == 0 else math.copysign(math.inf, diff)
+    return diff / sd
+
+
+def _level(groups: dict, level) -> np.ndarray:
+    return groups.get(str(level), np.empty(0))
+
+
+def standardised_difference(df: pd.DataFrame, value: str, a, b, group: str = "substrate") -> float:
+    """(mean of a - mean of b) / pooled sd of a and b."""
+    g = _groups(df, group, value)
+    va, vb = _level(g, a), _level(g, b)
+    if len(va) < 2 or len(vb) < 2:
+        return float("nan")
+    return _ratio(float(va.mean() - vb.mean()), pooled_sd([va, vb]))
+
+
+def highest(df: pd.DataFrame, value: str, top, others: Sequence | None = None,
+            group: str = "substrate") -> float:
+    """min over `others` (default: every other level) of d(top, other)."""
+    levels = list(_groups(df, group, value)) if others is None else [str(o) for o in others]
+    rest = [lv for lv in levels if lv != str(top)]
+    if not rest:
+        return float("nan")
+    return min(standardised_difference(df, value, top, o, group) for o in rest)
+
+
+def order(df: pd.DataFrame, value: str, levels: Sequence, group: str = "substrate") -> float:
+    """min over consecutive pairs of d(levels[i], levels[i + 1]): positive iff the means fall in
+    the order given."""
+    return min(standardised_difference(df, value, a, b, group) for a, b in zip(levels, levels[1:]))
+
+
+def similar(df: pd.DataFrame, value: str, pair: Sequence, tolerance: float,
+            group: str = "substrate") -> float:
+    """tolerance - |d(a, b)|: positive while the pair differs by less than `tolerance` pooled sd."""
+    return float(tolerance) - abs(standardised_difference(df, value, pair[0], pair[1], group))
+
+
+def _sweep(df: pd.DataFrame, value: str, x: str):
+    g = _groups(df.assign(**{x: pd.to_numeric(df[x])}), x, value)
+    return g, pooled_sd(list(g.values()))
+
+
+def flat(df: pd.DataFrame, value: str, x: str, tolerance: float) -> float:
+    """tolerance - (largest - smallest mean over the levels of x) / pooled sd over the levels."""
+    g, sd = _sweep(df, value, x)
+    if len(g) < 2 or not np.isfinite(sd):
+        return float("nan")
+    means = [v.mean() for v in g.values()]
+    return float(tolerance) - _ratio(float(max(means) - min(means)), sd)
+
+
+def slope(df: pd.DataFrame, value: str, x: str) -> float:
+    """Least-squares slope of `value` on `x` times (max x - min x), over the pooled sd of the
+    levels: the fitted change across the sweep in sd units (positive: rises with x)."""
+    g, sd = _sweep(df, value, x)
+    xs = pd.to_numeric(df[x]).to_numpy(float)
+    ys = pd.to_numeric(df[value], errors="coerce").to_numpy(float)
+    ok = np.isfinite(xs) & np.isfinite(ys)
+    if len(g) < 2 or not np.isfinite(sd) or np.ptp(xs[ok]) == 0:
+        return float("nan")
+    b = np.polyfit(xs[ok], ys[ok], 1)[0]
+    return _ratio(float(b * np.ptp(xs[ok])), sd)
+
+
+def margin(spec: Mapping, tables: Mapping[str, pd.DataFrame], tolerance: float = 1.0) -> float:
+    """One margin of a loss's `margins:` entry: spec = {kind, scene, value, ...} (the kind's
+    arguments: top; order; pair; x), tables = scene -> summary table."""
+    df = tables[spec["scene"]]
+    kind, value = spec["kind"], spec["value"]
+    tol = float(spec.get("tolerance", tolerance))
+    if kind == "highest":
+        return highest(df, value, spec["top"])
+    if kind == "order":
+        return order(df, value, spec["order"])
+    if kind == "similar":
+        return similar(df, value, spec["pair"], tol)
+    if kind == "flat":
+        return flat(df, value, spec["x"], tol)
+    if kind == "slope":
+        return slope(df, value, spec["x"])
+    raise ValueError(f"margin kind {kind!r}: expected one of {', '.join(KINDS)}")
+
+
+def claims_loss(margins: Mapping[str, float], weights: Mapping[str, float] | None = None,
+                caps: Mapping[str, float] | None = None, cap: float = 1.0) -> tuple[float, dict]:
+    """sum over margins of weight x (cap - margin clipped to [-cap, cap]), and each term.
+
+    A margin at or above its cap costs nothing (a claim that holds by `cap` pooled sd earns no
+    more); one at or below -cap, or NaN (the claim could not be judged), costs 2 x cap x weight, so
+    no single claim outweighs the others however badly it fails.
+    """
+    terms = {}
+    for name, m in margins.items():
+        c = float((caps or {}).get(name, cap))
+        w = float((weights or {}).get(name, 1.0))
+        m = -c if math.isnan(m) else min(max(float(m), -c), c)
+        terms[name] = w * (c - m)
+    return float(sum(terms.values())), terms
+
+
+def sanity_constraints(subs: pd.DataFrame, limits: Mapping) -> dict:
+    """The sanity checks as constraint values, feasible where <= 0, from the per-substrate means
+    of the substrates table (as `measure.claims.sanity` reads them):
+
+    fingers: min_fingers - the smallest mean n_fingers; off_sheet: the largest mean off_sheet_pct -
+    max_off_sheet_pct; psi6, facet: the largest mean - its limit; area: how far the mean
+    normalised area of the substrate farthest out lies outside area_range (negative inside).
+    A missing column or NaN mean gives +inf (infeasible).
+    """
+    means = subs.groupby(subs["substrate"].astype(str)).mean(numeric_only=True)
+
+    def col(name):
+        if name not in means:
+            return np.array([np.nan])
+        return means[name].to_numpy(float)
+
+    def worst(v, fn):
+        return float(fn(v)) if len(v) and np.all(np.isfinite(v)) else math.inf
+
+    lo, hi = (float(v) for v in limits["area_range"])
+    area = col("normalised_area")
+    return {
+        "fingers": worst(col("n_fingers"), lambda v: float(limits["min_fingers"]) - v.min()),
+        "off_sheet": worst(col("off_sheet_pct"), lambda v: v.max() - float(limits["max_off_sheet_pct"])),
+        "psi6": worst(col("psi6"), lambda v: v.max() - float(limits["max_psi6"])),
+        "facet": worst(col("facet"), lambda v: v.max() - float(limits["max_facet"])),
+        "area": worst(area, lambda v: max(lo - v.min(), v.max() - hi)),
+    }
+
+
+def log_distance(base: Mapping[str, float], new: Mapping[str, float]) -> float:
+    """sqrt(sum over the keys of new of ln(new / base)^2): 0 at Table 2, ln 2 = 0.69 for one value
+    doubled or halved. Keys are e.g. (parameter, substrate) pairs; every value must be > 0."""
+    s = 0.0
+    for k, v in new.items():
+        b = base[k]
+        if not (b > 0 and v > 0):
+            raise ValueError(f"log_distance: {k}: expected positive values, got {b!r} and {v!r}")
+        s += math.log(v / b) ** 2
+    return math.sqrt(s)

@@ -1,0 +1,12 @@
+"""Rule parent_frames: the parent model's 16 h frames beside the default's."""
+from leadercells.experiments import experiment_runs, variant_experiment
+from leadercells.figures.variants import frames
+from wfutil import logged
+
+with logged(snakemake.log[0]):
+    config, seed = snakemake.config, int(snakemake.params.seed)
+    runs = {label: {r.substrate: r.path for r in experiment_runs(config, variant_experiment(c, "substrates"))
+                    if r.seed == seed}
+            for label, c in (("default (Table 2)", "default"), ("parent (ref 12)", "parent"))}
+    frames(runs, snakemake.output.png, snakemake.output.pdf, float(snakemake.params.t), seed=seed,
+           title="Table 2 with the default choices (top) against the parent model, Table 2's ref 12 column (bottom)")

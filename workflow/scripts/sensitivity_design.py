@@ -1,0 +1,8 @@
+"""Rule sensitivity_design: the Morris design of the screen (leadercells.search.sensitivity)."""
+from leadercells.search.sensitivity import design_table
+from wfutil import logged, write_csv
+
+with logged(snakemake.log[0]):
+    design = design_table(snakemake.config)
+    print(f"{len(design)} points in {design['trajectory'].nunique()} trajectories", flush=True)
+    write_csv(design, snakemake.output.design)

@@ -1,0 +1,9 @@
+"""Rule sensitivity_figure: the screen's heat map (leadercells.figures.sensitivity)."""
+import pandas as pd
+
+from leadercells.figures.sensitivity import heatmap
+from wfutil import logged
+
+with logged(snakemake.log[0]):
+    heatmap(pd.read_csv(snakemake.input.indices), pd.read_csv(snakemake.input.runs),
+            snakemake.config["sensitivity"], snakemake.output.png, snakemake.output.pdf)
