@@ -17,7 +17,7 @@ calibration:
   seeds: 2
   hours: 2.0
   trials: 3
-  threads: 2
+  threads: 1                   # the worker leaves a core to the screen's jobs
   startup_trials: 2
   storage: results/calibration/study.journal
   scenes:

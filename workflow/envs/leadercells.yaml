@@ -20,6 +20,8 @@ dependencies:
   - statsmodels >=0.14
   - imageio >=2.31
   - imageio-ffmpeg >=0.4.9
+  - optuna >=5.0
+  - salib >=1.5
   - pip
   - pip:
       - -e ../..

@@ -4,8 +4,7 @@ import pandas as pd
 
 import leadercells as lc
 from leadercells.experiments import experiment_runs, run_meta
-from leadercells.measure.morphology import morphology_of_run
-from leadercells.measure.observables import measure_run
+from leadercells.search.evaluate import measure_summary
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
@@ -15,9 +14,7 @@ with logged(snakemake.log[0]):
     for run, path in zip(runs, snakemake.input.runs, strict=True):
         ds = lc.io.read_dataset(path)  # a truncated or corrupt file: one line naming it (RunFileError)
         try:
-            values = measure_run(ds, float(analysis["measure_time"]), tuple(analysis["band"]),
-                                 float(analysis["piv_interval"]), float(analysis["piv_grid"]))
-            values.update(morphology_of_run(ds, float(analysis["measure_time"]), analysis))
+            values = measure_summary(ds, analysis)
         except Exception as err:
             raise RuntimeError(f"{path}: measurement failed: {err}") from err
         meta = run_meta(run, config)

@@ -27,3 +27,12 @@ set-resources:
   numerics_statistical:        # 13 jobs: max 15 s, 152 MB
     runtime: 10
     mem_mb: 1000
+  sensitivity_chunk:           # the shipped screen: 8 jobs of 90 runs, about 6 min each at 4 s per run
+    runtime: 60
+    mem_mb: 1000
+  calibration_worker:          # one worker runs trials until the study holds calibration.trials: hours
+    runtime: 720
+    mem_mb: 2000
+  calibration_frames:          # 6 runs of 16 h
+    runtime: 10
+    mem_mb: 1000

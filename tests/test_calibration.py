@@ -1,0 +1,221 @@
+"""The calibration study (leadercells.search.calibration) on cheap objectives: the optimiser finds
+a known constrained optimum, a study killed midway and resumed ends as one run straight through,
+a stored study of another config is refused, a bad block is refused with the key named, and the
+best trial becomes a config overlay the default pipeline accepts."""
+
+import copy
+import math
+
+import pandas as pd
+import pytest
+import yaml
+
+from leadercells import ConfigError
+from leadercells.experiments import experiment_runs, validate_experiments
+from leadercells.params import resolve_params
+from leadercells.search import calibration as cal
+
+from conftest import CONFIG
+
+
+@pytest.fixture
+def config():
+    return yaml.safe_load(CONFIG.read_text())
+
+
+def cheap(config, tmp_path, trials, **extra):
+    """The shipped config with a 2-dimension calibration stored under tmp_path."""
+    cfg = copy.deepcopy(config)
+    cfg["calibration"].update(trials=trials, storage=str(tmp_path / "study.journal"),
+                              objective="weighted", startup_trials=8, **extra)
+    cfg["calibration"]["parameters"] = {"Fmax": {"factor": [0.5, 2.0]},
+                                        "U3": {"factor": [0.5, 2.0]}}
+    return cfg
+
+
+def bowl(config, x):
+    """(a - 0.5)^2 + (b - 0.5)^2 subject to a + b <= 0.4: optimum a = b = 0.2, value 0.18."""
+    a, b = x["Fmax"], x["U3"]
+    value = (a - 0.5) ** 2 + (b - 0.5) ** 2
+    cons = {"sum": a + b - 0.4}
+    return {"objective": [value], "constraints": cons, "margins": {"m": -value},
+            "terms": {"m": value}, "loss": value, "claims_loss": value, "distance": math.hypot(a, b),
+            "feasible": cons["sum"] <= 0}
+
+
+def complete(cfg) -> pd.DataFrame:
+    t = cal.trials_table(cal.open_study(cfg))
+    return t[t["state"] == "COMPLETE"].reset_index(drop=True)
+
+
+def test_tpe_finds_the_optimum_of_a_constrained_bowl(config, tmp_path):
+    cfg = cheap(config, tmp_path, trials=60)
+    assert cal.run_worker(cfg, evaluate=bowl) == 60
+    t = complete(cfg)
+    assert len(t) == 60
+    assert t.loc[0, "x_Fmax"] == 0.0 and t.loc[0, "x_U3"] == 0.0        # trial 0 is Table 2
+    best = cal.best_trial(t)
+    assert best["feasible"]
+    assert best["x_Fmax"] + best["x_U3"] <= 0.4
+    assert best["loss"] == pytest.approx(0.18, abs=0.02)
+    assert best["x_Fmax"] == pytest.approx(0.2, abs=0.1) and best["x_U3"] == pytest.approx(0.2, abs=0.1)
+    # the unconstrained optimum (0.5, 0.5) is better but infeasible: the constraint was honoured
+    assert not (t["feasible"].astype(bool) & (t["loss"] < 0.18 - 1e-9)).any()
+
+
+class Killed(Exception):
+    pass
+
+
+@pytest.mark.parametrize("sampler", ["tpe", "nsga2"])
+def test_killed_and_resumed_ends_as_straight_through(config, tmp_path, sampler):
+    straight = cheap(config, tmp_path / "a", trials=12, sampler=sampler, population=4)
+    cal.run_worker(straight, evaluate=bowl)
+
+    resumed = cheap(config, tmp_path / "b", trials=12, sampler=sampler, population=4)
+    calls = []
+
+    def dies_at_the_seventh(cfg, x):
+        calls.append(x)
+        if len(calls) == 7:
+            raise Killed()                      # the trial is left RUNNING, as by a kill
+        return bowl(cfg, x)
+
+    with pytest.raises(Killed):
+        cal.run_worker(resumed, evaluate=dies_at_the_seventh)
+    states = cal.trials_table(cal.open_study(resumed))["state"].tolist()
+    assert states == ["COMPLETE"] * 6 + ["RUNNING"]
+    assert cal.run_worker(resumed, evaluate=bowl) == 6
+    a, b = complete(straight), complete(resumed)
+    cols = ["x_Fmax", "x_U3", "loss", "feasible"]
+    pd.testing.assert_frame_equal(a[cols], b[cols], check_dtype=False)
+    assert cal.trials_table(cal.open_study(resumed))["state"].tolist().count("FAIL") == 1
+    assert cal.best_trial(a)["loss"] == cal.best_trial(b)["loss"]
+
+
+def test_a_trial_running_on_another_worker_is_left_alone(config, tmp_path):
+    cfg = cheap(config, tmp_path, trials=3)
+    study = cal.open_study(cfg)
+    other = study.ask(cal._distributions(cfg))
+    other.set_user_attr("worker", 1)
+    assert cal.run_worker(cfg, worker=0, evaluate=bowl) == 2      # 2 + the one worker 1 runs
+    states = cal.trials_table(cal.open_study(cfg)).set_index("trial")["state"]
+    assert states[other.number] == "RUNNING"
+
+
+def test_a_stored_study_of_another_config_is_refused(config, tmp_path):
+    cfg = cheap(config, tmp_path, trials=2)
+    cal.run_worker(cfg, evaluate=bowl)
+    more = copy.deepcopy(cfg)
+    more["calibration"]["trials"] = 4                  # run keys keep the study
+    assert cal.run_worker(more, evaluate=bowl) == 2
+    other = copy.deepcopy(cfg)
+    other["calibration"]["loss"]["cap"] = 2.0
+    with pytest.raises(ConfigError, match=r"calibration\.storage: .* calibration differ \(calibration\.loss\)"):
+        cal.run_worker(other, evaluate=bowl)
+
+
+def test_trial_result_on_hand_built_tables(config):
+    cfg = copy.deepcopy(config)
+    cfg["calibration"]["loss"].update(distance_weight=0.5, cap=1.0)
+    cfg["calibration"]["loss"]["margins"] = {
+        "top": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
+        "flat": {"kind": "flat", "scene": "fcable", "value": "leader_pct_border", "x": "Fcable"}}
+    rows = []
+    for sub, lead in (("9.4kPa", [1, 2, 3]), ("21kPa", [2.5, 3.5, 4.5]), ("33kPa", [0, 1, 2])):
+        for i, v in enumerate(lead):
+            rows.append({"substrate": sub, "seed": i, "leader_pct_border": v, "n_fingers": 2,
+                         "off_sheet_pct": 0.5, "psi6": 0.03, "facet": 0.02,
+                         "normalised_area": 2.0, "status": "ok"})
+    subs = pd.DataFrame(rows)
+    fcable = pd.DataFrame([{"substrate": "33kPa", "Fcable": lv, "leader_pct_border": v,
+                            "status": "ok" if v != 9 else "unstable"}
+                           for lv, vs in ((100, [1, 2, 3]), (900, [3, 4, 5])) for v in vs])
+    values = {"21kPa": {"Fmax": 3800.0}, "33kPa": {"Fmax": 1900.0}}
+    res = cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
+    assert res["margins"]["top"] == pytest.approx(1.5)             # 21 vs 9.4: 1.5 sd
+    assert res["margins"]["flat"] == pytest.approx(1.0 - 2.0)      # level means 2 and 4, sd 1
+    assert res["terms"] == pytest.approx({"top": 0.0, "flat": 2.0})
+    assert res["distance"] == pytest.approx(math.log(2))
+    assert res["loss"] == pytest.approx(2.0 + 0.5 * math.log(2))
+    assert res["objective"] == pytest.approx([2.0, math.log(2)])   # the shipped objective: front
+    assert res["feasible"] and res["constraints"]["stable"] == 0
+    subs.loc[0, "status"] = "unstable"
+    assert not cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)["feasible"]
+
+
+def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
+    cfg = copy.deepcopy(config)
+    cfg["calibration"]["set"] = {"dt": "1/30"}
+    values = cal.trial_values(cfg, {d: 0.0 for d in cal.dimension_names(cfg)})
+    assert values["21kPa"]["Fmax"] == 1900.0 and values["9.4kPa"]["beta"] == 30.0
+    values["33kPa"] = {**values["33kPa"], "Fmax": 1234.0, "Fcable": 555.0}
+    tasks = cal.trial_tasks(cfg, values)
+    assert len(tasks) == (3 + 2 + 2) * 3
+    fmax = [t for t in tasks if t.labels["scene"] == "fmax"]
+    assert {t.overrides["Fmax"] for t in fmax} == {1600.0, 2500.0}          # the grid wins
+    assert {t.overrides["Fcable"] for t in fmax} == {555.0}                 # calibrated Fcable
+    assert all(t.overrides["dt"] == "1/30" for t in tasks)                  # the block's set on top
+    assert {t.seed for t in tasks} == {10000, 10001, 10002}
+    # a level's stream is a function of the grid point: the same in every trial
+    again = cal.trial_tasks(cfg, cal.trial_values(cfg, {d: 0.3 for d in cal.dimension_names(cfg)}))
+    assert [t.stream for t in again] == [t.stream for t in tasks]
+    assert len({t.stream for t in fmax}) == 2
+
+
+def test_bad_blocks_are_refused_with_the_key_named(config):
+    cases = [
+        (("loss", "margins", "claim1_top", "kind"), "biggest", r"calibration\.loss\.margins\.claim1_top\.kind"),
+        (("loss", "margins", "claim1_top", "scene"), "sweep", r"calibration\.loss\.margins\.claim1_top\.scene"),
+        (("loss", "margins", "claim6_flat", "x"), "Fmax", r"calibration\.loss\.margins\.claim6_flat\.x: 'Fmax' is not a grid key"),
+        (("loss", "margins", "claim1_top", "top"), "50kPa", r"calibration\.loss\.margins\.claim1_top\.top"),
+        (("loss", "margins", "claim1_similar", "pair"), ["9.4kPa"], r"calibration\.loss\.margins\.claim1_similar\.pair"),
+        (("loss", "margins", "claim4_top", "value"), "cells", r"calibration\.loss\.margins\.claim4_top\.value"),
+        (("loss", "margins", "claim4_top", "wieght"), 2, r"calibration\.loss\.margins\.claim4_top\.wieght: unknown key"),
+        (("loss", "cap"), -1, r"calibration\.loss\.cap"),
+        (("parameters", "F0"), {"range": [0, 800]}, r"calibration\.parameters\.F0\.range: not allowed here"),
+        (("parameters", "U3", "per_substrate"), "yes", r"calibration\.parameters\.U3\.per_substrate"),
+        (("constraints", "max_psi6"), "low", r"calibration\.constraints\.max_psi6"),
+        (("seeds",), 1, r"calibration\.seeds: expected an integer >= 2"),
+        (("sampler",), "cmaes", r"calibration\.sampler"),
+        (("scenes", "fmax", "grid", "Fmax"), [1600.0], r"calibration\.scenes\.fmax\.grid\.Fmax"),
+        (("set",), {"integrator": "rk4"}, r"calibration \(scene substrates, 9\.4kPa, .*\): integrator"),
+    ]
+    for path, value, match in cases:
+        cfg = copy.deepcopy(config)
+        block = cfg["calibration"]
+        for k in path[:-1]:
+            block = block[k]
+        block[path[-1]] = value
+        with pytest.raises(ConfigError, match=match):
+            cal.validate_calibration(cfg)
+    cfg = copy.deepcopy(config)
+    del cfg["calibration"]["constraints"]["max_facet"]
+    with pytest.raises(ConfigError, match=r"calibration\.constraints\.max_facet: missing"):
+        cal.validate_calibration(cfg)
+    cal.validate_calibration(config)
+
+
+def test_best_overlay_merges_into_the_default_pipeline(config):
+    best = pd.Series({"trial": 7, "loss": 1.0, "claims_loss": 0.5, "distance": 1.0,
+                      "best_reason": "x", "x_Fmax@33kPa": 0.1, "Fmax@33kPa": 2100.0,
+                      "Fcable@33kPa": 650.0, "Fcable@21kPa": 700.0, "beta@9.4kPa": 33.0,
+                      "margin_claim1_top": 0.2})
+    overlay = cal.best_overlay(config, best)
+    assert overlay["substrates"] == {"33kPa": {"Fmax": 2100.0, "Fcable": 650.0},
+                                     "21kPa": {"Fcable": 700.0}, "9.4kPa": {"beta": 33.0}}
+    # the sweeps run at the calibrated 33 kPa value of what they hold fixed, as the scenes did
+    assert overlay["experiments"] == {"fmax_sweep": {"set": {"Fcable": 650.0}},
+                                      "fcable_sweep": {"set": {"Fmax": 2100.0}}}
+    text = cal.overlay_text(config, best, overlay)
+    assert text.startswith("# The calibrated parameter set")
+    merged = copy.deepcopy(config)
+    for sub, vals in yaml.safe_load(text)["substrates"].items():
+        merged["substrates"][sub].update(vals)
+    for exp, blk in overlay["experiments"].items():
+        merged["experiments"][exp]["set"].update(blk["set"])
+    validate_experiments(merged)
+    run = [r for r in experiment_runs(merged, "fmax_sweep") if r.grid["Fmax"] == 2500.0][0]
+    p = resolve_params(merged, run.substrate, run.overrides)
+    assert (p.Fmax, p.Fcable) == (2500.0, 650.0)
+    assert [r.seed for r in experiment_runs(merged, "substrates")][:6] == list(range(6))
