@@ -73,3 +73,15 @@ def test_bad_sets_are_refused_with_the_key_named(config):
     cfg["variants"]["choices"]["x"] = {"parameter_set": "per"}
     with pytest.raises(ConfigError, match="per-substrate values"):
         validate_variants(cfg)
+
+
+def test_the_studys_set_applies_to_every_run(config):
+    config["variants"]["set"] = {"dt": "1/120"}
+    validate_variants(config)
+    for choice in ("default", "parent", "lab_frame"):
+        for scene in ("substrates", "fmax"):
+            for r in experiment_runs(config, variant_experiment(choice, scene)):
+                assert resolve_params(config, r.substrate, r.overrides).dt == pytest.approx(1 / 120)
+    config["variants"]["set"] = {"Fmax": 2000.0}          # a grid key of the fmax scene
+    with pytest.raises(ConfigError, match="both in set: and in grid:"):
+        validate_variants(config)

@@ -6,7 +6,6 @@ tests/test_calibration.py; the pool of a trial's runs in tests/test_search_evalu
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 
 import pandas as pd
 import pytest

@@ -130,7 +130,8 @@ def variant_blocks(config: Mapping) -> dict:
     choice's overrides merged into `set:`. A choice's `parameter_set: <name>`
     (`leadercells.parameter_sets`) stands below the scene (the scene's set and grid win over it);
     its other keys, the model knobs, win over the scene's set (leadercells.variants.validate_variants
-    refuses a knob that is also a grid key of the scene).
+    refuses a knob that is also a grid key of the scene); the study's own `set:` (e.g. dt,
+    integrator) wins over everything.
     """
     study = config.get("variants") or {}
     seeds = study_seeds(config, "variants") if "seeds" in study else range(0)
@@ -145,6 +146,7 @@ def variant_blocks(config: Mapping) -> dict:
                 pset = parameter_set(config, pset_name, subs[0])
                 fixed = {**{k: v for k, v in pset.items() if k not in (sc.get("grid") or {})},
                          **fixed}
+            fixed = {**fixed, **dict(study.get("set") or {})}   # the study's set: on top (dt, integrator)
             block = {"substrate": sc["substrate"], "seeds": study["seeds"], "hours": study["hours"],
                      "record": study.get("record", "snapshots"), "set": fixed,
                      "first_seed": seeds.start}

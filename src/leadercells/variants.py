@@ -8,7 +8,8 @@ The config's `variants:` block (not part of the default run; `snakemake --cores 
   12 column), which the scene's set and grid override;
 - `scenes`: scene name -> an experiment block without seeds/hours/record (`substrate`, optional
   `set:` and `grid:`): the three substrates, and the ends of the Fmax and Fcable sweeps;
-- `seeds`, `first_seed`, `hours`, `record`: shared by every scene (the seeds from the search range
+- `seeds`, `first_seed`, `hours`, `record`, `set` (model overrides of every run, e.g. dt and
+  integrator, on top of the scenes and choices): shared by every scene (the seeds from the search range
   of `seed_ranges:`, `leadercells.seeds`, by default its first seed on); `score:` the sanity limits (below).
 
 Every (choice, scene) pair is an ordinary experiment named `variants/{choice}/{scene}`
@@ -30,7 +31,7 @@ from .params import ConfigError
 __all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",
            "variant_experiments", "validate_variants"]
 
-VARIANT_KEYS = ("seeds", "first_seed", "hours", "record", "scenes", "choices", "score")
+VARIANT_KEYS = ("seeds", "first_seed", "hours", "record", "set", "scenes", "choices", "score")
 SCENE_KEYS = ("substrate", "set", "grid")
 #: Scenes the scores read, by role: the substrates scene and the two sweeps.
 REQUIRED_SCENES = ("substrates", "fmax", "fcable")

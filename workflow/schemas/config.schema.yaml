@@ -98,6 +98,7 @@ properties:
       first_seed: {type: integer, minimum: 0, description: "first seed (default: the first of seed_ranges.search)"}
       hours: {type: number, exclusiveMinimum: 0, description: "h simulated"}
       record: {enum: [full, snapshots]}
+      set: {$ref: "#/$defs/experiment/properties/set"}
       scenes:
         description: "scene -> substrate, set:, grid: (an experiment block without seeds/hours/record); substrates, fmax and fcable are required"
         type: object

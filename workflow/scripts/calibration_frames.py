@@ -12,4 +12,4 @@ with logged(snakemake.log[0]):
     runs, seed = frame_runs(config, overlay, snakemake.output.runs)
     frames(runs, snakemake.output.png, snakemake.output.pdf,
            float(config["analysis"]["measure_time"]), seed=seed,
-           title="Table 2 (top) against the calibrated set (bottom) at 16 h")
+           title="Table 2 (top) against the calibrated set (bottom)")

@@ -6,4 +6,5 @@ from wfutil import logged
 
 with logged(snakemake.log[0]):
     heatmap(pd.read_csv(snakemake.input.indices), pd.read_csv(snakemake.input.runs),
-            snakemake.config["sensitivity"], snakemake.output.png, snakemake.output.pdf)
+            snakemake.config["sensitivity"], snakemake.output.png, snakemake.output.pdf,
+            float(snakemake.config["analysis"]["measure_time"]))

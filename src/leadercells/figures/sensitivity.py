@@ -38,11 +38,13 @@ def scaled(indices: pd.DataFrame, runs: pd.DataFrame) -> pd.DataFrame:
         sd[(sub, obs)] = float(v.std(ddof=1)) if v.notna().sum() > 1 else np.nan
     out["scale"] = [sd[(s, o)] for s, o in zip(out["substrate"], out["observable"])]
     out["mu_star_sd"] = out["mu_star"] / out["scale"].where(out["scale"] > 0)
+    # an observable that never changed over the screen: no effect, not an unknown one
+    out.loc[(out["scale"] == 0) & (out["mu_star"] == 0), "mu_star_sd"] = 0.0
     return out
 
 
 def heatmap(indices: pd.DataFrame, runs: pd.DataFrame, block: Mapping, out_png: str,
-            out_pdf: str | None = None) -> list[str]:
+            out_pdf: str | None = None, measure_time: float = 16.0) -> list[str]:
     t = scaled(style.read_table(indices), style.read_table(runs))
     params = list(dict.fromkeys(t["parameter"]))
     obs = list(dict.fromkeys(t["observable"]))
@@ -71,10 +73,11 @@ def heatmap(indices: pd.DataFrame, runs: pd.DataFrame, block: Mapping, out_png: 
             n_runs = int(mine["n_runs"].max()) if len(mine) else 0
             ax.set_title(f"{sub}: {n_runs} runs ({n_traj} trajectories x {len(params) + 1} points "
                          f"x {block.get('seeds', 1)} seed)", fontsize=7.5)
-        fig.colorbar(im, ax=axes, shrink=0.8, label="Morris μ* over the range / sd of the observable (1)")
-        fig.suptitle("Sensitivity screen at 16 h: mean |elementary effect| of each parameter across "
-                     "its range (factor ranges log-uniform around Table 2), in sd of the observable "
-                     "over the screen", fontsize=8.5)
+        fig.colorbar(im, ax=axes, shrink=0.8, label="μ* / sd over the screen (1)")
+        fig.suptitle(f"Sensitivity screen at {measure_time:g} h: Morris μ*, the mean |change| of "
+                     "each observable as a parameter moves across its range\n(factor ranges "
+                     "log-uniform around Table 2), in units of the observable's sd over the screen's "
+                     "runs", fontsize=8.5)
         fig.text(0.01, 0.002, "red boxes: the paper's statement for that pair (claims 5 and 6); "
                  "indices.csv has μ*, σ and the bootstrap interval of μ* in the observable's units",
                  fontsize=6, color=style.NOTE_COLOR, ha="left", va="bottom")

@@ -112,6 +112,6 @@ def frames(runs_by_choice: dict[str, dict[str, str]], out_png: str, out_pdf: str
                 x0, y0 = xy.min(axis=0)
                 ax.plot([x0, x0 + 100], [y0 - 15, y0 - 15], "k-", lw=2)
                 ax.text(x0 + 50, y0 - 25, "100 µm", ha="center", va="top", fontsize=6)
-        fig.suptitle(f"{title or 'The 16 h monolayers'}, seed {seed}: blue seeded, green born, "
+        fig.suptitle(f"{title or 'The monolayers'} at {t:g} h, seed {seed}: blue seeded, green born, "
                      "magenta leaders, black the border loop", fontsize=8)
         return style.save_figure(fig, out_png, out_pdf)

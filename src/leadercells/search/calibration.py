@@ -39,11 +39,11 @@ import numpy as np
 import pandas as pd
 
 from ..experiments import format_level, run_stream, substrates_of
-from ..params import ConfigError, resolve_params
+from ..params import ConfigError
 from ..seeds import study_seeds
 from . import margins as mg
 from .evaluate import OBSERVABLES, Progress, Task, make_pool, run_tasks
-from .space import Dimension, dimensions, substrate_values, table2_values
+from .space import Dimension, check_keys, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimensions",
            "evaluate_trial", "open_study", "run_worker", "trial_result", "trial_tasks",
@@ -104,14 +104,8 @@ def validate_calibration(config: Mapping) -> None:
     block = config.get("calibration")
     if block is None:
         return
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"calibration: expected a mapping, got {_describe(block)}")
-    for key in block:
-        if key not in CALIBRATION_KEYS:
-            raise ConfigError(f"calibration.{key}: unknown key (allowed: {', '.join(CALIBRATION_KEYS)})")
-    for key in ("seeds", "hours", "trials", "scenes", "parameters", "loss", "constraints"):
-        if key not in block:
-            raise ConfigError(f"calibration.{key}: missing")
+    check_keys(block, "calibration", CALIBRATION_KEYS,
+               ("seeds", "hours", "trials", "scenes", "parameters", "loss", "constraints"))
     _int(block, "seeds", 2)                  # a pooled sd needs two runs per condition
     _int(block, "trials", 1)
     _int(block, "workers", 1, 1)
@@ -157,15 +151,8 @@ def validate_calibration(config: Mapping) -> None:
                                   f"least two numbers, got {_describe(levels)}")
     _validate_loss(block, scenes)
     cons = block["constraints"]
-    if not isinstance(cons, Mapping):
-        raise ConfigError(f"calibration.constraints: expected a mapping, got {_describe(cons)}")
-    for key in CONSTRAINT_KEYS:
-        if key not in cons:
-            raise ConfigError(f"calibration.constraints.{key}: missing")
+    check_keys(cons, "calibration.constraints", CONSTRAINT_KEYS, CONSTRAINT_KEYS)
     for key in cons:
-        if key not in CONSTRAINT_KEYS:
-            raise ConfigError(f"calibration.constraints.{key}: unknown key (allowed: "
-                              f"{', '.join(CONSTRAINT_KEYS)})")
         v = cons[key]
         ok = (isinstance(v, list) and len(v) == 2 and all(_number(u) for u in v) and v[0] < v[1]) \
             if key == "area_range" else _number(v)
@@ -180,24 +167,13 @@ def validate_calibration(config: Mapping) -> None:
                 x = {d.name: getattr(d, end) for d in dims}
                 for point in _points(sc):
                     over = _run_overrides(substrate_values(dims, x, base, sub), fixed, sc, point)
-                    try:
-                        p = resolve_params(config, sub, over)
-                    except ConfigError as err:
-                        raise ConfigError(f"calibration (scene {name}, {sub}, parameters at their "
-                                          f"{end} end): {err}") from None
-                    steps = hours / p.dt
-                    if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
-                        raise ConfigError(f"calibration.hours: {hours} h is not a whole multiple "
-                                          f"of dt = {p.dt:.6g} h")
+                    check_run(config, sub, over, hours, f"calibration (scene {name}, {sub}, "
+                              f"parameters at their {end} end)", "calibration.hours")
 
 
 def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     loss = block["loss"]
-    if not isinstance(loss, Mapping):
-        raise ConfigError(f"calibration.loss: expected a mapping, got {_describe(loss)}")
-    for key in loss:
-        if key not in LOSS_KEYS:
-            raise ConfigError(f"calibration.loss.{key}: unknown key (allowed: {', '.join(LOSS_KEYS)})")
+    check_keys(loss, "calibration.loss", LOSS_KEYS)
     for key in ("cap", "tolerance", "distance_weight"):
         if key in loss and (not _number(loss[key]) or loss[key] < 0):
             raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {_describe(loss[key])}")

@@ -23,10 +23,10 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ..params import ConfigError, resolve_params
+from ..params import ConfigError
 from ..seeds import study_seeds
 from .evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
-from .space import Dimension, dimensions, substrate_values, table2_values
+from .space import Dimension, check_keys, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["SENSITIVITY_KEYS", "design_table", "indices", "morris_indices", "run_chunk",
            "screen_dimensions", "tasks", "validate_sensitivity"]
@@ -53,14 +53,8 @@ def validate_sensitivity(config: Mapping) -> None:
     block = config.get("sensitivity")
     if block is None:
         return
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"sensitivity: expected a mapping, got {_describe(block)}")
-    for key in block:
-        if key not in SENSITIVITY_KEYS:
-            raise ConfigError(f"sensitivity.{key}: unknown key (allowed: {', '.join(SENSITIVITY_KEYS)})")
-    for key in ("substrates", "seeds", "hours", "trajectories", "ranges"):
-        if key not in block:
-            raise ConfigError(f"sensitivity.{key}: missing")
+    check_keys(block, "sensitivity", SENSITIVITY_KEYS,
+               ("substrates", "seeds", "hours", "trajectories", "ranges"))
     subs = block["substrates"]
     known = config.get("substrates") or {}
     if not isinstance(subs, list) or not subs or any(s not in known for s in subs):
@@ -98,15 +92,8 @@ def validate_sensitivity(config: Mapping) -> None:
             raise ConfigError(f"sensitivity.set ({sub}): {err}") from None
         for end in ("low", "high"):
             x = {d.name: getattr(d, end) for d in dims}
-            try:
-                p = resolve_params(config, sub, {**fixed, **substrate_values(dims, x, base, sub)})
-            except ConfigError as err:
-                raise ConfigError(f"sensitivity.ranges ({sub}, every range at its {end} end): "
-                                  f"{err}") from None
-            steps = hours / p.dt
-            if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
-                raise ConfigError(f"sensitivity.hours: {hours} h is not a whole multiple of dt = "
-                                  f"{p.dt:.6g} h")
+            check_run(config, sub, {**fixed, **substrate_values(dims, x, base, sub)}, hours,
+                      f"sensitivity.ranges ({sub}, every range at its {end} end)", "sensitivity.hours")
 
 
 def design_table(config: Mapping) -> pd.DataFrame:

@@ -18,7 +18,7 @@ from typing import Any, Mapping, Sequence
 
 from ..params import FIELDS, MODEL_KEYS, ConfigError, resolve_params
 
-__all__ = ["Dimension", "dimensions", "substrate_values", "table2_values"]
+__all__ = ["Dimension", "check_keys", "check_run", "dimensions", "substrate_values", "table2_values"]
 
 RANGE_KEYS = ("factor", "range", "per_substrate")
 
@@ -43,6 +43,19 @@ class Dimension:
 
 def _describe(v: Any) -> str:
     return f"{v!r} ({type(v).__name__})"
+
+
+def check_keys(block: Any, where: str, allowed: Sequence[str], required: Sequence[str] = ()) -> None:
+    """`block` a mapping with only `allowed` keys and every `required` one; ConfigError naming
+    `where.<key>` otherwise."""
+    if not isinstance(block, Mapping):
+        raise ConfigError(f"{where}: expected a mapping, got {_describe(block)}")
+    for key in block:
+        if key not in allowed:
+            raise ConfigError(f"{where}.{key}: unknown key (allowed: {', '.join(allowed)})")
+    for key in required:
+        if key not in block:
+            raise ConfigError(f"{where}.{key}: missing")
 
 
 def _pair(value: Any, where: str, positive: bool) -> tuple[float, float]:
@@ -115,3 +128,16 @@ def substrate_values(dims: Sequence[Dimension], x: Mapping[str, float], base: Ma
         v = float(x[d.name])
         out[d.parameter] = base[d.parameter] * math.exp(v) if d.kind == "factor" else v
     return out
+
+
+def check_run(config: Mapping, substrate: str, overrides: Mapping, hours: float, where: str,
+              hours_key: str) -> None:
+    """A run of `hours` on `substrate` with `overrides` resolves (ConfigError prefixed with
+    `where`) and `hours` is a whole multiple of its dt (ConfigError naming `hours_key`)."""
+    try:
+        p = resolve_params(config, substrate, overrides)
+    except ConfigError as err:
+        raise ConfigError(f"{where}: {err}") from None
+    steps = hours / p.dt
+    if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+        raise ConfigError(f"{hours_key}: {hours} h is not a whole multiple of dt = {p.dt:.6g} h")
