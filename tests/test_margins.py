@@ -100,6 +100,10 @@ def test_margin_dispatch_reads_the_scene():
     spec = {"kind": "flat", "scene": "fcable", "value": "leader_pct_border", "x": "Fcable",
             "tolerance": 2.0}
     assert mg.margin(spec, tables) == pytest.approx(1.0)
+    # a scene whose runs all went unstable has no measurement column: the margin is NaN
+    unstable = {"substrates": pd.DataFrame({"substrate": ["21kPa"], "status": ["unstable"]})}
+    spec = {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"}
+    assert math.isnan(mg.margin(spec, unstable))
 
 
 def test_sanity_constraints_by_hand():

@@ -132,6 +132,8 @@ def margin(spec: Mapping, tables: Mapping[str, pd.DataFrame], tolerance: float =
     arguments: top; order; pair; x), tables = scene -> summary table."""
     df = tables[spec["scene"]]
     kind, value = spec["kind"], spec["value"]
+    if value not in df:                 # no run of the scene measured it (all unstable)
+        return float("nan")
     tol = float(spec.get("tolerance", tolerance))
     if kind == "highest":
         return highest(df, value, spec["top"])
