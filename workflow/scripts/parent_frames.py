@@ -9,4 +9,4 @@ with logged(snakemake.log[0]):
                     if r.seed == seed}
             for label, c in (("default (Table 2)", "default"), ("parent (ref 12)", "parent"))}
     frames(runs, snakemake.output.png, snakemake.output.pdf, float(snakemake.params.t), seed=seed,
-           title="Table 2 with the default choices (top) against the parent model, Table 2's ref 12 column (bottom)")
+           title="Table 2 (top) against the parent model, ref 12 (bottom)")
