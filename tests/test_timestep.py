@@ -20,7 +20,7 @@ def config_with(block):
     return cfg
 
 
-BLOCK = {"substrates": ["33kPa"], "seeds": 40, "first_seed": 10, "candidates": {
+BLOCK = {"substrates": ["33kPa"], "seeds": 40, "first_seed": 12000, "candidates": {
     "same": {"dt": "1/24", "border_interval": 2}, "shifted": {"dt": "1/12", "record_interval": "1/12"},
     "few": {"dt": "1/24", "border_interval": 3}}}
 

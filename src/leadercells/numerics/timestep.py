@@ -17,8 +17,9 @@ is *underpowered* (more seeds needed), never a pass. Constant observables (the s
 every run of both arms) compare as equal when the values are equal. A check that can fail: a
 candidate whose statistics move by a run-to-run sd is rejected with probability `power`.
 
-The runs draw seeds `first_seed` .. `first_seed + seeds - 1` and a stream per setting (the CRC-32
-of its name), disjoint from the experiments' and the other studies' draws.
+The runs draw seeds `first_seed` .. `first_seed + seeds - 1` from the search range of
+`seed_ranges:` (the check chooses: it is a search, held out from every verdict; `seeds`
+checks it at start) and a stream per setting (the CRC-32 of its name).
 Units: h, um.
 """
 
@@ -95,7 +96,10 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
     for s in subs:
         if s not in (config.get("substrates") or {}):
             raise ConfigError(f"{where}.substrates: {s!r} is not under substrates:")
-    n, first, per = block.get("seeds"), block.get("first_seed", 0), block.get("seeds_per_job", 6)
+    from ..seeds import study_seeds
+
+    n, per = block.get("seeds"), block.get("seeds_per_job", 6)
+    first = block.get("first_seed", study_seeds(config, "numerics.timestep").start)
     for key, v, lo in (("seeds", n, 2), ("first_seed", first, 0), ("seeds_per_job", per, 1)):
         if isinstance(v, bool) or not isinstance(v, int) or v < lo:
             raise ConfigError(f"{where}.{key}: expected an integer >= {lo}, got {v!r}")
