@@ -106,6 +106,29 @@ def test_relative_density_of_a_hexagonal_lattice(d):
         fl.relative_density(xy, 0.0, 45.0)
 
 
+def test_relative_density_has_no_frame_and_no_one_way_neighbours():
+    """Natural neighbours: the density of a sheet turned by any angle is the same cell by cell (the
+    lab's sectors would single out six directions), and long edges are no neighbours."""
+    rng = np.random.default_rng(1)
+    xy = rng.uniform(-150, 150, size=(400, 2))
+    rel = fl.relative_density(xy, 0.004, 45.0)
+    for deg in (17.0, 45.0, 90.0):
+        a = np.radians(deg)
+        turned = xy @ np.array([[np.cos(a), np.sin(a)], [-np.sin(a), np.cos(a)]])
+        np.testing.assert_allclose(fl.relative_density(turned, 0.004, 45.0), rel, rtol=1e-9)
+    # a square lattice of spacing G: 4 neighbours at G and 0-4 of the (degenerate) diagonals
+    sq = np.column_stack([c.ravel() for c in np.meshgrid(np.arange(10.0) * G, np.arange(10.0) * G)])
+    d = fl.natural_neighbour_distance(sq, 45.0)
+    inner = (sq.min(axis=1) > 0) & (sq.max(axis=1) < 9 * G)
+    assert np.all((d[inner] >= G - 1e-9) & (d[inner] <= G * (4 + 4 * np.sqrt(2)) / 8 + 1e-9))
+    # edges longer than r_cut are no neighbours: two triangles 100 um apart do not see each other
+    tri = np.array([[0.0, 0.0], [10.0, 0.0], [5.0, 8.0]])
+    pair = np.vstack([tri, tri + [100.0, 0.0]])
+    side = np.hypot(5.0, 8.0)
+    np.testing.assert_allclose(fl.natural_neighbour_distance(pair, 45.0),
+                               np.tile([(10 + side) / 2, (10 + side) / 2, side], 2), rtol=1e-12)
+
+
 def test_bin_mean_known_answer():
     xy = np.array([[1.0, 1.0], [2.0, 3.0], [17.0, 1.0], [40.0, 40.0], [5.0, 5.0]])
     out = fl.bin_mean(xy, [1.0, 3.0, 7.0, 9.0, np.nan], G, (0.0, 0.0), (2, 2))
@@ -148,12 +171,12 @@ def test_field_frame_of_a_uniform_expansion():
     np.testing.assert_allclose(f["divergence"].values, 2 * k, rtol=1e-6)
     np.testing.assert_allclose(f["vorticity"].values, 0.0, atol=1e-6)
     np.testing.assert_allclose(f["order"].values, 1.0, rtol=1e-6)
-    # square lattice of spacing G, rho0 = 1/G^2: the six lab sectors hold the neighbours at 0, 90,
-    # 135, 180, 270 and 315 degrees (a neighbour on a sector boundary falls in the sector it
-    # opens), so d = G (4 + 2 sqrt 2) / 6
-    inner = np.hypot(X, Y) < 4 * G
-    d = (4 + 2 * np.sqrt(2)) / 6
-    np.testing.assert_allclose(f["density_rel"].values[inner], 2 / (np.sqrt(3) * d**2), rtol=1e-5)
+    # the density field is the per-cell relative density of the frame, averaged per bin
+    ds = expansion_dataset(k)
+    xy = np.column_stack([ds["x"].values[1], ds["y"].values[1]])
+    want = fl.bin_mean(xy, fl.relative_density(xy, 1 / G**2, 45.0), G,
+                       (f["x"].values[0] - G / 2, f["y"].values[0] - G / 2), f["density_rel"].shape)
+    np.testing.assert_allclose(f["density_rel"].values, want, rtol=1e-12, equal_nan=True)
     # the border ring runs through the outermost bin centres
     assert np.nanmin(f["border_distance"].values) == pytest.approx(0.0, abs=1e-6)
 

@@ -12,7 +12,8 @@ Every (choice, scene) pair is an ordinary experiment named `variants/{choice}/{s
 (`leadercells.experiments.variant_blocks`): the scene's `set:` merged with the choice's overrides,
 fanned out over substrate x grid x seed, simulated and measured by the experiments' own rules into
 `results/variants/{choice}/{scene}/runs/*.nc` and `.../summary.csv`. The scores
-(`leadercells.measure.claims`) go to `results/variants/scores.csv`.
+(`leadercells.variant_scores`, on the claims of `leadercells.measure.claims`) go to
+`results/variants/scores.csv`.
 
 This module only reads the config (like `leadercells.experiments`).
 """

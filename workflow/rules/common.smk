@@ -10,7 +10,7 @@ from leadercells.experiments import (
     stats_block,
     variant_experiment,
 )
-from leadercells.measure.claims import SANITY_DEFAULTS
+from leadercells.variant_scores import SANITY_DEFAULTS
 from leadercells.variants import variant_experiments, variant_names
 
 EXPERIMENTS = list(config["experiments"])

@@ -11,19 +11,27 @@ if "substrates" in EXPERIMENTS:
     EVENTS_TARGETS = [
         "results/events/leader_onsets.csv",
         "results/events/divisions.csv",
+        "results/events/samples.csv.gz",
+        "results/events/per_run.csv",
+        "results/events/order_regions.csv",
         "results/events/maps.nc",
         "results/figures/events.csv",
     ]
 
 
 rule events:
-    """Every leader onset and division of the substrate runs, their event-frame maps (mean over
-    events and over controls, per substrate and lag) and the event-minus-control table."""
+    """Every leader onset and division of the substrate runs, their random and matched controls,
+    every sample's numbers (samples.csv.gz), their per-run sums (per_run.csv, what the claims read
+    for any subset of runs), the order parameter by region per run, the event-frame maps (mean over
+    events and over each control set, per substrate and lag) and the event-minus-control table."""
     input:
         runs=lambda wc: [run.path for run in experiment_runs(config, "substrates")],
     output:
         onsets="results/events/leader_onsets.csv",
         divisions="results/events/divisions.csv",
+        samples="results/events/samples.csv.gz",
+        per_run="results/events/per_run.csv",
+        regions="results/events/order_regions.csv",
         maps="results/events/maps.nc",
         table=report("results/figures/events.csv", caption="../report/events.rst", category="Figures"),
     params:

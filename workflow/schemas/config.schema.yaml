@@ -55,7 +55,8 @@ properties:
         additionalProperties: false
         required: [leader_min_duration, origin_lag, map_radius, map_grid, onset_lags_min,
                    division_lags_min, controls_per_event, onset_control_window,
-                   division_control_window, edge_width, site_radius, bootstrap, seed]
+                   division_control_window, edge_width, site_radius, behind_width,
+                   behind_depth, flow_radius, deep_interior, region_interval, bootstrap, seed]
         properties:
           leader_min_duration: {type: number, exclusiveMinimum: 0, description: "h a cell must stay a leader for an onset"}
           origin_lag: {type: number, exclusiveMinimum: 0, description: "h before onset at which the origin is read"}
@@ -78,6 +79,11 @@ properties:
           division_control_window: {type: number, exclusiveMinimum: 0, description: "h either way without division or birth"}
           edge_width: {type: number, exclusiveMinimum: 0, description: "um from the border: the edge part of the map"}
           site_radius: {type: number, exclusiveMinimum: 0, description: "um, the division site disc"}
+          behind_width: {type: number, exclusiveMinimum: 0, description: "um, width of the strip directly behind a cell"}
+          behind_depth: {type: number, exclusiveMinimum: 0, description: "um, depth of that strip along the inward normal"}
+          flow_radius: {type: number, exclusiveMinimum: 0, description: "um, cells within this of a division site give its grid-free divergence"}
+          deep_interior: {type: number, exclusiveMinimum: 0, description: "um from the border: the deep interior (>= edge_width)"}
+          region_interval: {type: number, exclusiveMinimum: 0, description: "h between the frames of the order by region"}
           bootstrap: {type: integer, minimum: 1, description: "resamples of whole runs"}
           seed: {type: integer, minimum: 0, description: "seed of the controls and the bootstrap"}
 

@@ -1,12 +1,17 @@
-"""Rule claims: the paper's claims 1-11 decided on the default pipeline's tables."""
+"""Rule claims: the paper's claims 1-11 on the default pipeline's tables (measure.claims.evaluate)."""
 import pandas as pd
 
-from leadercells.measure.claims import claims_table
+from leadercells.measure.claims import ClaimInputs, evaluate
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     t = {k: pd.read_csv(v) for k, v in snakemake.input.items()}
-    table = claims_table(t["substrates"], t["fmax"], t["fcable"], table1=t["table1"],
-                         events=t["events"], onsets=t["onsets"], alpha=float(snakemake.params.alpha))
-    print(table[["claim", "verdict", "p", "detail"]].to_string(), flush=True)
-    write_csv(table, snakemake.output.claims)
+    boot = snakemake.params.bootstrap
+    inputs = ClaimInputs(**t, blocks=dict(snakemake.params.blocks),
+                         missing=dict(snakemake.params.missing), alpha=float(snakemake.params.alpha),
+                         n_boot=int(boot["bootstrap"] or 1000), boot_seed=int(boot["seed"] or 0))
+    out = evaluate(inputs)
+    print(out.table[["claim", "verdict", "verdict_strict", "verdict_unmatched", "p", "note"]]
+          .to_string(), flush=True)
+    write_csv(out.table, snakemake.output.claims)
+    write_csv(out.evidence, snakemake.output.evidence)

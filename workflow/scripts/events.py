@@ -10,5 +10,8 @@ with logged(snakemake.log[0]):
     print(f"{len(out['leader_onsets'])} onsets, {len(out['divisions'])} divisions", flush=True)
     write_csv(out["leader_onsets"], snakemake.output.onsets)
     write_csv(out["divisions"], snakemake.output.divisions)
+    write_csv(out["samples"], snakemake.output.samples)  # gzip from the suffix
+    write_csv(out["per_run"], snakemake.output.per_run)
+    write_csv(out["regions"], snakemake.output.regions)
     write_csv(out["events"], snakemake.output.table)
     write_dataset(out["maps"], snakemake.output.maps)

@@ -1,8 +1,8 @@
 """Rule variant_scores: claims 1-6 and 11 and the sanity checks, one row per choice."""
 import pandas as pd
 
-from leadercells.experiments import variant_experiment
-from leadercells.measure.claims import variant_scores
+from leadercells.experiments import stats_block, variant_experiment
+from leadercells.variant_scores import variant_scores
 from leadercells.variants import scene_names, variant_names
 from wfutil import logged, write_csv
 
@@ -13,8 +13,11 @@ with logged(snakemake.log[0]):
     summaries = {c: {s: tables[f"results/{variant_experiment(c, s)}/summary.csv"]
                      for s in scene_names(config)} for c in variant_names(config)}
     table1 = pd.read_csv(snakemake.input.table1)
+    # the scenes' statistics blocked as their stats.csv are (the first choice stands for all)
+    first = variant_names(config)[0]
+    blocks = {s: stats_block(config, variant_experiment(first, s)) for s in scene_names(config)}
     scores = variant_scores(summaries, config["variants"]["choices"], table1,
                             {k: v for k, v in limits.items() if k != "alpha"},
-                            alpha=float(limits.get("alpha", 0.05)))
+                            alpha=float(limits.get("alpha", 0.05)), blocks=blocks)
     print(scores.to_string(), flush=True)
     write_csv(scores, snakemake.output.scores)

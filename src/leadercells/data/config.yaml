@@ -73,5 +73,10 @@ analysis:
     division_control_window: 1.0   # h: a division control neither divides nor is born within this
     edge_width: 50.0           # um from the border: edge part of the map disc
     site_radius: 20.0          # um, the division site disc
+    behind_width: 40.0         # um, width of the strip directly behind a cell (followers' density, claim 10)
+    behind_depth: 80.0         # um, its depth along the inward normal
+    flow_radius: 30.0          # um, cells within this of a division site give its grid-free divergence
+    deep_interior: 100.0       # um from the border: the deep interior of the order by region (claim 8)
+    region_interval: 0.5       # h between the frames of the order by region
     bootstrap: 1000            # resamples of whole runs for the 95 % intervals
-    seed: 0                    # of the controls and the bootstrap
+    seed: 0                    # of the controls and the bootstrap (each its own stream)

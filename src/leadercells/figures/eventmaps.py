@@ -1,16 +1,17 @@
 """Event-centred maps, the building block of Figs 6-8: a field around future leaders or division
 sites, per substrate and lag, as one example event, the average over all events, and the average
-over their controls.
+over their controls (the controls matched on the confounders, docs/events.md, where the maps
+have them; else the random controls).
 
 Input: the event maps (``results/events/maps.nc``): dims ``event`` ("onset" | "division"),
-``substrate``, ``lag`` (min), ``group`` ("event" | "control"), ``v`` (um, along the event's
+``substrate``, ``lag`` (min), ``group`` ("event" | "control" | "matched"), ``v`` (um, along the event's
 outward direction, drawn up) and ``u`` (um, across); averaged maps ``order``, ``divergence``,
 ``vorticity`` (1/h), ``density_rel``, ``vx``, ``vy`` (um/h) over (event, substrate, lag, group, v,
 u); counts ``n_events``, ``n_runs`` over (event, substrate, lag, group); the example event
 ``example_<quantity>`` over (event, substrate, lag, v, u) with ``example_run``, ``example_cell``
 and ``example_time`` (h) over (event, substrate). NaN marks no data (outside the 100 um disc, no
 event). Optionally the event table (``results/figures/events.csv``) supplies the event-minus-control
-difference and its 95 % interval printed under each average.
+difference (against the same controls) and its 95 % interval printed under each average.
 
 A panel without data says "no events" (none at this substrate and lag) or "no data" (events,
 but no field value in the disc) instead of drawing an empty map.
@@ -35,6 +36,8 @@ RADIUS = 100.0  # um, the disc of the maps
 NO_EVENTS = "no events"
 NO_DATA = "no data"  # events, but no field value within the disc at this lag
 ROWS = ("example", "event", "control")
+#: the maps' group drawn in the control row, in order of preference
+CONTROL_GROUPS = ("matched", "control")
 
 
 @dataclass(frozen=True)
@@ -92,6 +95,8 @@ def _difference_text(table: pd.DataFrame | None, spec: MapSpec, substrate: str, 
         return ""
     row = table[(table["substrate"].astype(str) == substrate) & (table["event"] == spec.event)
                 & np.isclose(table["lag_min"].astype(float), lag) & (table["quantity"] == spec.summary)]
+    if "controls" in row:
+        row = row[row["controls"] == CONTROL_GROUPS[0]]
     if row.empty or not np.isfinite(float(row["difference"].iloc[0])):
         return ""
     r = row.iloc[0]
@@ -103,8 +108,8 @@ def _select(ds: xr.Dataset, spec: MapSpec, substrate: str, lag: float) -> dict:
     at = dict(event=spec.event, substrate=substrate)
     lag_at = dict(lag=lag)
     out = {"example": ds[f"example_{spec.quantity}"].sel(**at, **lag_at)}
-    for group in ("event", "control"):
-        sel = dict(**at, **lag_at, group=group)
+    for group, name in (("event", "event"), ("control", _control_group(ds))):
+        sel = dict(**at, **lag_at, group=name)
         out[group] = ds[spec.quantity].sel(**sel)
         out[f"n_{group}"] = int(ds["n_events"].sel(**sel))
         out[f"runs_{group}"] = int(ds["n_runs"].sel(**sel))
@@ -113,6 +118,11 @@ def _select(ds: xr.Dataset, spec: MapSpec, substrate: str, lag: float) -> dict:
     if spec.arrows:
         out["example_v"] = (ds["example_vx"].sel(**at, **lag_at), ds["example_vy"].sel(**at, **lag_at))
     return out
+
+
+def _control_group(ds: xr.Dataset) -> str:
+    groups = [str(g) for g in ds["group"].values]
+    return next(g for g in CONTROL_GROUPS if g in groups)
 
 
 def _norm(ds: xr.Dataset, spec: MapSpec, substrates) -> Normalize:
@@ -246,7 +256,8 @@ def figure(maps, spec: MapSpec, events_csv=None):
                         ax.set_title(lag_title(float(lag)))
                 axes[0, 0].set_ylabel("example\nv (µm)")
                 axes[1, 0].set_ylabel("event mean\nv (µm)")
-                axes[2, 0].set_ylabel("control mean\nv (µm)")
+                axes[2, 0].set_ylabel(("matched " if _control_group(ds) == "matched" else "")
+                                      + "control mean\nv (µm)")
             block.suptitle(f"{style.format_level(substrate, 'substrate')}   "
                            f"({_example_text(ds, spec, substrate)}; u (µm) across, outward up)",
                            x=0.02, ha="left", fontweight="bold", fontsize=9)

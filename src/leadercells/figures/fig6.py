@@ -1,6 +1,7 @@
 """Fig. 6: the order parameter v_hat . r_hat around future leaders, 120, 60, 30 and 15 min before
 onset, per substrate (paper Fig. 6): one representative future leader (magenta, 100 um circle),
-the map averaged over all onsets of the substrate, and the average over the control border cells.
+the map averaged over all onsets of the substrate, and the average over the control border cells
+(matched on curvature and distance from the centre at -120 min, docs/events.md).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ SPEC = eventmaps.MapSpec(
     title="Fig. 6 (reproduction): order parameter around future leaders before onset",
     claim="Paper (claim 8): followers within 100 µm are ordered (v̂·r̂ near 1) up to 120 min before a "
           "leader emerges, most on 33 kPa, least on 9.4 kPa; the interior less ordered than the edge. "
-          "Δ: event minus control mean within 100 µm, 95 % interval from a bootstrap over runs.",
+          "Δ: event minus matched-control mean within 100 µm, 95 % interval from a bootstrap over runs.",
 )
 
 

@@ -1,13 +1,15 @@
 """The variant study's figures: scores as a heat map, and the 16 h monolayers of the best choices.
 
 `heatmap(scores, out_png, out_pdf)`: one row per choice (as ranked in scores.csv), one column per
-claim (green reproduced, yellow partly, grey not), then the morphology columns (per-substrate
+claim (green reproduced, yellow partly, grey not reproduced or not testable, n/t), then the morphology columns (per-substrate
 means, coloured by whether the sanity limit holds) and the score.
 `frames(runs_by_choice, choices, out_png, out_pdf, t)`: the 16 h frame of each named choice and
 substrate (seed 0) side by side, cells drawn at their size, leaders magenta, border loop black.
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pandas as pd
@@ -17,8 +19,8 @@ from ..measure import observables as measure
 from . import style
 from .fig1 import _cell_colours, _cell_diameter, _draw_cells, _frame
 
-VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0}
-VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no"}
+VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0, "not testable": 0.0}
+VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no", "not testable": "n/t"}
 
 #: morphology column stem -> (label, format, passes(value, limits))
 MORPHOLOGY = {
@@ -35,7 +37,7 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
     from matplotlib.colors import ListedColormap
 
     scores = style.read_table(scores)
-    claims = [c for c in scores.columns if c.startswith("claim") and not c.endswith("_p")]
+    claims = [c for c in scores.columns if re.fullmatch(r"claim\d+", c)]
     morph = [(stem, s) for stem in MORPHOLOGY for s in style.SUBSTRATE_ORDER
              if f"{stem}_{s}" in scores.columns]
     n, m = len(scores), len(claims) + len(morph) + 1

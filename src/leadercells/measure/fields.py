@@ -19,8 +19,9 @@ import json
 
 import numpy as np
 import xarray as xr
+from scipy.spatial import QhullError
 
-from ..geometry import distance_to_polyline, sector_neighbours
+from ..geometry import delaunay_edges, distance_to_polyline
 from .observables import border_polygon, frame, frame_index, frame_times, piv_field
 
 
@@ -100,23 +101,59 @@ def order_parameter(xy, v, centre) -> np.ndarray:
     return out
 
 
+def natural_neighbour_distance(xy, r_cut: float) -> np.ndarray:
+    """Mean distance (um) from each point of ``xy`` (N, 2) um to its natural neighbours: the
+    points it shares a Delaunay edge with, edges longer than ``r_cut`` um left out (the hull's
+    long edges across the outside). NaN for a point without such an edge (or fewer than 3
+    points, or all on a line)."""
+    xy = np.asarray(xy, float).reshape(-1, 2)
+    n = len(xy)
+    out = np.full(n, np.nan)
+    if n < 3:
+        return out
+    try:
+        edges, _ = delaunay_edges(xy)
+    except (QhullError, ValueError):        # collinear or degenerate points: no triangulation
+        return out
+    length = np.hypot(*(xy[edges[:, 0]] - xy[edges[:, 1]]).T)
+    keep = length <= r_cut
+    e, length = edges[keep], length[keep]
+    total = np.bincount(e.ravel(), weights=np.repeat(length, 2), minlength=n)
+    count = np.bincount(e.ravel(), minlength=n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(count > 0, total / count, np.nan)
+    return out
+
+
 def relative_density(xy, rho0: float, r_cut: float) -> np.ndarray:
     """rho / rho0 per cell: ``xy`` (N, 2) um; rho = 2 / (sqrt(3) d^2) (1/um^2), the density of a
-    hexagonal lattice of spacing d, with d the mean distance (um) to the cell's sector neighbours
-    (``geometry.sector_neighbours`` within ``r_cut`` um). ``rho0`` 1/um^2. Returns (N,); NaN for a
-    cell without any neighbour."""
+    hexagonal lattice of spacing d, with d the mean distance (um) to the cell's natural
+    neighbours (``natural_neighbour_distance``: Delaunay edges within ``r_cut`` um). The paper's
+    "function of the mean distance between a cell and its neighbors"; natural neighbours have no
+    frame (a rotated sheet gives the same densities) and are symmetric. ``rho0`` 1/um^2.
+    Returns (N,); NaN for a cell without any neighbour."""
     if not rho0 > 0:
         raise ValueError(f"rho0 must be > 0 1/um^2, got {rho0}")
-    xy = np.asarray(xy, float).reshape(-1, 2)
-    nb = sector_neighbours(xy, r_cut)
-    has = nb >= 0
-    d = np.where(has, np.hypot(*(xy[np.where(has, nb, 0)] - xy[:, None, :]).transpose(2, 0, 1)), 0.0)
-    n = has.sum(axis=1)
+    d = natural_neighbour_distance(xy, r_cut)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean_d = d.sum(axis=1) / n
-        rho = 2.0 / (np.sqrt(3.0) * mean_d**2)
-    rho[n == 0] = np.nan
-    return rho / rho0
+        return 2.0 / (np.sqrt(3.0) * d**2) / rho0
+
+
+def linear_flow(xy, v, centre):
+    """The velocity gradient (2, 2) 1/h of the linear field v = a + G (x - centre) fitted by least
+    squares to points ``xy`` (K, 2) um with velocities ``v`` (K, 2) um/h; G[i, j] = d v_i / d x_j,
+    so its trace is the divergence and G[1, 0] - G[0, 1] the vorticity. None with fewer than 3
+    finite points or points on a line."""
+    xy, v = np.asarray(xy, float).reshape(-1, 2), np.asarray(v, float).reshape(-1, 2)
+    ok = np.isfinite(xy).all(axis=1) & np.isfinite(v).all(axis=1)
+    xy, v = xy[ok], v[ok]
+    if len(xy) < 3:
+        return None
+    X = np.column_stack([np.ones(len(xy)), xy - np.asarray(centre, float)])
+    coef, _, rank, _ = np.linalg.lstsq(X, v, rcond=None)
+    if rank < 3:
+        return None
+    return coef[1:].T
 
 
 def bin_mean(xy, values, grid: float, origin, shape) -> np.ndarray:
@@ -170,7 +207,9 @@ def sheet_fields(f0: dict, f1: dict, ft: dict, grid: float, rho0: float, r_cut: 
     ``x`` (nx,), ``y`` (ny,) bin centres (um), ``centre`` (2,) um, and the (ny, nx) arrays ``vx``,
     ``vy``, ``speed`` (um/h), ``divergence``, ``vorticity`` (1/h), ``order``, ``density_rel``
     (1), ``count`` and ``border_distance`` (um, in the bins with cells in the PIV average, NaN
-    elsewhere; all NaN if ``border_distance`` is False, which saves half the cost).
+    elsewhere; all NaN if ``border_distance`` is False, which saves half the cost); and
+    ``density_rel_cells`` (M,), the per-cell ``relative_density`` of ``ft`` that ``density_rel``
+    averages.
     """
     everything = np.concatenate([f0["xy"], f1["xy"], ft["xy"]])
     if everything.shape[0] == 0:
@@ -194,6 +233,7 @@ def sheet_fields(f0: dict, f1: dict, ft: dict, grid: float, rho0: float, r_cut: 
             "vx": VX, "vy": VY, "speed": np.hypot(VX, VY), "divergence": divergence(VX, VY, grid),
             "vorticity": vorticity(VX, VY, grid), "order": order,
             "density_rel": bin_mean(ft["xy"], rel, grid, origin, shape), "count": count,
+            "density_rel_cells": rel,
             "border_distance": dist.reshape(X.shape)}
 
 
