@@ -10,8 +10,9 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 import leadercells
-from leadercells.experiments import expand_experiments, validate_experiments
+from leadercells.experiments import expand_experiments
 from leadercells.numerics import validate_numerics
+from leadercells.validation import validate_experiments
 from leadercells.variants import validate_variants
 
 min_version("9.0")
@@ -20,8 +21,9 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# Structure and types first (stops on an unknown experiment key before any job), then what only
-# the package knows: parameter names (leadercells.params.MODEL_KEYS) and per-substrate types.
+# Structure and types first, by the schema alone (stops on an unknown experiment key before any
+# job), then what only the package knows (leadercells.validation): parameter names
+# (leadercells.params.MODEL_KEYS), per-substrate types, substrates, hours, file-name levels.
 validate(config, "workflow/schemas/config.schema.yaml")
 try:
     validate_experiments(config)

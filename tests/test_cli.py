@@ -7,6 +7,7 @@ import pytest
 
 import leadercells as lc
 from leadercells.cli import main
+from leadercells.params import resolve_params
 
 from conftest import CONFIG
 
@@ -72,3 +73,110 @@ def test_help_documents_every_option():
     res = run_cli("simulate", "--help")
     for opt in ("--substrate", "--seed", "--out", "--config", "--hours", "--set", "--record"):
         assert opt in res.stdout
+
+
+# --- reproducing a run: the command it records, and by experiment, point and seed -------------
+
+def test_a_run_file_records_the_command_that_makes_it_again_byte_for_byte(tmp_path):
+    first = tmp_path / "first.nc"
+    assert main(["simulate", "--substrate", "21kPa", "--seed", "2", "--out", str(first),
+                 "--hours", "0.25", "--set", "Fmax=2100", "--set", "n_cells=90",
+                 "--set", "diameter=170", "--record", "0,1/12,0.25", "--stream", "7", "--quiet"]) == 0
+    ds = lc.io.read_dataset(first)
+    command = ds.attrs["command"]
+    assert command.startswith("leadercells simulate --substrate 21kPa --seed 2 --hours 0.25")
+    assert "--set Fmax=2100" in command and "--stream 7" in command and "--record 0," in command
+    assert "wall_time_s" not in ds.attrs and not any(k.startswith("cost_") for k in ds.attrs)
+    # the recorded command, run from another directory, writes the same bytes
+    import shlex
+    again = tmp_path / "sub" / "again.nc"
+    again.parent.mkdir()
+    res = subprocess.run([sys.executable, "-m", "leadercells.cli", *shlex.split(command)[1:],
+                          "--out", str(again), "--quiet"], capture_output=True, text=True,
+                         cwd=again.parent)
+    assert res.returncode == 0, res.stderr
+    assert again.read_bytes() == first.read_bytes()
+
+
+def test_the_command_names_every_parameter_that_differs_from_the_shipped_ones(tmp_path):
+    import yaml
+
+    cfg = yaml.safe_load(CONFIG.read_text())
+    cfg["model"]["r_cut"] = 40.0                      # an edited checkout config
+    cfg["substrates"]["33kPa"]["U3"] = 1.0
+    path = tmp_path / "edited.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    ds = lc.simulate("33kPa", 0, hours=0.05, config=str(path), record=[0.0, 0.05],
+                     overrides={"n_cells": 60, "diameter": 130.0})
+    command = ds.attrs["command"]
+    for part in ("--set U3=1", "--set r_cut=40", "--set n_cells=60", "--set diameter=130"):
+        assert part in command
+    assert "--config" not in command and "--stream" not in command
+    # what the command resolves to is the run's parameters
+    from leadercells.params import parse_set
+    import shlex
+    argv = shlex.split(command)
+    sets = parse_set([argv[i + 1] for i, a in enumerate(argv) if a == "--set"])
+    assert resolve_params(None, "33kPa", sets).to_json() == ds.attrs["params"]
+
+
+def test_a_grid_run_of_the_pipeline_is_reproduced_by_experiment_point_and_seed(tmp_path):
+    """The workflow's simulate script and `--experiment fmax_sweep --point Fmax=2100 --seed 1`
+    write the same bytes, without anyone giving the stream; so does the command the file records."""
+    import shlex
+    import yaml
+    from leadercells.command import run_file
+    from leadercells.experiments import find_run, record_frames
+
+    cfg = yaml.safe_load(CONFIG.read_text())
+    cfg["experiments"]["fmax_sweep"]["hours"] = 16.0
+    cfg["substrates"]["33kPa"].update(n_cells=60, diameter=130.0)    # a small disc: fast
+    cfg["analysis"]["measure_time"] = 0.25                             # snapshots at 0, 1/12, 1/4 h
+    cfg["experiments"] = {"fmax_sweep": {**cfg["experiments"]["fmax_sweep"], "hours": 0.5}}
+    conf = tmp_path / "config" / "config.yaml"
+    conf.parent.mkdir()
+    conf.write_text(yaml.safe_dump(cfg))
+    run = find_run(cfg, "fmax_sweep", "33kPa_Fmax-2100_seed1")
+    assert run.stream != 0
+    # as the workflow's simulate rule writes it (workflow/scripts/simulate.py)
+    pipeline = tmp_path / "pipeline.nc"
+    ds = lc.simulate(substrate=run.substrate, seed=run.seed, hours=run.hours, config=cfg,
+                     overrides=run.overrides, record=record_frames(run, cfg), stream=run.stream)
+    lc.io.write_dataset(run_file(ds), pipeline)
+    by_point = tmp_path / "by_point.nc"
+    res = subprocess.run([sys.executable, "-m", "leadercells.cli", "simulate", "--experiment",
+                          "fmax_sweep", "--point", "Fmax=2100", "--seed", "1", "--out",
+                          str(by_point)], capture_output=True, text=True, cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert by_point.read_bytes() == pipeline.read_bytes()
+    assert res.stdout.strip() == f"{ds.attrs['command']} --out {by_point}"     # the CLI prints it
+    by_command = tmp_path / "by_command.nc"
+    argv = shlex.split(ds.attrs["command"])[1:] + ["--out", str(by_command), "--quiet"]
+    assert f"--stream {run.stream}" in ds.attrs["command"]
+    assert main(argv) == 0
+    assert by_command.read_bytes() == pipeline.read_bytes()
+
+
+@pytest.mark.parametrize("args,match", [
+    (["--point", "Fmax=2150"], "no run at Fmax=2150"),
+    (["--point", "Fcable=800"], "'Fcable' is not a grid key"),
+    ([], "needs Fmax=LEVEL"),
+    (["--point", "Fmax=2100", "--hours", "3"], "--hours: not with --experiment"),
+])
+def test_experiment_runs_are_found_or_refused_by_name(tmp_path, args, match):
+    res = run_cli("simulate", "--experiment", "fmax_sweep", "--seed", "1", "--config", str(CONFIG),
+                  "--out", str(tmp_path / "r.nc"), *args)
+    assert res.returncode == 2 and match in res.stderr, res.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_record_snapshots_is_accepted(tmp_path):
+    out = tmp_path / "r.nc"
+    assert main(["simulate", "--substrate", "33kPa", "--seed", "0", "--out", str(out), "--hours",
+                 "16", "--record", "snapshots", "--set", "n_cells=40", "--set", "diameter=110",
+                 "--quiet"]) == 0
+    ds = lc.io.read_dataset(out)
+    from leadercells.experiments import snapshot_times
+    from leadercells.params import default_config
+    assert list(ds["time"].values) == pytest.approx(snapshot_times(default_config(), 16.0))
+    assert ds.attrs["record"] == "snapshots"

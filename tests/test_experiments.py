@@ -164,11 +164,16 @@ def test_default_config_is_valid(config):
     validate_experiments(config)
 
 
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+
 def bad(config, match, **changes):
+    """The block with ``changes`` fails the checks (the schema's, then the package's) with a
+    message matching ``match``."""
     block = {**BETA, **changes}
     block = {k: v for k, v in block.items() if v is not None}
     with pytest.raises(ConfigError, match=match):
-        validate_experiments(with_block(config, "beta_21kPa", block))
+        validate_experiments(with_block(config, "beta_21kPa", block), schema=SCHEMA)
 
 
 def test_a_removed_model_key_is_refused_with_the_reason(config):
@@ -181,7 +186,7 @@ def test_a_removed_model_key_is_refused_with_the_reason(config):
 
 
 def test_unknown_experiment_key(config):
-    bad(config, r"experiments\.beta_21kPa\.sedes: unknown experiment key", sedes=6)
+    bad(config, r"experiments\.beta_21kPa\.sedes: unknown key \(allowed: .*seeds", sedes=6)
 
 
 def test_grid_key_that_is_not_a_parameter(config):
@@ -215,17 +220,17 @@ def test_hours_shorter_than_the_measurements(config):
 
 
 @pytest.mark.parametrize("changes, match", [
-    ({"seeds": 0}, r"\.seeds: expected an integer >= 1"),
-    ({"seeds": 2.5}, r"\.seeds: expected an integer >= 1"),
-    ({"hours": -1}, r"\.hours: expected a number of hours > 0"),
-    ({"record": "some"}, r"\.record: expected one of full, snapshots"),
-    ({"grid": {"beta": []}}, r"\.grid\.beta: expected a non-empty list"),
-    ({"grid": {"beta": 30}}, r"\.grid\.beta: expected a non-empty list"),
-    ({"grid": {"beta": [[1, 2]]}}, r"\.grid\.beta: levels must be numbers or strings"),
+    ({"seeds": 0}, r"\.seeds: 0 is less than the minimum of 1"),
+    ({"seeds": 2.5}, r"\.seeds: 2.5 is not of type 'integer'"),
+    ({"hours": -1}, r"\.hours: -1 is less than or equal to the minimum of 0"),
+    ({"record": "some"}, r"\.record: 'some' is not one of \['full', 'snapshots'\]"),
+    ({"grid": {"beta": []}}, r"\.grid\.beta: \[\] should be non-empty"),
+    ({"grid": {"beta": 30}}, r"\.grid\.beta: 30 is not of type 'array'"),
+    ({"grid": {"beta": [[1, 2]]}}, r"\.grid\.beta\.0: \[1, 2\] is not of type 'number', 'string'"),
     ({"grid": {"beta": [30, 30.0]}}, r"\.grid\.beta: levels repeat"),
     ({"set": {"beta": 30}}, r"\.grid\.beta: 'beta' is both in set: and in grid:"),
     ({"substrate": None}, r"\.substrate: missing"),
-    ({"substrate": []}, r"\.substrate: expected a substrate name"),
+    ({"substrate": []}, r"\.substrate: \[\] should be non-empty"),
 ])
 def test_malformed_blocks(config, changes, match):
     bad(config, match, **changes)
@@ -332,12 +337,12 @@ def test_common_random_numbers_share_stream_zero_and_block_the_stats(config):
     run = find_run(cfg, "fmax_sweep", "33kPa_Fmax-1600_seed0")
     assert run_fingerprint(run, cfg) != run_fingerprint(find_run(config, "fmax_sweep", run.name),
                                                         config)           # the option reruns
-    bad(config, r"experiments\.beta_21kPa\.common_random_numbers: expected true or false",
+    bad(config, r"experiments\.beta_21kPa\.common_random_numbers: 'yes' is not of type 'boolean'",
         common_random_numbers="yes")
 
 
 def test_bad_morphology_analysis_key_is_named(config):
     cfg = copy.deepcopy(config)
     cfg["analysis"]["finger_window"] = -5
-    with pytest.raises(ConfigError, match=r"analysis\.finger_window: expected a number > 0"):
-        validate_experiments(cfg)
+    with pytest.raises(ConfigError, match=r"analysis\.finger_window: -5 is less than or equal to the minimum of 0"):
+        validate_experiments(cfg, schema=SCHEMA)

@@ -8,7 +8,8 @@ simulation and one netCDF file, `results/{experiment}/runs/{name}.nc`, whose ste
 makes it different, e.g. `33kPa_Fmax-2100_seed3`.
 
 This module only reads the config: the workflow (Snakefile, workflow/scripts/) and notebooks use it
-to enumerate runs and to label them in tables; it needs only the config and leadercells.params.
+to enumerate runs and to label them in tables; it needs only the config. Checking a config is
+``leadercells.validation``.
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from .params import MODEL_KEYS, ConfigError, resolve_params
 
 __all__ = [
     "EXPERIMENT_KEYS",
@@ -296,146 +296,9 @@ def run_meta(run: Run, config: Mapping) -> dict:
     return row
 
 
-# ---------------------------------------------------------------------------------------------
-# Validation
+def validate_experiments(config: Mapping, schema=None) -> None:
+    """`leadercells.validation.validate_experiments` (checking a config lives there: it needs the
+    schema and the parameters' types); kept here for the callers that import it from this module."""
+    from .validation import validate_experiments as validate
 
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
-
-
-def _check_block_shape(exp: str, block: Any, substrates: Mapping, measure_time: float) -> None:
-    where = f"experiments.{exp}"
-    if not _SAFE.match(str(exp)):
-        raise ConfigError(f"{where}: the experiment name must match {_SAFE.pattern} "
-                          "(it becomes a directory name)")
-    if exp in RESERVED_NAMES:
-        raise ConfigError(f"{where}: the experiment name {exp!r} is taken by results/{exp}/ "
-                          f"(reserved: {', '.join(RESERVED_NAMES)})")
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"{where}: expected a mapping of {', '.join(EXPERIMENT_KEYS)}, "
-                          f"got {_describe(block)}")
-    for key in block:
-        if key not in EXPERIMENT_KEYS:
-            raise ConfigError(f"{where}.{key}: unknown experiment key {key!r} "
-                              f"(allowed: {', '.join(EXPERIMENT_KEYS)})")
-    for key in REQUIRED_KEYS:
-        if key not in block:
-            raise ConfigError(f"{where}.{key}: missing (required: {', '.join(REQUIRED_KEYS)})")
-
-    sub = block["substrate"]
-    subs = [sub] if isinstance(sub, str) else sub
-    if not isinstance(subs, list) or not subs or not all(isinstance(s, str) for s in subs):
-        raise ConfigError(f"{where}.substrate: expected a substrate name or a non-empty list of "
-                          f"them, got {_describe(sub)}")
-    for s in subs:
-        if not _SAFE.match(s):
-            raise ConfigError(f"{where}.substrate: the substrate name {s!r} must match "
-                              f"{_SAFE.pattern} (it starts every run's file name)")
-        if s not in substrates:
-            raise ConfigError(f"{where}.substrate: {s!r} is not under substrates: "
-                              f"(known: {', '.join(substrates) or 'none'})")
-    if len(set(subs)) != len(subs):
-        raise ConfigError(f"{where}.substrate: lists a substrate twice: {subs}")
-
-    seeds = block["seeds"]
-    if not isinstance(seeds, int) or isinstance(seeds, bool) or seeds < 1:
-        raise ConfigError(f"{where}.seeds: expected an integer >= 1, got {_describe(seeds)}")
-
-    hours = block["hours"]
-    if not _is_number(hours) or hours <= 0:
-        raise ConfigError(f"{where}.hours: expected a number of hours > 0, got {_describe(hours)}")
-    if hours < measure_time:
-        raise ConfigError(f"{where}.hours: {hours} h is shorter than analysis.measure_time = "
-                          f"{measure_time} h, which the measurements read")
-
-    crn = block.get("common_random_numbers", False)
-    if not isinstance(crn, bool):
-        raise ConfigError(f"{where}.common_random_numbers: expected true or false, "
-                          f"got {_describe(crn)}")
-
-    if block["record"] not in RECORD_MODES:
-        raise ConfigError(f"{where}.record: expected one of {', '.join(RECORD_MODES)}, "
-                          f"got {_describe(block['record'])}")
-
-
-def _check_overrides(exp: str, block: Mapping) -> None:
-    where = f"experiments.{exp}"
-    fixed = block.get("set")
-    if fixed is None:
-        fixed = {}
-    if not isinstance(fixed, Mapping):
-        raise ConfigError(f"{where}.set: expected a mapping of parameter -> value, "
-                          f"got {_describe(fixed)}")
-    for key in fixed:
-        if key not in MODEL_KEYS:
-            raise ConfigError(f"{where}.set.{key}: {key!r} is not a model parameter "
-                              "(see leadercells.params.MODEL_KEYS)")
-
-    grid = block.get("grid")
-    if grid is None:
-        grid = {}
-    if not isinstance(grid, Mapping):
-        raise ConfigError(f"{where}.grid: expected a mapping of parameter -> list of levels, "
-                          f"got {_describe(grid)}")
-    for key, levels in grid.items():
-        if key not in MODEL_KEYS:
-            raise ConfigError(f"{where}.grid.{key}: {key!r} is not a model parameter "
-                              "(see leadercells.params.MODEL_KEYS)")
-        if key in fixed:
-            raise ConfigError(f"{where}.grid.{key}: {key!r} is both in set: and in grid:")
-        if not isinstance(levels, list) or not levels:
-            raise ConfigError(f"{where}.grid.{key}: expected a non-empty list of levels, "
-                              f"got {_describe(levels)}")
-        for level in levels:
-            if not (_is_number(level) or isinstance(level, (str, bool))):
-                raise ConfigError(f"{where}.grid.{key}: levels must be numbers or strings, "
-                                  f"got {_describe(level)}")
-            if not _SAFE_LEVEL.match(format_level(level)):
-                raise ConfigError(f"{where}.grid.{key}: level {level!r} cannot go into a file "
-                                  f"name (allowed characters: {_SAFE_LEVEL.pattern})")
-        shown = [format_level(v) for v in levels]
-        if len(set(shown)) != len(shown):
-            raise ConfigError(f"{where}.grid.{key}: levels repeat once written as names: {shown}")
-
-
-def validate_experiments(config: Mapping) -> None:
-    """Check every experiment block; raise `leadercells.ConfigError` naming the offending key.
-
-    Structure (keys, seeds, hours, record, substrates), that every `set:`/`grid:` key is in
-    `leadercells.params.MODEL_KEYS`, and that every substrate x grid combination resolves: each is
-    handed to `leadercells.resolve_params`, which type-checks the values (a string level for a
-    numeric parameter fails here, before any job starts).
-    """
-    experiments = config.get("experiments")
-    if not isinstance(experiments, Mapping) or not experiments:
-        raise ConfigError("experiments: expected a non-empty mapping of experiment name -> block")
-    substrates = config.get("substrates") or {}
-    try:
-        measure_time = float(config["analysis"]["measure_time"])
-    except (KeyError, TypeError, ValueError):
-        raise ConfigError("analysis.measure_time: missing or not a number") from None
-
-    from .measure.morphology import analysis_values
-
-    analysis_values(config["analysis"])         # the optional morphology keys
-    for exp, block in experiments.items():
-        _check_block_shape(exp, block, substrates, measure_time)
-        _check_overrides(exp, block)
-        fixed = dict(block.get("set") or {})
-        for substrate in substrates_of(block):
-            for point in _grid_points(block):
-                try:
-                    resolve_params(config, substrate, {**fixed, **point})
-                except ConfigError as err:
-                    # resolve_params names the offending parameter first: "beta: expected ..."
-                    key = str(err).split(":", 1)[0]
-                    part = "grid" if key in point else "set" if key in fixed else None
-                    where = ", ".join([f"substrate {substrate}"]
-                                      + [f"{k}={v!r}" for k, v in point.items()])
-                    prefix = f"experiments.{exp}" + (f".{part}.{key}" if part else "")
-                    raise ConfigError(f"{prefix} ({where}): {err}") from err
+    validate(config, schema)

@@ -13,6 +13,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import xarray as xr
 
+from .command import simulate_command
 from .model import border as border_mod
 from .model import forces
 from .model.noise import rng_streams
@@ -52,6 +53,8 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
     standard-normal OU increments to use instead of the noise stream (pathwise comparisons across
     dt, see `model.noise.coarse_noise`; needs a fixed cell count, so no division). Raises
     ConfigError before any work on bad input, and NumericalInstability if the run goes unstable.
+    The Dataset's attribute ``command`` is the shell command that reproduces it
+    (`leadercells.command.simulate_command`; empty with `initial` or `noise_xi`).
     """
     p = params if params is not None else resolve_params(config, substrate, overrides)
     if not isinstance(hours, (int, float)) or isinstance(hours, bool) or not hours > 0:
@@ -79,8 +82,12 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
         raise ConfigError(f"noise_xi: expected an array of shape (>= {n_steps}, N, 2), got "
                           f"{getattr(noise_xi, 'shape', noise_xi)!r}")
     check_time_step(p)
-    return _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps,
-                "full" if isinstance(record, str) else "snapshots", progress, initial, noise_xi)
+    ds = _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps,
+              "full" if isinstance(record, str) else "snapshots", progress, initial, noise_xi)
+    # the one command line that makes this run again (none for a given start or noise path)
+    ds.attrs["command"] = "" if initial is not None or noise_xi is not None else simulate_command(
+        substrate, seed, hours, record, p, stream, config if isinstance(config, str) else None)
+    return ds
 
 
 def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress,

@@ -22,8 +22,9 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from .experiments import _SAFE, validate_experiments, variant_blocks, variant_experiment
+from .experiments import _SAFE, variant_blocks, variant_experiment
 from .params import ConfigError
+from .validation import validate_experiments
 
 __all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",
            "variant_experiments", "validate_variants"]

@@ -1,5 +1,6 @@
 """Rule simulate: run one simulation of the package and write its run file (docs/netcdf.md)."""
 import leadercells as lc
+from leadercells.command import is_machine_attr, run_file
 from leadercells.experiments import find_run, record_frames
 from wfutil import logged
 
@@ -11,4 +12,7 @@ with logged(snakemake.log[0]):
     ds = lc.simulate(substrate=run.substrate, seed=run.seed, hours=run.hours, config=config,
                      overrides=run.overrides, record=record_frames(run, config), stream=run.stream,
                      progress=False)
-    lc.io.write_dataset(ds, snakemake.output.run)  # atomic: temporary file, then rename
+    # the machine's timings go to this log, not into the file (a rerun gives the same bytes)
+    print("timing: " + ", ".join(f"{k} {v:.4g}" for k, v in ds.attrs.items() if is_machine_attr(k)))
+    print(f"reproduce: {ds.attrs['command']} --out {run.path}", flush=True)
+    lc.io.write_dataset(run_file(ds), snakemake.output.run)  # atomic: temporary file, then rename

@@ -1,0 +1,114 @@
+"""The one command line that reproduces a run, and the run file that it reproduces byte for byte.
+
+Every Dataset of ``leadercells.simulate`` carries the attribute ``command``: the
+``leadercells simulate`` call (less ``--out``) that makes the same run from any directory with the
+installed package. It names the substrate, seed, hours, recorded frames, random stream and, as
+``--set`` overrides, every parameter that differs from the parameters shipped with the package
+(so a config edited in the checkout needs no ``--config``). ``run_file(ds)`` is what a run file
+holds: the Dataset without the attributes that time the machine (``MACHINE_ATTRS``: wall time,
+steps per second, the cost of each part), which differ between two runs of the same command;
+the workflow and the command line both write it, so a rerun gives the same bytes.
+
+``experiment_run(config, experiment, point, seed, substrate)`` finds the run of an experiment by
+its grid point and seed (``leadercells simulate --experiment E --point KEY=VALUE --seed S``), so
+no one needs to know its stream.
+"""
+
+from __future__ import annotations
+
+import shlex
+from typing import Any, Mapping, Sequence
+
+from .experiments import Run, experiment_runs, format_level
+from .params import MODEL_KEYS, ConfigError, Params, default_config, resolve_params
+
+#: attributes that measure the machine, not the run (not written to run files)
+MACHINE_ATTRS = ("wall_time_s", "steps_per_s")
+MACHINE_PREFIX, MACHINE_SUFFIX = "cost_", "_s"
+
+
+def is_machine_attr(name: str) -> bool:
+    return name in MACHINE_ATTRS or (name.startswith(MACHINE_PREFIX) and name.endswith(MACHINE_SUFFIX))
+
+
+def run_file(ds):
+    """The Dataset a run file holds: ``ds`` without the machine's timings (``MACHINE_ATTRS``)."""
+    out = ds.copy()
+    out.attrs = {k: v for k, v in ds.attrs.items() if not is_machine_attr(k)}
+    return out
+
+
+def _value(v: Any) -> str:
+    """A parameter value as --set writes it: whole numbers without a point, other floats in the
+    shortest form that reads back to the same float, booleans as true/false."""
+    return format_level(v)
+
+
+def _times(record) -> str:
+    return ",".join(format_level(float(t)) for t in record)
+
+
+def overrides_from_shipped(p: Params, substrate: str) -> dict | None:
+    """The --set overrides that turn the shipped parameters of ``substrate`` into ``p`` (every
+    model parameter that differs), or None if the package ships no such substrate."""
+    shipped = default_config()
+    if substrate not in (shipped.get("substrates") or {}):
+        return None
+    base = resolve_params(shipped, substrate)
+    return {k: getattr(p, k) for k in MODEL_KEYS if getattr(p, k) != getattr(base, k)}
+
+
+def simulate_command(substrate: str, seed: int, hours: float, record: str | Sequence[float],
+                     params: Params, stream: int = 0, config_path: str | None = None) -> str:
+    """The ``leadercells simulate`` command (without ``--out``) of a run: substrate, seed, hours,
+    ``--record full`` or the frame times, the ``--set`` differences from the shipped parameters
+    (sorted by key), and ``--stream`` if not 0. A substrate the package does not ship is read from
+    ``--config config_path`` (default config/config.yaml, the workflow's) with the differences
+    from that config's parameters."""
+    sets = overrides_from_shipped(params, substrate)
+    parts = ["leadercells", "simulate", "--substrate", substrate, "--seed", str(int(seed)),
+             "--hours", format_level(float(hours)),
+             "--record", record if isinstance(record, str) else _times(record)]
+    if sets is None:
+        path = config_path or "config/config.yaml"
+        base = resolve_params(path, substrate)
+        sets = {k: getattr(params, k) for k in MODEL_KEYS if getattr(params, k) != getattr(base, k)}
+        parts += ["--config", path]
+    for k in sorted(sets):
+        parts += ["--set", f"{k}={_value(sets[k])}"]
+    if int(stream):
+        parts += ["--stream", str(int(stream))]
+    return shlex.join(parts)
+
+
+def experiment_run(config: Mapping, experiment: str, point: Mapping[str, Any], seed: int,
+                   substrate: str | None = None) -> Run:
+    """The run of ``experiment`` at grid ``point`` (parameter -> level, every grid key) with
+    ``seed``, on ``substrate`` (needed only if the experiment has several). Raises ConfigError
+    naming what does not match and what would."""
+    try:
+        runs = experiment_runs(config, experiment)
+    except KeyError as err:
+        raise ConfigError(f"--experiment: {err.args[0]}") from None
+    grid_keys = list(runs[0].grid) if runs else []
+    extra = [k for k in point if k not in grid_keys]
+    if extra:
+        raise ConfigError(f"--point: {extra[0]!r} is not a grid key of experiment {experiment!r} "
+                          f"(grid keys: {', '.join(grid_keys) or 'none'})")
+    missing = [k for k in grid_keys if k not in point]
+    if missing:
+        levels = sorted({format_level(r.grid[missing[0]]) for r in runs}, key=lambda s: (len(s), s))
+        raise ConfigError(f"--point: experiment {experiment!r} needs {missing[0]}=LEVEL "
+                          f"(levels: {', '.join(levels)})")
+    subs = list(dict.fromkeys(r.substrate for r in runs))
+    if substrate is None and len(subs) > 1:
+        raise ConfigError(f"--substrate: experiment {experiment!r} runs {', '.join(subs)}; name one")
+    want = {k: format_level(v) for k, v in point.items()}
+    for r in runs:
+        if ((substrate is None or r.substrate == substrate) and r.seed == int(seed)
+                and {k: format_level(v) for k, v in r.grid.items()} == want):
+            return r
+    raise ConfigError(f"experiment {experiment!r} has no run at "
+                      f"{', '.join(f'{k}={v}' for k, v in want.items()) or 'its one point'}"
+                      f"{'' if substrate is None else f' on {substrate}'} with seed {seed} "
+                      f"(seeds 0-{max(r.seed for r in runs)}; substrates {', '.join(subs)})")
