@@ -128,6 +128,8 @@ rule numerics_speed_accuracy:
         pdf="results/figures/speed_accuracy.pdf",
     params:
         figure="speed_accuracy",
+        # the resolution band of the ensemble, at the study's own level
+        kwargs={"significance": config.get("numerics", {}).get("statistical", {}).get("significance", 0.05)},
     log:
         "results/logs/numerics/speed_accuracy.log",
     threads: 1
@@ -151,6 +153,7 @@ rule numerics_stability:
         pdf="results/figures/stability.pdf",
     params:
         figure="stability",
+        kwargs={},
     log:
         "results/logs/numerics/stability.log",
     threads: 1

@@ -4,4 +4,5 @@ from wfutil import logged
 
 with logged(snakemake.log[0]):
     draw = getattr(numerics, snakemake.params.figure)
-    draw(dict(snakemake.input.items()), snakemake.output.png, snakemake.output.pdf)  # atomic
+    draw(dict(snakemake.input.items()), snakemake.output.png, snakemake.output.pdf,
+         **dict(snakemake.params.kwargs))  # atomic

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -62,13 +63,13 @@ def _order_text(orders: pd.DataFrame, scheme: str) -> str:
     return f"order {r['order']:.2f} (RMS), {r['order_median']:.2f} (median)"
 
 
-def speed_accuracy(inputs, out_png, out_pdf=None) -> list[str]:
-    """Write the speed-accuracy chart (PNG at 200 dpi, PDF). Returns the written paths."""
+def speed_accuracy(inputs, out_png, out_pdf=None, significance: float = 0.05) -> list[str]:
+    """Write the speed-accuracy chart (PNG at 200 dpi, PDF). Returns the written paths.
+    significance: of the ensemble's resolution band (config numerics.statistical.significance)."""
     settings = _read(inputs, "settings").copy()
     orders = _read(inputs, "orders")
     table = _read(inputs, "table") if "table" in inputs else None
-    global _WINDOW, _HOURS
-    _WINDOW, _HOURS = _durations(table)
+    lab = _durations(table)
     for c in ("stable", "default", "pareto", "pareto_median", "stable_pathwise",
               "stable_statistical", "stat_consistent"):
         if c in settings:
@@ -76,31 +77,35 @@ def speed_accuracy(inputs, out_png, out_pdf=None) -> list[str]:
     with style.style():
         fig = style.new_figure((13.0, 10.5))
         (ax_a, ax_b), (ax_c, ax_d) = fig.subplots(2, 2)
-        _panel_cost_error(ax_a, settings, "pathwise_error_um", "pareto", "RMS over cells")
+        _panel_cost_error(ax_a, settings, "pathwise_error_um", "pareto", "RMS over cells", lab)
         _panel_cost_error(ax_b, settings, "pathwise_median_um", "pareto_median",
-                          "median over cells")
+                          "median over cells", lab)
         handles, labels = ax_a.get_legend_handles_labels()
         ax_b.legend(handles, labels, loc="upper right", fontsize=6.5, frameon=False, ncol=1)
-        _panel_error_dt(ax_c, settings, orders)
-        _panel_statistical(ax_d, settings)
+        _panel_error_dt(ax_c, settings, orders, lab)
+        _panel_statistical(ax_d, settings, lab, significance)
         for ax, letter in zip((ax_a, ax_b, ax_c, ax_d), "abcd"):
             style.panel_label(ax, letter)
         fig.suptitle("Speed against accuracy: time step, integrator and step shortcuts")
         return style.save_figure(fig, out_png, out_pdf)
 
 
-_WINDOW, _HOURS = "the window end", "the measurement time"
+class Labels(NamedTuple):
+    """How the labels name the durations: the pathwise window ('1 h') and the statistical runs
+    ('16 h'), from the numerics table (``_durations``)."""
+    window: str = "the window end"
+    hours: str = "the measurement time"
 
 
-def _durations(table) -> tuple[str, str]:
-    """('1 h', '16 h') from the table's hours per part, for the labels."""
+def _durations(table) -> Labels:
+    """The Labels ('1 h', '16 h') from the table's hours per part."""
     if table is None or "hours" not in table:
-        return _WINDOW, _HOURS
+        return Labels()
     out = []
-    for part, fallback in (("pathwise", _WINDOW), ("statistical", _HOURS)):
+    for part, fallback in (("pathwise", Labels().window), ("statistical", Labels().hours)):
         h = table.loc[table["part"] == part, "hours"].dropna()
         out.append(f"{h.iloc[0]:g} h" if len(h) else fallback)
-    return out[0], out[1]
+    return Labels(*out)
 
 
 SHORTCUT_MARKERS = ["P", "X", "D", "v", "^", "<", ">", "h", "p", "8"]
@@ -110,7 +115,7 @@ def _shortcut_marker(label: str, labels: list[str]) -> str:
     return SHORTCUT_MARKERS[labels.index(label) % len(SHORTCUT_MARKERS)]
 
 
-def _panel_cost_error(ax, s: pd.DataFrame, err: str, front_col: str, what: str) -> None:
+def _panel_cost_error(ax, s: pd.DataFrame, err: str, front_col: str, what: str, lab: Labels) -> None:
     pw = s[s["stable_pathwise"].fillna(False) & s["cost_s_per_h"].notna() & s[err].notna()
            & (s[err] > 0) & (s["kind"] != "full_scene")]
     for scheme, g in pw[pw["kind"] == "dt"].groupby("scheme", sort=False):
@@ -139,7 +144,7 @@ def _panel_cost_error(ax, s: pd.DataFrame, err: str, front_col: str, what: str) 
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("cost (s of time-loop wall time per simulated h, 1 core)")
-    ax.set_ylabel(f"pathwise position error at {_WINDOW},\n{what} (µm)")
+    ax.set_ylabel(f"pathwise position error at {lab.window},\n{what} (µm)")
     ax.set_title(f"Cost against pathwise error ({what}) vs the full scene\n"
                  "(finest dt, no shortcut); mean over substrates, labels: dt (h)")
     full = s[s["kind"] == "full_scene"]
@@ -149,7 +154,7 @@ def _panel_cost_error(ax, s: pd.DataFrame, err: str, front_col: str, what: str) 
                 transform=ax.transAxes, ha="left", va="bottom", fontsize=6.5, color="0.3")
 
 
-def _panel_error_dt(ax, s: pd.DataFrame, orders: pd.DataFrame) -> None:
+def _panel_error_dt(ax, s: pd.DataFrame, orders: pd.DataFrame, lab: Labels) -> None:
     lad = s[(s["kind"] == "dt") & s["pathwise_dt_error_um"].notna()
             & (s["pathwise_dt_error_um"] > 0)]
     for scheme, g in lad.groupby("scheme", sort=False):
@@ -175,13 +180,13 @@ def _panel_error_dt(ax, s: pd.DataFrame, orders: pd.DataFrame) -> None:
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("time step dt (h)")
-    ax.set_ylabel(f"pathwise position error at {_WINDOW} vs the finest dt (µm)")
+    ax.set_ylabel(f"pathwise position error at {lab.window} vs the finest dt (µm)")
     ax.set_title("Error of the time step alone: vs the finest dt with the same shortcuts\n"
                  "(same noise path; mean over substrates; orders fitted on the marked range)")
     ax.legend(loc="lower right", fontsize=6.5, frameon=False)
 
 
-def _panel_statistical(ax, s: pd.DataFrame) -> None:
+def _panel_statistical(ax, s: pd.DataFrame, lab: Labels, significance: float) -> None:
     if "stat_error_max" not in s:
         ax.text(0.5, 0.5, "no statistical runs", transform=ax.transAxes, ha="center")
         return
@@ -208,7 +213,7 @@ def _panel_statistical(ax, s: pd.DataFrame) -> None:
     res = float(np.nanmedian(st["stat_resolution"])) if len(st) else float("nan")
     n = int(np.nanmax(s["n_seeds"])) if "n_seeds" in s and s["n_seeds"].notna().any() else 0
     if np.isfinite(res):
-        zc = _zcrit(s)
+        zc = _zcrit(s, significance)
         ax.axhline(res, color="0.4", lw=0.9, ls="--",
                    label=f"resolution (standard error of the ratio) ≈ {res:.2f}, n = {n} seeds")
         ax.axhline(zc * res, color="0.4", lw=0.9, ls=":",
@@ -225,7 +230,7 @@ def _panel_statistical(ax, s: pd.DataFrame) -> None:
     if len(unstable):
         names = ", ".join(f"{SCHEME_NAMES.get(r['scheme'], r['scheme'])} {r['dt_label']}"
                           for _, r in unstable.iterrows())
-        ax.text(0.99, 0.06, f"failed within {_HOURS}: {names}", transform=ax.transAxes,
+        ax.text(0.99, 0.06, f"failed within {lab.hours}: {names}", transform=ax.transAxes,
                 ha="right", va="bottom", fontsize=6.5, color="0.3")
     ax.plot([], [], "o", color="0.5", label="filled: every measurement consistent")
     ax.plot([], [], "o", color="0.5", mfc="white", label="open: some measurement differs")
@@ -237,18 +242,19 @@ def _panel_statistical(ax, s: pd.DataFrame) -> None:
     finite = finite[np.isfinite(finite)]
     top = float(finite.max()) if finite.size else 1.0
     ax.set_ylim(0.05, max(top, 3.0) * 2.0)
-    ax.set_xlabel(f"cost of a {_HOURS} run (s of time-loop wall time per simulated h, 1 core)")
+    ax.set_xlabel(f"cost of a {lab.hours} run (s of time-loop wall time per simulated h, 1 core)")
     ax.set_ylabel("largest |mean - mean_ref| / sd_ref over the measurements")
-    ax.set_title(f"Cost against statistical error of the measurements at {_HOURS}\n"
+    ax.set_title(f"Cost against statistical error of the measurements at {lab.hours}\n"
                  "(seeds against the reference ensemble; independent random streams)")
     ax.legend(loc="lower left", fontsize=6.5, frameon=False, bbox_to_anchor=(0, 0.1))
 
 
-def _zcrit(s: pd.DataFrame) -> float:
+def _zcrit(s: pd.DataFrame, significance: float) -> float:
+    """The two-sided normal quantile at ``significance``, Bonferroni over the measurements."""
     from scipy.stats import norm
 
     m = len([c for c in s.columns if c.startswith("stat_error_") and c != "stat_error_max"])
-    return float(norm.ppf(1 - 0.05 / (2 * max(1, m))))
+    return float(norm.ppf(1 - significance / (2 * max(1, m))))
 
 
 def stability(inputs, out_png, out_pdf=None) -> list[str]:
@@ -256,12 +262,11 @@ def stability(inputs, out_png, out_pdf=None) -> list[str]:
     stab = _read(inputs, "stability")
     traces = _read(inputs, "traces")
     table = _read(inputs, "table")
-    global _WINDOW, _HOURS
-    _WINDOW, _HOURS = _durations(table)
+    lab = _durations(table)
     with style.style():
         fig = style.new_figure((15.0, 5.2))
         ax_a, ax_b, ax_c = fig.subplots(1, 3)
-        _panel_limits(ax_a, stab)
+        _panel_limits(ax_a, stab, lab)
         _panel_traces(ax_b, stab, traces)
         _panel_growth(ax_c, table)
         for ax, letter in zip((ax_a, ax_b, ax_c), "abc"):
@@ -270,7 +275,7 @@ def stability(inputs, out_png, out_pdf=None) -> list[str]:
         return style.save_figure(fig, out_png, out_pdf)
 
 
-def _panel_limits(ax, stab: pd.DataFrame) -> None:
+def _panel_limits(ax, stab: pd.DataFrame, lab: Labels) -> None:
     pw = stab[stab["part"] == "pathwise"]
     subs = [s for s in style.SUBSTRATE_ORDER if s in set(pw["substrate"])] + sorted(
         set(pw["substrate"]) - set(style.SUBSTRATE_ORDER))
@@ -303,9 +308,9 @@ def _panel_limits(ax, stab: pd.DataFrame) -> None:
                 mfc="white")
         if np.isfinite(r["smallest_failing_dt"]):
             ax.plot(x, r["smallest_failing_dt"], "+", color=SCHEME_COLORS.get(r["scheme"]), ms=7)
-    ax.plot([], [], "ko", ms=6, label=f"largest stable dt over {_WINDOW}")
-    ax.plot([], [], "kx", ms=7, mew=2, label=f"smallest failing dt over {_WINDOW}")
-    ax.plot([], [], "kD", ms=4, mfc="white", label=f"{_HOURS} runs: stable / + failing")
+    ax.plot([], [], "ko", ms=6, label=f"largest stable dt over {lab.window}")
+    ax.plot([], [], "kx", ms=7, mew=2, label=f"smallest failing dt over {lab.window}")
+    ax.plot([], [], "kD", ms=4, mfc="white", label=f"{lab.hours} runs: stable / + failing")
     ax.plot([], [], "k-", lw=2, label="bound 2/(alpha + 2 beta)")
     ax.plot([], [], "k--", lw=1.2, label="bound of the neighbour graph at the seeding")
     ax.set_xticks(range(len(subs)), [style.format_level(s, "substrate") for s in subs])
