@@ -179,7 +179,9 @@ def test_morphology_of_run_equals_the_array_functions_on_its_frame():
     assert tuple(got) == m.MORPHOLOGY
     f = frame(ds, 0.5)
     loop = border_polygon(f["xy"], f["border_rank"])
-    assert got["n_fingers"] == m.fingers(loop, depth=5.0, window=60.0)["n"]
+    interior = f["xy"][(f["border_rank"] < 0) & ~f["detached"]]
+    assert got["n_fingers"] == m.fingers(loop, depth=5.0, window=60.0, cells_xy=interior,
+                                         min_cells=2)["n"]
     assert got["facet"] == m.facet_measure(loop)
     assert got["psi6"] == m.global_psi6(f["xy"])
     assert got["off_sheet_pct"] == 100 * m.off_sheet_fraction(f["xy"], 20.0)
@@ -210,3 +212,40 @@ def test_a_spike_of_border_cells_is_no_finger_but_a_wide_bump_is():
     fill = np.array([[-(R + dr), dy] for dr in (12.0, 28.0) for dy in (-14.0, 0.0, 14.0)])
     n = fingers(bump, depth=20, window=150, cells_xy=np.vstack([inner, fill]), min_cells=2)["n"]
     assert n == 1
+
+
+def one_frame_dataset(loop, inner):
+    """A Dataset of one frame: the border loop ``loop`` (L, 2) um in order, interior cells
+    ``inner`` (M, 2) um."""
+    import xarray as xr
+
+    xy = np.vstack([loop, inner])
+    n = len(xy)
+    rank = np.concatenate([np.arange(len(loop)), -np.ones(len(inner), int)]).astype(np.int16)
+    tc = ("time", "cell")
+    zeros = np.zeros((1, n), np.int8)
+    return xr.Dataset({"x": (tc, xy[None, :, 0]), "y": (tc, xy[None, :, 1]),
+                       "vx": (tc, np.zeros((1, n))), "vy": (tc, np.zeros((1, n))),
+                       "border": (tc, (rank >= 0)[None].astype(np.int8)),
+                       "border_rank": (tc, rank[None]), "leader": (tc, zeros),
+                       "detached": (tc, zeros)}, coords={"time": [16.0], "cell": np.arange(n)})
+
+
+def test_morphology_of_run_counts_only_fingers_with_finger_min_cells_interior_cells():
+    """A circle with a wide bump full of cells and a one-cell spike: with finger_min_cells 2 the
+    run has one finger (the bump), with 0 it has two: the key reaches the count."""
+    theta = np.linspace(0, 2 * np.pi, 80, endpoint=False)
+    R = 200.0
+    r = R + 50.0 * np.exp(-0.5 * ((theta - np.pi) * R / 25.0) ** 2)
+    loop = np.column_stack([r * np.cos(theta), r * np.sin(theta)])
+    loop[0] *= (R + 40.0) / R                            # a spike at angle 0
+    g = np.arange(-R, R + 1, 18.0)
+    X, Y = np.meshgrid(g, g)
+    inner = np.column_stack([X.ravel(), Y.ravel()])
+    inner = inner[np.hypot(*inner.T) < R - 10.0]
+    fill = np.array([[-(R + dr), dy] for dr in (12.0, 28.0) for dy in (-14.0, 0.0, 14.0)])
+    ds = one_frame_dataset(loop, np.vstack([inner, fill]))
+    base = {"finger_depth": 20.0, "finger_window": 150.0, "contact_distance": 35.0}
+    assert m.morphology_of_run(ds, 16.0, {**base, "finger_min_cells": 2})["n_fingers"] == 1
+    assert m.morphology_of_run(ds, 16.0, {**base, "finger_min_cells": 0})["n_fingers"] == 2
+    assert m.morphology_of_run(ds, 16.0, {**base, "finger_min_cells": 7})["n_fingers"] == 0

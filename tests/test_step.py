@@ -35,6 +35,8 @@ def test_step_is_a_pure_function_of_its_arguments():
     xi = rngs["noise"].standard_normal(st.eta.shape)
     before = [a.copy() for a in _arrays(st)]
     rho_before = caches.density.copy()
+    pairs_before, size_before = caches.verlet.pairs.copy(), caches.verlet.size
+    loop_before = caches.border.loop.copy()
     gen = rngs["division"]
     runs = [step(st, caches, p, StepNoise(xi, copy.deepcopy(gen))) for _ in range(2)]
     (a, ca, da), (b, cb, db) = runs
@@ -47,7 +49,15 @@ def test_step_is_a_pure_function_of_its_arguments():
     for u, w in zip(before, _arrays(st)):       # the arguments are left as they were
         np.testing.assert_array_equal(u, w)
     np.testing.assert_array_equal(rho_before, caches.density)
+    np.testing.assert_array_equal(loop_before, caches.border.loop)
     assert caches.step == 7 and st.t == 7 * p.dt
+    # the Verlet list given: its used rows unchanged; a division appends the daughters' pairs
+    # past them (Caches docstring), so the returned list is longer and both runs agree on it
+    assert caches.verlet.size == size_before
+    np.testing.assert_array_equal(caches.verlet.pairs, pairs_before)
+    assert ca.verlet.size > size_before and cb.verlet.size == ca.verlet.size
+    np.testing.assert_array_equal(ca.verlet.pairs[:size_before], pairs_before)
+    np.testing.assert_array_equal(ca.verlet.pairs, cb.verlet.pairs)
     # the division generator is the step's only other random input: another draw, another state
     c, _, _ = step(st, caches, p, StepNoise(xi, np.random.default_rng(99)))
     assert c.n != a.n or not np.array_equal(c.x, a.x)
@@ -65,13 +75,17 @@ def test_simulate_is_the_sequence_of_steps_fed_by_the_three_streams():
     for _ in range(int(round(hours / p.dt))):
         nxt, caches, _ = step(st, caches, p, StepNoise(
             rngs["noise"].standard_normal(st.eta.shape), rngs["division"]))
-        births += [t for t in nxt.birth if t > 0 and t not in births]
+        births += list(nxt.birth[nxt.ids >= st.next_id])   # the daughters of this step
         st = nxt
     assert st.n > p.n_cells and int(ds.n_cells[-1]) == st.n
     np.testing.assert_array_equal(ds.x.values[-1, st.ids], st.x[:, 0].astype(np.float32))
     np.testing.assert_array_equal(ds.vy.values[-1, st.ids], st.v[:, 1].astype(np.float32))
     np.testing.assert_array_equal(ds.parent.values[st.ids], st.parent)
     np.testing.assert_array_equal(ds.birth_time.values[st.ids], st.birth)
+    # every division of the re-composed steps is one of the run's, at the same time
+    born = ds.birth_time.values[ds.parent.values >= 0]
+    assert len(births) > 0
+    np.testing.assert_array_equal(sorted(births), sorted(born))
     assert ds.attrs["neighbour_rebuilds"] >= caches.neighbour_rebuilds > 0
 
 

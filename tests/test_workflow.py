@@ -84,7 +84,8 @@ def test_dry_run_plans_every_default_job(tmp_path):
     assert jobs["simulate"] == 132  # 3 substrates x 6 + 10 Fmax x 6 + 9 Fcable x 6
     for rule in ("summary", "stats", "boxplot"):
         assert jobs[rule] == 3, rule
-    for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "fig5", "events", "all"):
+    for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "fig5", "events", "claims",
+                 "docs_tables", "all"):
         assert jobs[rule] == 1, rule
     assert jobs["event_map_figure"] == 3  # figs 6-8
     assert jobs["video"] == 3  # videos: video1-video3
@@ -269,7 +270,11 @@ def test_slurm_profile_plans_the_default_run_with_each_rules_resources(tmp_path)
     assert result.returncode == 0, out[-3000:]
     assert "profiles/slurm" in out
     counts = planned_jobs(out)
-    assert counts.pop("total") == 166 and counts["simulate"] == 132
+    # the same plan as the default executor's, whatever the rules add up to (no stale total)
+    local = planned_jobs(snakemake(workdir(tmp_path / "local"), "-n", "--cores", "2").stdout)
+    assert counts == local and counts.pop("total") == sum(counts.values())
+    assert counts["simulate"] == len(expand_experiments(yaml.safe_load(
+        (ROOT / "config" / "config.yaml").read_text())))
     assert yaml.safe_load((profile / "config.yaml").read_text())["executor"] == "slurm"
     # the budgets docs/workflow.md derives from the measured costs: (runtime min, mem_mb)
     measured = {"simulate": (10, 1000), "numerics_pathwise": (10, 1000),

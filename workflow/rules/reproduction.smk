@@ -41,3 +41,27 @@ rule claims:
         "../envs/leadercells.yaml"
     script:
         "../scripts/claims.py"
+
+
+DOCS_TABLE_INPUTS = {"claims": "results/reproduction/claims.csv"}
+if "substrates" in EXPERIMENTS:
+    DOCS_TABLE_INPUTS.update(summary="results/substrates/summary.csv",
+                             events="results/figures/events.csv")
+CLAIMS_TARGETS.append("results/reproduction/tables.md")
+
+
+rule docs_tables:
+    """The result tables of README.md and docs/reproduction.md, generated from this run
+    (leadercells.reporting; `python -m leadercells.reporting README.md docs/reproduction.md`
+    copies them into the documents, tests/test_reporting.py checks them)."""
+    input:
+        **DOCS_TABLE_INPUTS,
+    output:
+        tables=report("results/reproduction/tables.md", caption="../report/claims.rst",
+                      category="Reproduction"),
+    log:
+        "results/logs/reproduction/docs_tables.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/docs_tables.py"

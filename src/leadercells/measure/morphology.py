@@ -227,16 +227,20 @@ def off_sheet_fraction(xy, contact_distance: float = 35.0) -> float:
 
 
 def analysis_values(analysis: Mapping | None) -> dict:
-    """finger_depth, finger_window, contact_distance (um) from an analysis block, with defaults.
+    """finger_depth, finger_window, contact_distance (um) and finger_min_cells from an analysis
+    block, with defaults.
 
-    Raises ConfigError naming the key if a value is not a number > 0.
+    Raises ConfigError naming the key if a length is not a number > 0 or finger_min_cells < 0.
     """
     analysis = analysis or {}
     out = {}
     for key, default in DEFAULTS.items():
         v = analysis.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
-            raise ConfigError(f"analysis.{key}: expected a number > 0 (um), got {v!r}")
+        counts = key == "finger_min_cells"          # a number of cells: 0 counts every spike
+        if (isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v)
+                or (v < 0 if counts else v <= 0)):
+            raise ConfigError(f"analysis.{key}: expected a number {'>= 0 (cells)' if counts else '> 0 (um)'}"
+                              f", got {v!r}")
         out[key] = float(v)
     return out
 

@@ -1,0 +1,242 @@
+"""The result tables a reader sees in README.md and docs/reproduction.md, generated from a run's
+results, never typed.
+
+Each generated table sits in its document between two marker lines::
+
+    <!-- begin generated: NAME (python -m leadercells.reporting) -->
+    ...
+    <!-- end generated: NAME -->
+
+``sections(results)`` builds every table that the files under ``results`` allow (``SECTIONS``);
+``update(text, tables)`` rewrites the marked blocks of a document; ``stale(text, tables)`` names
+the blocks that differ. From the shell::
+
+    python -m leadercells.reporting README.md docs/reproduction.md          # rewrite them
+    python -m leadercells.reporting --check README.md docs/reproduction.md  # exit 1 if stale
+
+The workflow's rule ``docs_tables`` writes the same tables to results/reproduction/tables.md, and
+tests/test_reporting.py checks the documents against the results of the checkout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+
+SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
+MARK = re.compile(r"^<!-- begin generated: (?P<name>[\w-]+)[^\n]*-->\n(?P<body>.*?)"
+                  r"^<!-- end generated: (?P=name) -->$", re.M | re.S)
+
+
+def _fmt(v, f):
+    return "" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, f)
+
+
+def summary_markdown(subs: pd.DataFrame) -> str:
+    """The default pipeline's measurements per substrate (mean +- sd over runs) from the substrates
+    experiment's summary.csv."""
+    cols = [("leader_pct_border", "leaders (% of border)", ".1f"),
+            ("normalised_area", "area A(16 h)/A(0)", ".2f"),
+            ("radial_velocity", "radial v, 50-100 um band (um/h)", ".2f"),
+            ("piv_velocity", "PIV speed (um/h)", ".2f"), ("n_cells", "cells", ".0f"),
+            ("n_fingers", "fingers per sheet", ".1f"), ("off_sheet_pct", "off sheet at 35 um (%)", ".1f"),
+            ("psi6", "abs(psi6)", ".3f"), ("facet", "facet", ".3f")]
+    cols = [c for c in cols if c[0] in subs]
+    n = subs.groupby("substrate").size()
+    lines = ["| substrate | runs | " + " | ".join(c[1] for c in cols) + " |",
+             "|---|---|" + "---|" * len(cols)]
+    for s in [s for s in SUBSTRATES if s in set(subs["substrate"])]:
+        g = subs[subs["substrate"] == s]
+        cells = [f"{_fmt(g[c].mean(), f)} +- {_fmt(g[c].std(ddof=1), f)}" for c, _, f in cols]
+        lines.append(f"| {s.replace('kPa', ' kPa')} | {int(n[s])} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _p(v) -> str:
+    return "" if pd.isna(v) else f"{v:.2g}"
+
+
+def claims_markdown(table: pd.DataFrame) -> str:
+    """The claims table (``measure.claims.evaluate(...).table``): both readings, short."""
+    lines = ["| claim | as worded | p | strict | p | unmatched controls | note |",
+             "|---|---|---|---|---|---|---|"]
+    for _, r in table.iterrows():
+        lines.append(f"| {r['claim']}. {r['paper']} | {r['verdict']} | {_p(r['p'])} | "
+                     f"{r['verdict_strict']} | {_p(r['p_strict'])} | "
+                     f"{'' if pd.isna(r['verdict_unmatched']) else r['verdict_unmatched']} | "
+                     f"{'' if pd.isna(r['note']) else r['note']} |")
+    return "\n".join(lines)
+
+
+def claims_detail_markdown(table: pd.DataFrame) -> str:
+    """The claims table with our numbers and what decided each verdict."""
+    lines = ["| claim | as worded | strict | unmatched | ours | what decided it |",
+             "|---|---|---|---|---|---|"]
+    for _, r in table.iterrows():
+        un = "" if pd.isna(r["verdict_unmatched"]) else r["verdict_unmatched"]
+        detail = "" if pd.isna(r["detail"]) else r["detail"]
+        lines.append(f"| {r['claim']} | {r['verdict']} | {r['verdict_strict']} | {un} | "
+                     f"{r['ours']} | {detail} |")
+    return "\n".join(lines)
+
+
+def matched_markdown(events: pd.DataFrame) -> str:
+    """Claims 8-10 per substrate, event minus matched and minus random controls with their 95 %
+    run-bootstrap intervals, from results/figures/events.csv."""
+    rows = [("onset", "order_100um", None, "8: order within 100 um"),
+            ("onset", "follower_density_behind", None, "10: followers' density behind"),
+            ("onset", "follower_density_change", None, "10: its change to onset"),
+            ("division", "divergence_cells", None, "9: grid-free divergence"),
+            ("division", "divergence_site", None, "9: grid divergence at the site")]
+    lines = ["| claim: quantity | substrate | lag (min) | event | matched control | event - matched "
+             "[95 % CI] | random control | event - random [95 % CI] | events |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for ev, q, _, label in rows:
+        e = events[(events["event"] == ev) & (events["quantity"] == q)]
+        if e.empty:
+            continue
+        lags = sorted(e["lag_min"].unique())
+        show = [lags[0]] if ev == "onset" and q != "follower_density_change" else lags
+        if q == "follower_density_change":
+            show = [lags[-1]]
+        for s in [s for s in SUBSTRATES if s in set(e["substrate"])]:
+            for lag in show:
+                x = e[(e["substrate"] == s) & (e["lag_min"] == lag)].set_index("controls")
+                if not {"matched", "control"} <= set(x.index):
+                    continue
+                m, c = x.loc["matched"], x.loc["control"]
+                lines.append(
+                    f"| {label} | {s} | {lag:+g} | {m['event_mean']:.4g} | {m['control_mean']:.4g} | "
+                    f"{m['difference']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}] | "
+                    f"{c['control_mean']:.4g} | {c['difference']:+.3g} [{c['ci_low']:+.3g}, "
+                    f"{c['ci_high']:+.3g}] | {int(m['n_events'])} |")
+    return "\n".join(lines)
+
+
+def balance_markdown(samples: pd.DataFrame) -> str:
+    """The matching's balance from results/events/samples.csv.gz: per substrate and event type,
+    the mean covariate at the matching frame of the events, their random and their matched
+    controls (one row per event and control sample, the first lag of each)."""
+    s = samples.drop_duplicates(["run", "event", "event_index", "group", "cell"])
+    cov = {"onset": [("match_H", "H (1/um)", ".4f"), ("match_radius", "distance from the centre (um)", ".1f")],
+           "division": [("match_density", "density (1/um^2)", ".5f")]}
+    lines = ["| event | covariate | substrate | events | random controls | matched controls |",
+             "|---|---|---|---|---|---|"]
+    for ev, cols in cov.items():
+        for c, label, f in cols:
+            for sub in [x for x in SUBSTRATES if x in set(s["substrate"])]:
+                g = s[(s["event"] == ev) & (s["substrate"] == sub)].groupby("group")[c].mean()
+                if g.empty:
+                    continue
+                cells = [_fmt(g.get(k, np.nan), f) for k in ("event", "control", "matched")]
+                lines.append(f"| {ev} | {label} | {sub} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
+    """The variant scores (results/variants/scores.csv), per-substrate values 9.4 / 21 / 33 kPa."""
+    short = {"reproduced": "yes", "partly": "partly", "not reproduced": "no", "not testable": "n/t"}
+    claims = [c for c in scores.columns if re.fullmatch(r"claim\d+", c)]
+    head = ("| choice | overrides | score | sanity | " + " | ".join(c.replace("claim", "C") for c in claims)
+            + " | fingers | off sheet % | psi6 | facet | area | leaders % |")
+    lines = [head, "|" + "---|" * (10 + len(claims))]
+
+    def per(r, k, f):
+        return " / ".join(f.format(r.get(f"{k}_{s}", float("nan"))) for s in SUBSTRATES)
+
+    for _, r in (scores if rows is None else scores.head(rows)).iterrows():
+        knobs = r["knobs"] if isinstance(r["knobs"], str) and r["knobs"] else "(defaults)"
+        lines.append(f"| {r['variant']} | {knobs} | {r['score']:g} | {int(r['sanity_passed'])}/4 | "
+                     + " | ".join(short.get(r[c], "?") for c in claims) + " | "
+                     + " | ".join([per(r, "n_fingers", "{:.1f}"), per(r, "off_sheet_pct", "{:.1f}"),
+                                   per(r, "psi6", "{:.2f}"), per(r, "facet", "{:.3f}"),
+                                   per(r, "normalised_area", "{:.2f}"),
+                                   per(r, "leader_pct_border", "{:.1f}")]) + " |")
+    return "\n".join(lines)
+
+
+#: name -> (files under results/ it needs, how the table is made from them)
+SECTIONS = {
+    "summary": (("substrates/summary.csv",), lambda t: summary_markdown(t[0])),
+    "claims": (("reproduction/claims.csv",), lambda t: claims_markdown(t[0])),
+    "claims-detail": (("reproduction/claims.csv",), lambda t: claims_detail_markdown(t[0])),
+    "matched-controls": (("figures/events.csv",), lambda t: matched_markdown(t[0])),
+    "control-balance": (("events/samples.csv.gz",), lambda t: balance_markdown(t[0])),
+    "variants": (("variants/scores.csv",), lambda t: variants_markdown(t[0])),
+}
+
+
+def sections(results: str | Path = "results") -> dict:
+    """Every table of ``SECTIONS`` whose input files exist under ``results``: name -> markdown."""
+    root = Path(results)
+    out = {}
+    for name, (files, make) in SECTIONS.items():
+        paths = [root / f for f in files]
+        if all(p.is_file() for p in paths):
+            out[name] = make([pd.read_csv(p) for p in paths]).rstrip("\n") + "\n"
+    return out
+
+
+def tables_markdown(results: str | Path = "results") -> str:
+    """Every table of ``sections(results)`` under a heading with its block name: the file the
+    rule docs_tables writes (results/reproduction/tables.md)."""
+    return "".join(f"## {name}\n\n{body}\n" for name, body in sections(results).items())
+
+
+def blocks(text: str) -> dict:
+    """The generated blocks of a document: name -> body."""
+    return {m.group("name"): m.group("body") for m in MARK.finditer(text)}
+
+
+def update(text: str, tables: Mapping[str, str]) -> str:
+    """``text`` with the body of every marked block named in ``tables`` replaced by its table."""
+    def repl(m):
+        name = m.group("name")
+        if name not in tables:
+            return m.group(0)
+        head = m.group(0).split("\n", 1)[0]
+        return f"{head}\n{tables[name]}<!-- end generated: {name} -->"
+    return MARK.sub(repl, text)
+
+
+def stale(text: str, tables: Mapping[str, str]) -> list[str]:
+    """Names of the marked blocks whose body differs from ``tables`` (blocks without a table in
+    ``tables`` are not judged)."""
+    return [name for name, body in blocks(text).items() if name in tables and body != tables[name]]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m leadercells.reporting", description=__doc__.split("\n\n")[0])
+    ap.add_argument("files", nargs="+", help="documents with generated blocks (README.md, docs/*.md)")
+    ap.add_argument("--results", default="results", help="the results folder (default: results)")
+    ap.add_argument("--check", action="store_true", help="only report stale blocks (exit 1 if any)")
+    args = ap.parse_args(argv)
+    tables = sections(args.results)
+    if not tables:
+        print(f"no result tables under {args.results}/", file=sys.stderr)
+        return 2
+    bad = []
+    for f in args.files:
+        text = Path(f).read_text()
+        names = stale(text, tables)
+        missing = [n for n in blocks(text) if n not in tables]
+        for n in missing:
+            print(f"{f}: block {n!r}: no input under {args.results}/ (left as it is)", file=sys.stderr)
+        if args.check:
+            bad += [f"{f}: {n}" for n in names]
+        elif names:
+            Path(f).write_text(update(text, tables))
+            print(f"{f}: rewrote {', '.join(names)}")
+    for b in bad:
+        print(f"stale: {b}", file=sys.stderr)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,9 @@
+"""Rule docs_tables: the README's and docs' result tables from this run (leadercells.reporting)."""
+from leadercells.io import atomic_write
+from leadercells.reporting import tables_markdown
+from wfutil import logged
+
+with logged(snakemake.log[0]):
+    text = tables_markdown("results")
+    print(text, flush=True)
+    atomic_write(snakemake.output.tables, lambda tmp: open(tmp, "w").write(text))
