@@ -227,8 +227,8 @@ def division_effects(before=(-0.02, 0.0, 0.0), after=(0.1, 0.0, 0.0)):
         m = before if lag < 0 else after
         for q in ("divergence_site", "divergence_cells"):
             e[("division", q, lag)] = m
-    e[("division", "dip_site", -15)] = (0.2, 0.1, 0.1)
-    e[("division", "dip_cells", -15)] = (0.2, 0.1, 0.1)
+    e[("division", "dip_site", -15)] = (0.2, 0.15, 0.1)     # events, random, matched controls
+    e[("division", "dip_cells", -15)] = (0.2, 0.15, 0.1)
     return e
 
 
@@ -265,7 +265,7 @@ def test_claim_9_reports_the_chance_of_a_dip_in_one_example():
     chance = v.evidence[v.evidence["part"].str.startswith("example_dip")]
     assert len(chance) == 6
     np.testing.assert_allclose(chance["estimate"], 0.2, atol=0.01)
-    np.testing.assert_allclose(chance["reference"], 0.1, atol=0.01)
+    np.testing.assert_allclose(chance["reference"], 0.1, atol=0.01)       # the matched controls
     assert "dip at every lag before" in row(v, 9)["detail"]
 
 
@@ -334,3 +334,18 @@ def test_sanity_and_scores():
     want = sum({C.REPRODUCED: 1.0, C.PARTLY: 0.5}.get(v, 0.0) for v in table["verdict"])
     assert scores.loc[0, "score"] == scores.loc[1, "score"] == want >= 5.0
     assert scores.loc[1, "knobs"] == "sector_frame=lab"
+
+
+def test_claim_5_not_significant_counts_strictly_only_when_powered():
+    subs = substrates_table({"leader_pct_border": {"9.4kPa": 4.0, "21kPa": 5.0, "33kPa": 4.0}}, sd=0.3)
+    calm = sweep("Fmax", [1600.0, 2000.0, 2500.0], [5.0, 5.1, 5.2], [2.4, 2.7, 3.1], sd=0.2)
+    noisy = sweep("Fmax", [1600.0, 2000.0, 2500.0], [5.0, 5.1, 5.2], [2.4, 2.7, 3.1], sd=3.0)
+    for fm, powered in ((calm, True), (noisy, False)):
+        ev = C.evaluate(inputs(substrates=subs, fmax=fm), claims=[5]).evidence.set_index(["part", "reading"])
+        strict = ev.loc[("not_significant", C.STRICT)]
+        assert ev.loc[("not_significant", C.WORDED), "holds"]
+        assert strict["reference"] == pytest.approx(1.0, abs=0.5)           # the substrate effect
+        assert bool(strict["holds"]) is powered, (strict["min_detectable"], strict["reference"])
+        # the detectable difference is the ANOVA row's of stats.csv
+        row = stats.anova_bonferroni(fm, "Fmax", "leader_pct_border").iloc[0]
+        assert strict["min_detectable"] == row["min_detectable"] and strict["p"] == row["p"]

@@ -241,3 +241,57 @@ def test_min_detectable_only_where_not_significant_and_at_the_corrected_alpha():
     d = TTestIndPower().solve_power(effect_size=None, nobs1=6, ratio=1, alpha=0.05 / 3, power=0.8)
     assert pw["min_detectable"][("9.4kPa", "33kPa")] == pytest.approx(d * pooled, rel=1e-9)
     assert np.isnan(out.iloc[0]["min_detectable"])                    # the ANOVA is significant
+
+
+def test_detectable_t_test_difference_has_80_percent_power_at_the_corrected_alpha():
+    """The power the claims rely on (a 'similar' pair, Bonferroni over 3 pairs): Monte Carlo."""
+    rng = np.random.default_rng(5)
+    n, trials, alpha = 6, 6000, 0.05 / 3
+    delta = st.detectable_ttest(n, n, 1.0, alpha)
+    a = rng.standard_normal((trials, n))
+    b = delta + rng.standard_normal((trials, n))
+    p = sps.ttest_ind(a, b, axis=1).pvalue
+    assert (p < alpha).mean() == pytest.approx(0.8, abs=0.02)
+
+
+def test_one_sample_known_answers_and_its_power():
+    v = np.array([0.6, 0.7, 0.8, 0.9, 0.75, 0.65])
+    out = st.one_sample(v, 0.5, alternative="greater")
+    assert out["p"] == pytest.approx(sps.ttest_1samp(v, 0.5, alternative="greater").pvalue)
+    assert (out["n"], out["df"]) == (6, 5) and out["mean"] == pytest.approx(v.mean())
+    assert np.isnan(st.one_sample(np.full(4, 0.7), 0.5)["p"])            # no spread: no t
+    assert "zero variance" in st.one_sample(np.full(4, 0.7), 0.5)["note"]
+    assert np.isnan(st.one_sample([1.0], 0.5)["p"])
+    rng = np.random.default_rng(2)
+    n, trials = 6, 6000
+    # one_sample's detectable shift of a one-sided test at alpha is the two-sided one at 2 alpha
+    shift = st.detectable_paired(n, 1.0, 0.1)
+    assert st.one_sample(np.array([0.1, -0.2, 0.3, 0.0, 0.4, -0.1]), 0.0, "greater", 0.05)[
+        "min_detectable"] == pytest.approx(shift * np.std([0.1, -0.2, 0.3, 0.0, 0.4, -0.1], ddof=1))
+    x = shift + rng.standard_normal((trials, n))
+    p = sps.ttest_1samp(x, 0.0, axis=1, alternative="greater").pvalue
+    assert (p < 0.05).mean() == pytest.approx(0.8, abs=0.02)
+
+
+def test_trend_slope_and_its_blocked_version():
+    x = np.repeat([1.0, 2.0, 3.0, 4.0], 5)
+    seed = np.tile(np.arange(5), 4)
+    rng = np.random.default_rng(0)
+    y = 2.0 * x + 10.0 * seed + 0.1 * rng.standard_normal(x.size)     # a large seed effect
+    df = pd.DataFrame({"x": x, "y": y, "seed": seed})
+    free = st.trend(df, "x", "y")
+    blocked = st.trend(df, "x", "y", block="seed")
+    import statsmodels.api as sm
+    fit = sm.OLS(y, sm.add_constant(x)).fit()
+    assert free["slope"] == pytest.approx(fit.params[1]) and free["p"] == pytest.approx(fit.pvalues[1])
+    assert blocked["slope"] == pytest.approx(2.0, abs=0.02) and blocked["p"] < 1e-10 < free["p"]
+    assert st.trend(df.assign(y=1.0), "x", "y")["slope"] == 0.0
+    assert np.isnan(st.trend(df.iloc[:2], "x", "y")["p"])
+
+
+def test_the_bootstrap_has_its_own_stream_per_label():
+    a = st.bootstrap_rng(0, "9.4kPa").integers(0, 2**32, 3)
+    assert (a == st.bootstrap_rng(0, "9.4kPa").integers(0, 2**32, 3)).all()
+    assert not (a == st.bootstrap_rng(0, "21kPa").integers(0, 2**32, 3)).all()
+    assert not (a == st.bootstrap_rng(1, "9.4kPa").integers(0, 2**32, 3)).all()
+    assert not (a == np.random.default_rng([0, 1]).integers(0, 2**32, 3)).all()   # the old stream

@@ -107,6 +107,19 @@ def test_dry_run_plans_an_added_experiment_without_code_change(tmp_path):
     assert "results/beta_21kPa/runs/21kPa_beta-30_seed5.nc" in out
 
 
+def test_a_claim_whose_experiment_is_missing_is_still_planned(tmp_path):
+    """Without the fcable_sweep experiment the claims are still decided (claim 6 says why it is
+    not testable) instead of the claims target being dropped."""
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    del cfg["experiments"]["fcable_sweep"]
+    result = snakemake(workdir(tmp_path, cfg), "-n", "--cores", "2")
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout + result.stderr
+    assert planned_jobs(out)["claims"] == 1
+    claims = out[out.index("rule claims:"):].split("\n\n", 1)[0]
+    assert "results/fmax_sweep/summary.csv" in claims and "fcable_sweep" not in claims
+
+
 def test_unknown_experiment_key_stops_before_any_job(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"experiments": {"fmax_sweep": {"sedes": 3}}}))
@@ -135,7 +148,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
     work = workdir(tmp_path, cfg)
     # 300 s: the event analysis, Figs 5-8 and the three videos add 8 jobs (about 190 s in all on
     # a loaded 2-core machine, 170 s was the limit before them)
-    result = snakemake(work, "--cores", "2", timeout=300)
+    result = snakemake(work, "--cores", "2", timeout=900)   # about 5 min on a shared 2-core machine
     log = result.stdout + result.stderr
     assert result.returncode == 0, log[-5000:]
 
@@ -203,7 +216,8 @@ def test_tiny_workflow_end_to_end(tmp_path):
     # The event analyses of the substrate runs (docs/events.md).
     import xarray as xr
 
-    from leadercells.measure.events import EVENT_TABLE_COLUMNS, ONSET_COLUMNS, DIVISION_COLUMNS
+    from leadercells.measure.events import (DIVISION_COLUMNS, EVENT_TABLE_COLUMNS, ONSET_COLUMNS,
+                                            PER_RUN_COLUMNS, QUANTITY_COLUMNS, event_table)
 
     onsets = pd.read_csv(work / "results" / "events" / "leader_onsets.csv")
     divisions = pd.read_csv(work / "results" / "events" / "divisions.csv")
@@ -212,8 +226,31 @@ def test_tiny_workflow_end_to_end(tmp_path):
     assert set(onsets["origin"]) <= {"border", "interior"}
     table = pd.read_csv(figures / "events.csv")
     assert list(table.columns) == EVENT_TABLE_COLUMNS
-    assert set(table["quantity"]) == {"order_100um", "order_edge", "order_interior", "density_behind",
-                                      "divergence_site", "divergence_ring"}
+    assert set(table["quantity"]) == set(QUANTITY_COLUMNS) and set(table["controls"]) == {"control", "matched"}
+    per_run = pd.read_csv(work / "results" / "events" / "per_run.csv")
+    assert list(per_run.columns) == PER_RUN_COLUMNS and per_run["run"].nunique() == 6
+    # events.csv is the per-run table's bootstrap (the claims recompute it from per_run.csv)
+    ev = cfg["analysis"]["events"]
+    again = event_table(per_run, ev["bootstrap"], ev["seed"])
+    pd.testing.assert_frame_equal(again, table, check_dtype=False)
+    samples = pd.read_csv(work / "results" / "events" / "samples.csv.gz")
+    assert set(samples["group"]) == {"event", "control", "matched"}
+    regions = pd.read_csv(work / "results" / "events" / "order_regions.csv")
+    assert len(regions) == 6 and regions["n_frames"].min() >= 1
+
+    # the claims: both readings, every claim, the CRN sweep (fcable) read with its blocked stats
+    from leadercells.measure.claims import CLAIM_COLUMNS, EVIDENCE_COLUMNS
+    claims = pd.read_csv(work / "results" / "reproduction" / "claims.csv")
+    evidence = pd.read_csv(work / "results" / "reproduction" / "evidence.csv", keep_default_na=False,
+                           na_values=[""])
+    assert list(claims.columns) == CLAIM_COLUMNS and list(claims["claim"]) == list(range(1, 12))
+    assert list(evidence.columns) == EVIDENCE_COLUMNS
+    stats6 = pd.read_csv(work / "results" / "fcable_sweep" / "stats.csv")
+    row6 = evidence[(evidence["claim"] == 6) & (evidence["test"] == "anova")]
+    if len(row6):
+        assert row6["p"].iloc[0] == stats6[(stats6["measurement"] == "leader_pct_border")
+                                           & (stats6["test"] == "anova")]["p"].iloc[0]
+    assert "## claims" in (work / "results" / "reproduction" / "tables.md").read_text()
     with xr.open_dataset(work / "results" / "events" / "maps.nc") as maps:
         assert maps["order"].dims == ("event", "substrate", "lag", "group", "v", "u")
         assert list(maps["lag"].values) == [-120, -60, -30, -15, 0, 5]
