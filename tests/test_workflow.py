@@ -90,7 +90,8 @@ def test_dry_run_plans_every_default_job(tmp_path):
     assert jobs["simulate_0_5"] == simulate_jobs(jobs) == 22  # points: 3 substrates, 10 Fmax, 9 Fcable
     for rule in ("summary", "stats", "boxplot"):
         assert jobs[rule] == 3, rule
-    for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "fig5", "events", "all"):
+    for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "fig5", "events", "claims",
+                 "docs_tables", "all"):
         assert jobs[rule] == 1, rule
     assert jobs["event_map_figure"] == 3  # figs 6-8
     assert jobs["video"] == 3  # videos: video1-video3
@@ -110,6 +111,19 @@ def test_dry_run_plans_an_added_experiment_without_code_change(tmp_path):
     for f in ("summary.csv", "stats.csv", "boxplot.png"):
         assert f"results/beta_21kPa/{f}" in out
     assert "results/beta_21kPa/runs/21kPa_beta-30_seed5.nc" in out
+
+
+def test_a_claim_whose_experiment_is_missing_is_still_planned(tmp_path):
+    """Without the fcable_sweep experiment the claims are still decided (claim 6 says why it is
+    not testable) instead of the claims target being dropped."""
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    del cfg["experiments"]["fcable_sweep"]
+    result = snakemake(workdir(tmp_path, cfg), "-n", "--cores", "2")
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout + result.stderr
+    assert planned_jobs(out)["claims"] == 1
+    claims = out[out.index("rule claims:"):].split("\n\n", 1)[0]
+    assert "results/fmax_sweep/summary.csv" in claims and "fcable_sweep" not in claims
 
 
 def test_unknown_experiment_key_stops_before_any_job(tmp_path):
@@ -140,7 +154,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
     work = workdir(tmp_path, cfg)
     # 300 s: the event analysis, Figs 5-8 and the three videos add 8 jobs (about 190 s in all on
     # a loaded 2-core machine, 170 s was the limit before them)
-    result = snakemake(work, "--cores", "2", timeout=300)
+    result = snakemake(work, "--cores", "2", timeout=900)   # about 5 min on a shared 2-core machine
     log = result.stdout + result.stderr
     assert result.returncode == 0, log[-5000:]
 
@@ -210,7 +224,8 @@ def test_tiny_workflow_end_to_end(tmp_path):
     # The event analyses of the substrate runs (docs/events.md).
     import xarray as xr
 
-    from leadercells.measure.events import EVENT_TABLE_COLUMNS, ONSET_COLUMNS, DIVISION_COLUMNS
+    from leadercells.measure.events import (DIVISION_COLUMNS, EVENT_TABLE_COLUMNS, ONSET_COLUMNS,
+                                            PER_RUN_COLUMNS, QUANTITY_COLUMNS, event_table)
 
     onsets = pd.read_csv(work / "results" / "events" / "leader_onsets.csv")
     divisions = pd.read_csv(work / "results" / "events" / "divisions.csv")
@@ -219,8 +234,31 @@ def test_tiny_workflow_end_to_end(tmp_path):
     assert set(onsets["origin"]) <= {"border", "interior"}
     table = pd.read_csv(figures / "events.csv")
     assert list(table.columns) == EVENT_TABLE_COLUMNS
-    assert set(table["quantity"]) == {"order_100um", "order_edge", "order_interior", "density_behind",
-                                      "divergence_site", "divergence_ring"}
+    assert set(table["quantity"]) == set(QUANTITY_COLUMNS) and set(table["controls"]) == {"control", "matched"}
+    per_run = pd.read_csv(work / "results" / "events" / "per_run.csv")
+    assert list(per_run.columns) == PER_RUN_COLUMNS and per_run["run"].nunique() == 6
+    # events.csv is the per-run table's bootstrap (the claims recompute it from per_run.csv)
+    ev = cfg["analysis"]["events"]
+    again = event_table(per_run, ev["bootstrap"], ev["seed"])
+    pd.testing.assert_frame_equal(again, table, check_dtype=False)
+    samples = pd.read_csv(work / "results" / "events" / "samples.csv.gz")
+    assert set(samples["group"]) == {"event", "control", "matched"}
+    regions = pd.read_csv(work / "results" / "events" / "order_regions.csv")
+    assert len(regions) == 6 and regions["n_frames"].min() >= 1
+
+    # the claims: both readings, every claim, the CRN sweep (fcable) read with its blocked stats
+    from leadercells.measure.claims import CLAIM_COLUMNS, EVIDENCE_COLUMNS
+    claims = pd.read_csv(work / "results" / "reproduction" / "claims.csv")
+    evidence = pd.read_csv(work / "results" / "reproduction" / "evidence.csv", keep_default_na=False,
+                           na_values=[""])
+    assert list(claims.columns) == CLAIM_COLUMNS and list(claims["claim"]) == list(range(1, 12))
+    assert list(evidence.columns) == EVIDENCE_COLUMNS
+    stats6 = pd.read_csv(work / "results" / "fcable_sweep" / "stats.csv")
+    row6 = evidence[(evidence["claim"] == 6) & (evidence["test"] == "anova")]
+    if len(row6):
+        assert row6["p"].iloc[0] == stats6[(stats6["measurement"] == "leader_pct_border")
+                                           & (stats6["test"] == "anova")]["p"].iloc[0]
+    assert "## claims" in (work / "results" / "reproduction" / "tables.md").read_text()
     with xr.open_dataset(work / "results" / "events" / "maps.nc") as maps:
         assert maps["order"].dims == ("event", "substrate", "lag", "group", "v", "u")
         assert list(maps["lag"].values) == [-120, -60, -30, -15, 0, 5]
@@ -277,7 +315,13 @@ def test_slurm_profile_plans_the_default_run_with_each_rules_resources(tmp_path)
     assert result.returncode == 0, out[-3000:]
     assert "profiles/slurm" in out
     counts = planned_jobs(out)
-    assert counts.pop("total") == 66 and counts["simulate_0_5"] == 22
+    # the same plan as the default executor's, whatever the rules add up to (no stale total)
+    local = planned_jobs(snakemake(workdir(tmp_path / "local"), "-n", "--cores", "2").stdout)
+    assert counts == local and counts.pop("total") == sum(counts.values())
+    # one simulate job per grid point of the default experiments (all its seeds in one process)
+    assert counts["simulate_0_5"] == simulate_jobs(counts) == len({
+        (r.experiment, r.name.rsplit("_seed", 1)[0]) for r in expand_experiments(yaml.safe_load(
+            (ROOT / "config" / "config.yaml").read_text()))})
     assert yaml.safe_load((profile / "config.yaml").read_text())["executor"] == "slurm"
     # the budgets docs/workflow.md derives from the measured costs: (runtime min, mem_mb)
     measured = {"simulate_0_5": (10, 1000), "numerics_pathwise": (10, 1000),

@@ -16,7 +16,8 @@ Every (choice, scene) pair is an ordinary experiment named `variants/{choice}/{s
 (`leadercells.experiments.variant_blocks`): the scene's `set:` merged with the choice's overrides,
 fanned out over substrate x grid x seed, simulated and measured by the experiments' own rules into
 `results/variants/{choice}/{scene}/runs/*.nc` and `.../summary.csv`. The scores
-(`leadercells.measure.claims`) go to `results/variants/scores.csv`.
+(`leadercells.variant_scores`, on the claims of `leadercells.measure.claims`) go to
+`results/variants/scores.csv`.
 
 This module only reads the config (like `leadercells.experiments`).
 """
@@ -25,8 +26,9 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from .experiments import _SAFE, validate_experiments, variant_blocks, variant_experiment
+from .experiments import _SAFE, variant_blocks, variant_experiment
 from .params import ConfigError
+from .validation import validate_experiments
 
 __all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",
            "variant_experiments", "validate_variants"]

@@ -129,6 +129,8 @@ rule numerics_speed_accuracy:
         pdf="results/figures/speed_accuracy.pdf",
     params:
         figure="speed_accuracy",
+        # the resolution band of the ensemble, at the study's own level
+        kwargs={"significance": config.get("numerics", {}).get("statistical", {}).get("significance", 0.05)},
     log:
         "results/logs/numerics/speed_accuracy.log",
     threads: 1
@@ -152,6 +154,7 @@ rule numerics_stability:
         pdf="results/figures/stability.pdf",
     params:
         figure="stability",
+        kwargs={},
     log:
         "results/logs/numerics/stability.log",
     threads: 1

@@ -353,6 +353,9 @@ def validate_numerics(config: Mapping) -> Plan:
     (the noise grid), the window a whole multiple of every dt; the statistical hours and
     analysis.measure_time are whole multiples of each statistical dt; every setting resolves.
     """
+    from .timestep import timestep_plan
+
+    timestep_plan(config)                        # the time-step check's block, if any
     plan = study_plan(config)
     subs = config.get("substrates") or {}
     for s in plan.substrates + [plan.stat_substrate]:

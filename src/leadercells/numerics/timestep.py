@@ -159,7 +159,7 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
         values.update(morphology_of_run(ds, t, analysis))
         rows.append({"setting": setting, "substrate": substrate, "seed": seed,
                      "dt": p.dt, "dt_label": dt_label(p.dt), "wall_time_s": ds.attrs["wall_time_s"],
-                     "steps": int(ds.attrs["n_steps"]), **values})
+                     "steps": int(ds.attrs["steps"]), **values})
     return pd.DataFrame(rows)
 
 
