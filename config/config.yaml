@@ -93,14 +93,16 @@ experiments:
     seeds: 6
     hours: 16.0
     record: snapshots
-    set: {Fcable: 800.0}
+    # dt 2.5 min with the 5-min border and 20-min density refresh: the time-step check
+    # (snakemake --cores 2 timestep) found every 16 h observable unchanged (docs/numerics.md)
+    set: {Fcable: 800.0, dt: 1/24, border_interval: 2, density_interval: 8}
     grid: {Fmax: [1600.0, 1700.0, 1800.0, 1900.0, 2000.0, 2100.0, 2200.0, 2300.0, 2400.0, 2500.0]}
   fcable_sweep:
     substrate: 33kPa
     seeds: 6
     hours: 16.0
     record: snapshots
-    set: {Fmax: 1900.0}
+    set: {Fmax: 1900.0, dt: 1/24, border_interval: 2, density_interval: 8}   # as fmax_sweep
     grid: {Fcable: [100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0, 900.0]}
 
 # The variant study (docs/reproduction.md): every open choice of the model run through the same
@@ -111,6 +113,7 @@ variants:
   seeds: 3                     # from the search range of seed_ranges: (10000-10002), held out from the claims table's 0-5
   hours: 16.0
   record: snapshots
+  set: {dt: 1/24, border_interval: 2, density_interval: 8}   # the sweeps' time step (docs/numerics.md)
   scenes:
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
     fmax: {substrate: 33kPa, set: {Fcable: 800.0}, grid: {Fmax: [1600.0, 2500.0]}}
@@ -177,7 +180,7 @@ sensitivity:
   design_seed: 0               # of the Morris design and the bootstrap
   bootstrap: 1000              # resamples of the trajectories for the interval of mu_star
   confidence: 0.95
-  set: {}                      # model overrides of every run (e.g. dt, integrator)
+  set: {}                      # dt stays 1 min: the screen's corners (Fmax x2, alpha x0.5) lie beyond what the time-step check tested
   observables: [leader_pct_border, normalised_area, radial_velocity, piv_velocity, n_cells,
                 n_fingers, off_sheet_pct, psi6, facet]
   ranges:
@@ -213,7 +216,7 @@ calibration:
   sampler_seed: 0
   storage: results/calibration/study.journal   # optuna journal file (or a database URL)
   study_name: calibration
-  set: {}                      # model overrides of every run (e.g. dt, integrator)
+  set: {dt: 1/24, border_interval: 2, density_interval: 8}   # the sweeps' time step (docs/numerics.md)
   scenes:                      # the calibrated values stand below a scene's set and grid
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
     fmax: {substrate: 33kPa, grid: {Fmax: [1600.0, 2500.0]}}

@@ -57,7 +57,8 @@ def test_default_config_expands_to_132_runs(config):
 def test_names_and_paths_say_their_parameters(config):
     run = find_run(config, "fmax_sweep", "33kPa_Fmax-2100_seed3")
     assert (run.substrate, run.seed, run.grid) == ("33kPa", 3, {"Fmax": 2100.0})
-    assert run.overrides == {"Fcable": 800.0, "Fmax": 2100.0}  # set: merged with grid
+    assert run.overrides == {"Fcable": 800.0, "dt": "1/24", "border_interval": 2, "density_interval": 8,
+                             "Fmax": 2100.0}  # set: merged with grid
     assert run.path == "results/fmax_sweep/runs/33kPa_Fmax-2100_seed3.nc"
     assert (run.hours, run.record) == (16.0, "snapshots")
 

@@ -29,9 +29,9 @@ def test_pairs_are_experiments(config):
     r = find_run(config, "variants/cable_inward/fmax", runs[-1].name)
     assert r == runs[-1]
     assert run_meta(r, config)["Fmax"] == 2500.0
-    # the default choice runs the config as it is
+    # the default choice runs the config as it is, with the study's own set: (its time step)
     d = experiment_runs(config, variant_experiment("default", "substrates"))
-    assert all(r.overrides == {} for r in d) and len(d) == 3 * study["seeds"]
+    assert all(r.overrides == dict(study.get("set") or {}) for r in d) and len(d) == 3 * study["seeds"]
 
 
 def test_default_config_validates(config):

@@ -435,8 +435,10 @@ def timestep_figure(verdicts, plan, out_png, out_pdf=None) -> list[str]:
         axes[0].set_yticklabels(obs)
         axes[0].invert_yaxis()
         n = int(v["n"].max())
-        axes[-1].legend(loc="lower right", fontsize=7, frameon=False,
-                        title=f"n = {n} runs per arm", title_fontsize=7)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncol=len(subs), fontsize=8,
+                   frameon=False, title=f"substrate; n = {n} runs per arm and substrate",
+                   title_fontsize=8)
         fig.suptitle(f"Time-step check at 16 h: bars = smallest difference detectable at 80 % "
                      f"power, alpha {plan.alpha:g} / {len(obs) * len(subs)}; x = rejected")
         return style.save_figure(fig, out_png, out_pdf)
