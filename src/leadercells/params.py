@@ -7,7 +7,9 @@ was given, raised before any simulation work starts. Units: um, h.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
 import json
 import math
 import re
@@ -224,7 +226,12 @@ def _yaml_mapping(text: str, name: str) -> Any:
 
 
 def default_config() -> dict:
-    """The packaged default config (a fresh dict on every call)."""
+    """The packaged default config (a fresh dict on every call; the file is parsed once)."""
+    return copy.deepcopy(_packaged_config())
+
+
+@functools.lru_cache(maxsize=1)
+def _packaged_config() -> dict:
     text = resources.files("leadercells").joinpath("data", "config.yaml").read_text()
     return _yaml_mapping(text, DEFAULT_CONFIG)
 
