@@ -92,6 +92,7 @@ class NeighbourList:
     rebuilds: int = 0
     tree: object = None
     stale: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.intp))
+    built_size: int = 0
 
     @property
     def local_pairs(self) -> np.ndarray:
@@ -115,7 +116,8 @@ class NeighbourList:
             np.empty((0, 2), dtype=np.intp)
         buffer = np.empty((len(pairs) + len(pairs) // 8 + 64, 2), dtype=np.intp, order="F")
         np.take(rank, pairs, out=buffer[:len(pairs)], mode="clip")
-        return cls(buffer, len(pairs), x.copy(), order, rank, rebuilds, tree)
+        return cls(buffer, len(pairs), x.copy(), order, rank, rebuilds, tree,
+                   built_size=len(pairs))
 
     def append(self, more: np.ndarray, x_built: np.ndarray, stale: np.ndarray) -> "NeighbourList":
         """The list with pairs `more` (M, 2) of cell indices added, at build positions x_built
@@ -131,7 +133,8 @@ class NeighbourList:
             buffer = np.empty((2 * need, 2), dtype=np.intp, order="F")
             buffer[:self.size] = self.local_pairs
         buffer[self.size:need] = rank[more]
-        return NeighbourList(buffer, need, x_built, order, rank, self.rebuilds, self.tree, stale)
+        return NeighbourList(buffer, need, x_built, order, rank, self.rebuilds, self.tree, stale,
+                             self.built_size)
 
 
 def symmetrise(nb: np.ndarray) -> np.ndarray:
@@ -226,15 +229,7 @@ def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = Non
             r = np.hypot(*(x[e[:, 0]] - x[e[:, 1]]).T)
             e = e[r < p.r_cut]
         return Neighbourhood.from_edges(e[:, 0], e[:, 1], n), None, None
-    skin = p.neighbour_skin
-    if cache is None or len(cache.x_built) != n or skin <= 0:
-        drift2 = np.inf
-    else:
-        d = x - cache.x_built
-        drift2 = np.max(d[:, 0] ** 2 + d[:, 1] ** 2, initial=0.0)
-    if not drift2 <= 0.25 * skin * skin:                  # moved more than skin/2 (or NaN)
-        rebuilds = 0 if cache is None else cache.rebuilds
-        cache = NeighbourList.build(x, p.r_cut + skin, rebuilds + 1)
+    cache = _verlet(x, p, cache)
     order = cache.order
     local_cs = None if frame_cs is None else (frame_cs[0][order], frame_cs[1][order])
     local, slot_pair = sector_search(x[order], p.r_cut, cache.local_pairs, frame_cs=local_cs)
@@ -244,6 +239,32 @@ def neighbour_search(x: np.ndarray, p: Params, cache: NeighbourList | None = Non
     if not p.symmetric:
         return Neighbourhood.from_padded(sectors), cache, sectors
     return union_edges(cache.local_pairs, slot_pair, n, order), cache, sectors
+
+
+#: Re-query the cells that moved more than skin/2 instead of rebuilding the whole list while the
+#: cells re-queried since the rebuild are at most this share of all cells (and the pairs added
+#: at most half the list): at 10^5 cells the border cells move fast and the rest slowly.
+REQUERY_SHARE = 0.05
+
+
+def _verlet(x: np.ndarray, p: Params, cache: NeighbourList | None) -> NeighbourList:
+    """A Verlet list valid at positions x: the cache as it is, with its fast movers re-queried
+    (`requery`), or rebuilt."""
+    n, skin = len(x), p.neighbour_skin
+    rebuilds = 0 if cache is None else cache.rebuilds
+    if cache is None or len(cache.x_built) != n or skin <= 0:
+        return NeighbourList.build(x, p.r_cut + skin, rebuilds + 1)
+    d = x - cache.x_built
+    drift2 = d[:, 0] ** 2
+    drift2 += d[:, 1] ** 2
+    limit = 0.25 * skin * skin                      # moved more than skin/2 (or NaN: rebuild)
+    if np.max(drift2, initial=0.0) <= limit:
+        return cache
+    moved = np.flatnonzero(~(drift2 <= limit))
+    if (len(moved) + len(cache.stale) > REQUERY_SHARE * n or cache.size > 1.5 * cache.built_size
+            or not np.isfinite(drift2[moved]).all()):
+        return NeighbourList.build(x, p.r_cut + skin, rebuilds + 1)
+    return requery(cache, x, moved, p.r_cut + skin)
 
 
 def union_edges(pairs: np.ndarray, slot_pair: np.ndarray, n: int,
@@ -285,29 +306,56 @@ def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.
                         n_before: int, radius: float) -> NeighbourList | None:
     """Keep a Verlet list valid after `division.divide` (daughter A at index m, B appended).
 
-    Both daughters get their birth position as build position; their pairs are found by querying
-    the stored tree of build positions within `radius` (r_cut + skin), and directly against every
-    cell the tree misses or holds at an old place (this and earlier divisions' daughters since
-    the rebuild, `NeighbourList.stale`), so the Verlet guarantee holds without a rebuild.
-    x: (N, 2) positions after division.
+    Both daughters are re-queried (`requery`) at their birth positions. x: (N, 2) positions
+    after division.
     """
     if cache is None or len(mothers) == 0:
         return cache
     new = np.concatenate([mothers, n_before + np.arange(len(mothers))])
-    x_built = np.concatenate([cache.x_built, x[n_before:]])
-    x_built[mothers] = x[mothers]
-    # extra or duplicate candidate pairs are harmless (the sector search filters by distance), so
-    # the mothers' old pairs stay and only the pairs the new positions need are added
-    hits = cache.tree.query_ball_point(x_built[new], radius, return_sorted=False)
+    return requery(cache, x, new, radius)
+
+
+def requery(cache: NeighbourList, x: np.ndarray, cells: np.ndarray,
+            radius: float) -> NeighbourList:
+    """The Verlet list kept valid for `cells` (S,) at their current positions x (N, 2) um.
+
+    Each cell of `cells` gets its current position as its build position; its pairs within
+    `radius` (r_cut + skin) are found in the stored tree (the positions of the last rebuild) and
+    directly among every cell the tree holds at an outdated place or misses (`stale`: cells
+    re-queried since the rebuild, this time's included). The guarantee: a pair closer than r_cut
+    is a candidate while every cell lies within skin/2 of its build position - for two cells
+    never re-queried by the rebuild's pairs, for a re-queried one by its own query against the
+    tree (the other not re-queried) or against the stale cells (the later of the two queries).
+    Extra or duplicate candidate pairs are harmless (the search filters by distance), so a
+    cell's old pairs stay. Cells beyond the list's build positions (daughters) are appended.
+    """
+    x_built = cache.x_built
+    if len(x) > len(x_built):
+        x_built = np.concatenate([x_built, x[len(x_built):]])
+    else:
+        x_built = x_built.copy()
+    x_built[cells] = x[cells]
+    hits = cache.tree.query_ball_point(x_built[cells], radius, return_sorted=False)
     lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
     other = np.fromiter((j for h in hits for j in h), dtype=np.intp, count=int(lens.sum()))
-    mine = np.repeat(new, lens)
-    ok = mine != other                               # the tree still holds a mother's old place
-    stale = np.union1d(cache.stale, new)
-    d = x_built[new][:, None, :] - x_built[stale][None, :, :]      # (2k, S), S: a few per step
-    i, j = np.nonzero((d ** 2).sum(axis=2) < radius * radius)
-    i, j = new[i], stale[j]
+    mine = np.repeat(cells, lens)
+    ok = mine != other                               # the tree holds a cell's own old place
+    stale = np.union1d(cache.stale, cells)
+    i, j = _close_pairs(x_built, cells, stale, radius)
     keep = i != j
     more = np.concatenate([np.stack([mine[ok], other[ok]], axis=1),
                            np.stack([i[keep], j[keep]], axis=1)])
     return cache.append(more, x_built, stale)
+
+
+def _close_pairs(xy: np.ndarray, a: np.ndarray, b: np.ndarray, radius: float):
+    """(i, j) with i in a, j in b and |xy[i] - xy[j]| < radius: by broadcasting when a x b is
+    small, else through a k-d tree of b."""
+    if len(a) * len(b) <= 65536:
+        d = xy[a][:, None, :] - xy[b][None, :, :]
+        i, j = np.nonzero((d ** 2).sum(axis=2) < radius * radius)
+        return a[i], b[j]
+    hits = cKDTree(xy[b]).query_ball_point(xy[a], np.nextafter(radius, 0.0), return_sorted=False)
+    lens = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
+    j = np.fromiter((k for h in hits for k in h), dtype=np.intp, count=int(lens.sum()))
+    return np.repeat(a, lens), b[j]
