@@ -89,3 +89,14 @@ def brute_sector_neighbours(xy, r_cut):
             if r < best[i, s]:
                 best[i, s], out[i, s] = r, j
     return out
+
+
+#: The tests that run a workflow end to end (each a few minutes of Snakemake jobs): collected
+#: first, so that under pytest-xdist (pyproject's addopts: -n 2) each starts on a worker while the
+#: other worker runs the many short tests, and the suite ends when the longest part does.
+LONG_TESTS = ("test_tiny_workflow_end_to_end", "test_sensitivity_and_calibrate_end_to_end",
+              "test_tiny_numerics_study_end_to_end")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    items.sort(key=lambda item: item.originalname not in LONG_TESTS)

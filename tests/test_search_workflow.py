@@ -61,7 +61,9 @@ def test_sensitivity_and_calibrate_end_to_end(tmp_path):
     # the overlay runs with the default pipeline: it plans the same jobs with the new values
     plan = snakemake(work, "-n", "--cores", "2", "--configfile", str(res / "calibration" / "best.yaml"))
     assert plan.returncode == 0, plan.stderr[-3000:]
-    assert planned_jobs(plan.stdout + plan.stderr)["simulate"] == 14
+    jobs = planned_jobs(plan.stdout + plan.stderr)
+    # one simulate job per grid point (rules simulate_<first>_<last>, every seed of a point)
+    assert sum(v for k, v in jobs.items() if k.startswith("simulate_")) == 14 // 2
 
 
 
@@ -86,6 +88,9 @@ def test_the_search_targets_plan(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     jobs = planned_jobs(result.stdout + result.stderr)
     assert jobs["sensitivity_chunk"] == 8 and jobs["calibration_worker"] == 1
-    assert jobs["simulate"] == (3 + 2 + 2) * 3 + 3     # every parent scene, 3 seeds; the default frames
+    # one simulate job per grid point: every parent scene's 7 points (3 seeds each), and the
+    # default choice's 3 substrate points whose frames the parent's figure sets beside it
+    assert jobs["simulate_10000_10002"] == (3 + 2 + 2) + 3
+    assert not [k for k in jobs if k.startswith("simulate_") and k != "simulate_10000_10002"]
     out = result.stdout + result.stderr
     assert "results/variants/parent/substrates/runs/21kPa_seed10000.nc" in out

@@ -149,8 +149,13 @@ def _is_png(path: Path) -> bool:
 
 
 def test_tiny_workflow_end_to_end(tmp_path):
-    """The real workflow (simulator, measurements, statistics, figures) on a tiny config."""
+    """The real workflow (simulator, measurements, statistics, figures) on a tiny config.
+
+    Without the numerics study (tests/test_numerics.py runs it end to end on the same tiny
+    config) and with one of the three videos (the same rule): each job costs seconds."""
     cfg = tiny_config()
+    del cfg["numerics"]
+    cfg["videos"] = {"video1": cfg["videos"]["video1"]}
     work = workdir(tmp_path, cfg)
     # 300 s: the event analysis, Figs 5-8 and the three videos add 8 jobs (about 190 s in all on
     # a loaded 2-core machine, 170 s was the limit before them)

@@ -15,9 +15,7 @@ import pandas as pd
 from .measure.claims import (NOT_TESTABLE, PARTLY, REPRODUCED, SUBSTRATES, ClaimInputs,
                              evaluate)
 
-#: the sanity limits' defaults (config variants.score overrides them)
-SANITY_DEFAULTS = {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.10,
-                   "max_facet": 0.06, "area_range": [1.3, 3.5]}
+from .variants import SANITY_DEFAULTS  # noqa: E402 (the sanity limits' defaults)
 VARIANT_CLAIMS = (1, 2, 3, 4, 5, 6, 11)
 SANITY_CHECKS = ("sane_fingers", "sane_cohesion", "sane_lattice", "sane_area")
 

@@ -40,6 +40,11 @@ REQUIRED_SCENES = ("substrates", "fmax", "fcable")
 SCORE_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range", "alpha")
 
 
+#: The sanity limits' defaults of the scores (config variants.score overrides them;
+#: `variant_scores.sanity`).
+SANITY_DEFAULTS = {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.10,
+                   "max_facet": 0.06, "area_range": [1.3, 3.5]}
+
 def variant_names(config: Mapping) -> list[str]:
     """The choices of the study, in config order ([] without a `variants:` block)."""
     return list((config.get("variants") or {}).get("choices") or {})

@@ -10,7 +10,7 @@ from leadercells.experiments import (
     stats_block,
     variant_experiment,
 )
-from leadercells.variant_scores import SANITY_DEFAULTS
+from leadercells.variants import SANITY_DEFAULTS
 from leadercells.search.calibration import fingerprint as calibration_fingerprint
 from leadercells.search.calibration import scene_substrates as calibration_substrates
 from leadercells.seeds import study_seeds

@@ -127,7 +127,7 @@ properties:
           type: [object, "null"]
           additionalProperties: {$ref: "#/$defs/level"}
       score:
-        description: "sanity limits of the scores (leadercells.measure.claims.SANITY_DEFAULTS)"
+        description: "sanity limits of the scores (leadercells.variants.SANITY_DEFAULTS)"
         type: object
         additionalProperties: false
         properties:

@@ -28,12 +28,7 @@ from ..geometry import delaunay_edges, polygon_area
 from ..params import ConfigError
 from .observables import border_polygon, frame
 
-#: The summary columns of `morphology_of_run`, in order.
-MORPHOLOGY = ("n_fingers", "finger_mean_depth", "leader_finger_pct", "facet", "psi6",
-              "off_sheet_pct", "border_spacing")
-#: The columns the sweep statistics test (finger depth and leaders on fingers are undefined in
-#: runs without fingers or leaders).
-TESTED = ("n_fingers", "facet", "psi6", "off_sheet_pct", "border_spacing")
+from .columns import MORPHOLOGY, TESTED  # noqa: E402, F401 (the names, re-exported here)
 #: Defaults of the analysis keys this module reads (config analysis: block).
 DEFAULTS = {"finger_depth": 20.0, "finger_window": 150.0, "finger_min_cells": 2,
             "contact_distance": 35.0}

@@ -216,10 +216,7 @@ def piv_velocity(xy0, xy1, ids0, ids1, dt_h: float, grid: float = 16.0,
 # One run
 # --------------------------------------------------------------------------------------------------
 
-# The section-9 measurements that the statistics test (the other keys of `measure_run` are
-# bookkeeping: the frame used, areas, band and PIV sample sizes).
-MEASUREMENTS = ("leader_pct_border", "leader_pct_all", "normalised_area", "radial_velocity",
-                "piv_velocity", "n_cells", "n_detached", "detached_pct")
+from .columns import MEASUREMENTS  # noqa: E402 (the names, re-exported here)
 
 
 def measure_run(ds, t: float = 16.0, band: tuple[float, float] = (50.0, 100.0),

@@ -51,16 +51,43 @@ bound from `stability`; they are re-exported here. `runners` and `cost` sit at t
 Units: um, h.
 """
 
-from .errors import (observed_order, pareto_front, pathwise_error, pathwise_error_stats,
-                     statistical_error)
 from .plan import (MEASUREMENTS, SCHEMES, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
                    job_fingerprint, parse_dt, refresh_steps, stat_frames, stat_stream,
-                   study_plan, validate_numerics)
-from .stability import (amplification, check_time_step, failure_info, growth_factor,
-                        linear_bound, linear_growth, linear_rates, stability_bound,
-                        stiffest_rate, velocity_operator)
-from .tables import (build_tables, orders_table, settings_table, stability_summary,
-                     with_statistical_errors)
+                   study_plan, validate_numerics)  # light: the config only
+
+# The rest on first use (PEP 562): `stability` loads the simulator's model, `tables` pandas; the
+# workflow reads the plan at parse time and should not pay for them.
+_LAZY = {
+    "observed_order": "errors",
+    "pareto_front": "errors",
+    "pathwise_error": "errors",
+    "pathwise_error_stats": "errors",
+    "statistical_error": "errors",
+    "amplification": "stability",
+    "check_time_step": "stability",
+    "failure_info": "stability",
+    "growth_factor": "stability",
+    "linear_bound": "stability",
+    "linear_growth": "stability",
+    "linear_rates": "stability",
+    "stability_bound": "stability",
+    "stiffest_rate": "stability",
+    "velocity_operator": "stability",
+    "build_tables": "tables",
+    "orders_table": "tables",
+    "settings_table": "tables",
+    "stability_summary": "tables",
+    "with_statistical_errors": "tables",
+}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "MEASUREMENTS", "SCHEMES", "SHORTCUT_KEYS", "Plan", "Setting", "StatJob", "amplification",

@@ -27,13 +27,15 @@ from __future__ import annotations
 
 import zlib
 from dataclasses import dataclass, field
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
-import pandas as pd
 
 from ..params import ConfigError, parse_number, resolve_params
 from .plan import dt_label
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: What is compared: the measurements of summary.csv with a value in every run.
 OBSERVABLES = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
@@ -141,6 +143,8 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
                      chunk: int) -> pd.DataFrame:
     """The summary row (observables at analysis.measure_time) of each run of one job, plus its
     labels and the loop's wall time: one simulation after another, in this process."""
+    import pandas as pd
+
     from ..measure.morphology import morphology_of_run
     from ..measure.observables import measure_run
     from ..simulate import simulate
@@ -169,6 +173,8 @@ def timestep_verdicts(runs: pd.DataFrame, plan: TimestepPlan) -> pd.DataFrame:
     sd_pooled, diff_sd (difference in pooled sds), p, alpha_corrected, min_detectable,
     detectable_sd, rejects, powered, verdict, cost_ratio (the candidate's mean loop wall time
     over the reference's))."""
+    import pandas as pd
+
     from ..measure.stats import anova_bonferroni
 
     cands = [s for s in plan.settings if s != REFERENCE]

@@ -18,8 +18,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping, Sequence
 
 from ..experiments import snapshot_times
-from ..measure.morphology import MORPHOLOGY, morphology_of_run
-from ..measure.observables import MEASUREMENTS, measure_run
+from ..measure.columns import MEASUREMENTS, MORPHOLOGY
 
 __all__ = ["OBSERVABLES", "Progress", "Task", "chunks", "make_pool", "measure_summary", "run_task",
            "run_tasks"]
@@ -43,6 +42,9 @@ class Task:
 
 def measure_summary(ds, analysis: Mapping) -> dict:
     """The measurement columns of a summary.csv row for one run Dataset (as the summary rule)."""
+    from ..measure.morphology import morphology_of_run
+    from ..measure.observables import measure_run
+
     t = float(analysis["measure_time"])
     values = measure_run(ds, t, tuple(analysis["band"]), float(analysis["piv_interval"]),
                          float(analysis["piv_grid"]))

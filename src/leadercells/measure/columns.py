@@ -1,0 +1,14 @@
+"""The names of a run's summary columns (summary.csv), apart from the code that measures them,
+so that a module that only lists or checks them (the workflow at parse time, the searches) needs
+none of the measurements' dependencies."""
+
+#: The section-9 measurements that the statistics test (the other keys of `measure_run` are
+#: bookkeeping: the frame used, areas, band and PIV sample sizes).
+MEASUREMENTS = ("leader_pct_border", "leader_pct_all", "normalised_area", "radial_velocity",
+                "piv_velocity", "n_cells", "n_detached", "detached_pct")
+#: The summary columns of `morphology.morphology_of_run`, in order.
+MORPHOLOGY = ("n_fingers", "finger_mean_depth", "leader_finger_pct", "facet", "psi6",
+              "off_sheet_pct", "border_spacing")
+#: The morphology columns the sweep statistics test (finger depth and leaders on fingers are
+#: undefined in runs without fingers or leaders).
+TESTED = ("n_fingers", "facet", "psi6", "off_sheet_pct", "border_spacing")
