@@ -165,37 +165,104 @@ def seeding_sample(runs: Iterable[xr.Dataset], r_cut: float) -> dict:
             "diameters": np.asarray(diam), "counts": np.asarray(counts)}
 
 
-def _fit(values: np.ndarray) -> tuple[float, float]:
-    if len(values) < 2:
-        return float("nan"), float("nan")
-    mu, sd = norm.fit(values)
-    return float(mu), float(sd)
+#: The columns of a per-run seeding table (``seeding_runs``): what Table 1 is made of, per run, so
+#: that Table 1 of any subset of runs is a sum over rows (``table1_from_seeding``). The distance
+#: and angle samples enter as their count, mean and sum of squared deviations from that mean.
+SEEDING_COLUMNS = [
+    "substrate", "seed", "n_distances", "distance_mean_um", "distance_m2_um2", "n_angles",
+    "angle_mean_deg", "angle_m2_deg2", "diameter_border_um", "n_cells_t0", "diameter_config_um",
+    "n_cells_config",
+]
 
 
-def _table_row(substrate: str, runs: list[xr.Dataset], seeding: dict, paper: Mapping) -> dict:
-    params = run_params(runs[0])
-    d_mu, d_sd = _fit(seeding["distances"])
-    a_mu, a_sd = _fit(seeding["angles"])
-    diam = seeding["diameters"][np.isfinite(seeding["diameters"])]
-    counts = seeding["counts"]
-    return {
-        "substrate": substrate,
-        "n_seeds": len(runs),
-        "diameter_config_um": float(params.get("diameter", np.nan)),
-        "diameter_border_um": float(diam.mean()) if len(diam) else np.nan,
-        "diameter_border_sd_um": float(diam.std(ddof=1)) if len(diam) > 1 else np.nan,
-        "diameter_paper_um": paper.get("diameter_um"),
-        "n_cells_t0": float(counts.mean()),
-        "n_cells_config": params.get("n_cells", np.nan),
-        "n_cells_paper": paper.get("n_cells"),
-        "distance_mean_um": d_mu, "distance_sd_um": d_sd,
-        "distance_mean_paper_um": paper.get("distance_mean_um"),
-        "distance_sd_paper_um": paper.get("distance_sd_um"),
-        "angle_mean_deg": a_mu, "angle_sd_deg": a_sd,
-        "angle_mean_paper_deg": paper.get("angle_mean_deg"),
-        "angle_sd_paper_deg": paper.get("angle_sd_deg"),
-        "n_distances": len(seeding["distances"]), "n_angles": len(seeding["angles"]),
-    }
+def _moments(values: np.ndarray) -> tuple[int, float, float]:
+    v = np.asarray(values, float)
+    if not v.size:
+        return 0, float("nan"), float("nan")
+    mean = float(v.mean())
+    return int(v.size), mean, float(((v - mean) ** 2).sum())
+
+
+def seeding_runs(runs, r_cut: float | None = None) -> pd.DataFrame:
+    """One row per run (``SEEDING_COLUMNS``): its t = 0 sector-neighbour distances and angles as
+    count, mean and sum of squared deviations, its border-polygon diameter and cell count, and the
+    diameter and cell count its parameters asked for. ``runs`` and ``r_cut`` as for ``table1``;
+    rows by substrate (``substrate_order``), then seed."""
+    by_sub = runs_by_substrate(runs)
+    if not by_sub:
+        raise ValueError("seeding_runs: no runs given")
+    order = substrate_order(by_sub)
+    if r_cut is None:
+        r_cut = float(run_params(by_sub[order[0]][0]).get("r_cut", DEFAULT_R_CUT))
+    rows = []
+    for s in order:
+        for ds in by_sub[s]:
+            sample = seeding_sample([ds], r_cut)
+            nd, md, m2d = _moments(sample["distances"])
+            na, ma, m2a = _moments(sample["angles"])
+            params = run_params(ds)
+            seed = ds.attrs.get("seed")
+            rows.append({"substrate": s, "seed": np.nan if seed is None else int(seed),
+                         "n_distances": nd, "distance_mean_um": md, "distance_m2_um2": m2d,
+                         "n_angles": na, "angle_mean_deg": ma, "angle_m2_deg2": m2a,
+                         "diameter_border_um": float(sample["diameters"][0]),
+                         "n_cells_t0": int(sample["counts"][0]),
+                         "diameter_config_um": float(params.get("diameter", np.nan)),
+                         "n_cells_config": params.get("n_cells", np.nan)})
+    return pd.DataFrame(rows, columns=SEEDING_COLUMNS)
+
+
+def _pooled_fit(n, mean, m2) -> tuple[float, float, int]:
+    """The normal fit (maximum likelihood: the mean and the sd with ddof = 0, as
+    ``scipy.stats.norm.fit``) of the pooled samples of several runs, from each run's count, mean
+    and sum of squared deviations (Chan's pairwise combination: no cancellation)."""
+    n, mean, m2 = (np.asarray(a, float) for a in (n, mean, m2))
+    keep = n > 0
+    n, mean, m2 = n[keep], mean[keep], m2[keep]
+    total = int(n.sum())
+    if total < 2:
+        return float("nan"), float("nan"), total
+    mu = float((n * mean).sum() / total)
+    ss = float(m2.sum() + (n * (mean - mu) ** 2).sum())
+    return mu, float(np.sqrt(ss / total)), total
+
+
+def table1_from_seeding(seeding: pd.DataFrame, paper: Mapping | None = None) -> pd.DataFrame:
+    """Table 1 (``TABLE1_COLUMNS``) of the runs of a per-run seeding table (``seeding_runs``, or
+    any subset of its rows): per substrate (``substrate_order``), the pooled distance and angle fits,
+    the border diameter's mean and sd over runs, the mean cell count at t = 0, beside the paper's
+    values (``paper`` as for ``table1``)."""
+    if seeding is None or seeding.empty:
+        raise ValueError("table1_from_seeding: no runs given")
+    paper = paper or {}
+    rows = []
+    for s in substrate_order(seeding["substrate"].astype(str)):
+        g = seeding[seeding["substrate"].astype(str) == s]
+        ref = paper.get(s) or {}
+        d_mu, d_sd, nd = _pooled_fit(g["n_distances"], g["distance_mean_um"], g["distance_m2_um2"])
+        a_mu, a_sd, na = _pooled_fit(g["n_angles"], g["angle_mean_deg"], g["angle_m2_deg2"])
+        diam = g["diameter_border_um"].to_numpy(float)
+        diam = diam[np.isfinite(diam)]
+        first = g.iloc[0]
+        rows.append({
+            "substrate": s,
+            "n_seeds": len(g),
+            "diameter_config_um": float(first["diameter_config_um"]),
+            "diameter_border_um": float(diam.mean()) if len(diam) else np.nan,
+            "diameter_border_sd_um": float(diam.std(ddof=1)) if len(diam) > 1 else np.nan,
+            "diameter_paper_um": ref.get("diameter_um"),
+            "n_cells_t0": float(g["n_cells_t0"].to_numpy(float).mean()),
+            "n_cells_config": first["n_cells_config"],
+            "n_cells_paper": ref.get("n_cells"),
+            "distance_mean_um": d_mu, "distance_sd_um": d_sd,
+            "distance_mean_paper_um": ref.get("distance_mean_um"),
+            "distance_sd_paper_um": ref.get("distance_sd_um"),
+            "angle_mean_deg": a_mu, "angle_sd_deg": a_sd,
+            "angle_mean_paper_deg": ref.get("angle_mean_deg"),
+            "angle_sd_paper_deg": ref.get("angle_sd_deg"),
+            "n_distances": nd, "n_angles": na,
+        })
+    return pd.DataFrame(rows, columns=TABLE1_COLUMNS)
 
 
 def table1(runs, paper: Mapping | None = None, r_cut: float | None = None) -> pd.DataFrame:
@@ -208,15 +275,7 @@ def table1(runs, paper: Mapping | None = None, r_cut: float | None = None) -> pd
     missing values are left empty). r_cut: sector-neighbour cutoff (um); default the first run's
     ``params`` r_cut, else 35. Distances and angles are pooled over seeds and fitted with a
     normal (maximum likelihood); the diameter is that of the border polygon's area, mean and sd
-    over seeds; n_cells_t0 is the mean cell count at t = 0.
+    over seeds; n_cells_t0 is the mean cell count at t = 0. The same as
+    ``table1_from_seeding(seeding_runs(runs, r_cut), paper)``, which is how it is computed.
     """
-    by_sub = runs_by_substrate(runs)
-    if not by_sub:
-        raise ValueError("table1: no runs given")
-    order = substrate_order(by_sub)
-    if r_cut is None:
-        r_cut = float(run_params(by_sub[order[0]][0]).get("r_cut", DEFAULT_R_CUT))
-    paper = paper or {}
-    rows = [_table_row(s, by_sub[s], seeding_sample(by_sub[s], r_cut), paper.get(s) or {})
-            for s in order]
-    return pd.DataFrame(rows, columns=TABLE1_COLUMNS)
+    return table1_from_seeding(seeding_runs(runs, r_cut), paper)
