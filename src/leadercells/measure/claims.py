@@ -103,8 +103,13 @@ def _part(claim, part, reading, what, holds, substrate="", estimate=np.nan, ci_l
           ci_high=np.nan, p=np.nan, min_detectable=np.nan, reference=np.nan, n=np.nan,
           row=None) -> dict:
     """One tested part of a claim under one reading. holds: True/False, or None (not testable).
-    row: the measure.stats row it was read from (its measurement, test and groups are kept)."""
+    row: the measure.stats row it was read from (its measurement, test and groups are kept; a
+    pairwise row also gives the estimate's 95 % interval, ``stats.t_interval``, unless one is
+    passed)."""
     r = row if row is not None else {}
+    if (r.get("test") == "pairwise" and np.isnan(ci_low) and np.isnan(ci_high)
+            and np.isfinite(estimate)):
+        ci_low, ci_high = stats.t_interval(estimate, r.get("statistic", np.nan), r.get("df", np.nan))
     return {"claim": claim, "part": part, "reading": reading, "what": what, "substrate": substrate,
             "estimate": estimate, "ci_low": ci_low, "ci_high": ci_high, "p": p,
             "min_detectable": min_detectable, "reference": reference, "n": n,
@@ -359,17 +364,17 @@ def claim_5(inp):
     parts = [
         _part(claim, "rises", WORDED, "leader % rises with Fmax where no cell detaches",
               rise["slope"] > 0 if np.isfinite(rise["slope"]) else None, estimate=rise["slope"],
-              n=rise["n"]),
+              ci_low=rise["ci_low"], ci_high=rise["ci_high"], n=rise["n"]),
         _part(claim, "not_significant", WORDED, "leader % differences not significant (ANOVA)",
               a["p"] >= alpha if np.isfinite(a["p"]) else None, p=a["p"], row=a),
         _part(claim, "expansion", WORDED, "area rises with Fmax", area["slope"] > 0,
-              estimate=area["slope"], n=area["n"]),
+              estimate=area["slope"], ci_low=area["ci_low"], ci_high=area["ci_high"], n=area["n"]),
         _part(claim, "not_significant", STRICT, "leader % not significant and powered",
               (a["p"] >= alpha and a["min_detectable"] <= ref) if np.isfinite(a["p"]) else None,
               p=a["p"], min_detectable=a["min_detectable"], reference=ref, row=a),
         _part(claim, "expansion", STRICT, "area slope on Fmax > 0, significant",
               area["slope"] > 0 and area["p"] < alpha, estimate=area["slope"], p=area["p"],
-              n=area["n"]),
+              ci_low=area["ci_low"], ci_high=area["ci_high"], n=area["n"]),
     ]
     # detachment at high Fmax: testable only if some run detaches
     why_det = _constant_or_absent(df, "detached_pct")
@@ -389,14 +394,15 @@ def claim_5(inp):
             r = tt.pair[("detached", "attached")]
         else:
             r = {"p_bonferroni": np.nan, "diff": np.nan, "min_detectable": np.nan}
+        lo_d, hi_d = stats.t_interval(r["diff"], r.get("statistic", np.nan), r.get("df", np.nan))
         parts += [
             _part(claim, "detachment", WORDED, "detached % rises with Fmax and runs with detachment "
                   "have fewer leaders", dtrend["slope"] > 0 and bool(lower),
-                  estimate=r["diff"], n=int((det > 0).sum())),
+                  estimate=r["diff"], ci_low=lo_d, ci_high=hi_d, n=int((det > 0).sum())),
             _part(claim, "detachment", STRICT, "detached % slope > 0 (p < alpha) and fewer leaders "
                   "with detachment (p < alpha)", dtrend["slope"] > 0 and dtrend["p"] < alpha
                   and r["diff"] < 0 and r["p_bonferroni"] < alpha,
-                  estimate=r["diff"], p=max(dtrend["p"], r["p_bonferroni"])
+                  estimate=r["diff"], ci_low=lo_d, ci_high=hi_d, p=max(dtrend["p"], r["p_bonferroni"])
                   if np.isfinite(r["p_bonferroni"]) else np.nan, n=int((det > 0).sum())),
         ]
     lo, hi = sorted(df[key].unique())[0], sorted(df[key].unique())[-1]
@@ -456,7 +462,8 @@ def claim_7(inp):
                    estimate=pooled, n=len(on)),
              _part(claim, "border", STRICT, "per-run border-origin fraction above 0.5",
                    one["mean"] > 0.5 and (one["p"] < alpha or certain), estimate=one["mean"], p=one["p"],
-                   min_detectable=one["min_detectable"], n=one["n"])]
+                   ci_low=one["ci_low"], ci_high=one["ci_high"], min_detectable=one["min_detectable"],
+                   n=one["n"])]
     have = [s for s in SUBSTRATES if (per_run["substrate"] == s).any()]
     if len(have) == 3 and _constant_or_absent(per_run, "tortuosity") == "":
         t = _Tests(per_run, "substrate", "tortuosity", alpha)
@@ -562,10 +569,12 @@ def claim_8(inp, et):
             one = stats.one_sample(d, 0.0, alternative="greater", alpha=alpha / 3)
             parts.append(_part(claim, "edge>interior", WORDED, "edge above deep interior (mean over runs)",
                                one["mean"] > 0 if np.isfinite(one["mean"]) else None, s,
-                               estimate=one["mean"], n=one["n"]))
+                               estimate=one["mean"], ci_low=one["ci_low"], ci_high=one["ci_high"],
+                               n=one["n"]))
             parts.append(_part(claim, "edge>interior", STRICT, "edge above deep interior, paired over runs",
                                (one["mean"] > 0 and one["p"] < alpha / 3) if np.isfinite(one["mean"]) else None,
-                               s, estimate=one["mean"], p=one["p"], min_detectable=one["min_detectable"],
+                               s, estimate=one["mean"], p=one["p"], ci_low=one["ci_low"],
+                               ci_high=one["ci_high"], min_detectable=one["min_detectable"],
                                n=one["n"]))
     else:
         parts += [_part(claim, p, rd, "no order_regions table", None)
