@@ -13,6 +13,7 @@ import leadercells
 from leadercells.experiments import expand_experiments
 from leadercells.numerics import validate_numerics
 from leadercells.parameter_sets import validate_parameter_sets
+from leadercells.robustness import validate_robustness
 from leadercells.search.calibration import validate_calibration
 from leadercells.search.sensitivity import validate_sensitivity
 from leadercells.seeds import validate_seed_ranges
@@ -34,6 +35,7 @@ try:
     validate_parameter_sets(config)
     validate_experiments(config)
     validate_variants(config)  # the variant study (snakemake --cores 2 variants)
+    validate_robustness(config)  # snakemake --cores 2 robustness
     validate_sensitivity(config)  # snakemake --cores 2 sensitivity
     validate_calibration(config)  # snakemake --cores 2 calibrate
     if "numerics" in config:  # the numerics study (docs/numerics.md)
@@ -54,6 +56,7 @@ include: "workflow/rules/figures_events.smk"
 include: "workflow/rules/numerics.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/reproduction.smk"
+include: "workflow/rules/robustness.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/calibration.smk"
 

@@ -146,14 +146,26 @@ variants:
     alpha: 0.05
 
 # Seeds (leadercells.seeds): inclusive ranges. Verdicts (the claims table reads the experiments:
-# blocks above, seeds 0 .. seeds-1; a robustness study of many seeds will come) are made on seeds
-# that no search uses: the variant study, the sensitivity screen and the calibration draw theirs
-# from `search`, and the ranges must not overlap (checked before any job).
+# blocks above, seeds 0 .. seeds-1; the robustness study below draws from verdict.robustness) are
+# made on seeds that no search uses: the variant study, the sensitivity screen and the calibration
+# draw theirs from `search`, and the ranges must not overlap (checked before any job).
 seed_ranges:
   verdict:
     experiments: {first: 0, last: 999}
     robustness: {first: 1000, last: 9999}
   search: {first: 10000, last: 19999}
+
+# The robustness study (docs/reproduction.md; `snakemake --cores 2 robustness`, not part of the
+# default run): the experiments the claims read, copied from the experiments: blocks above (their
+# substrate, set: and record; of each sweep the ends and the middle), on `seeds` held-out seeds;
+# every claim judged on all of them, and how often a set of `set_size` seeds gives each verdict.
+robustness:
+  seeds: 24                    # per condition, from seed_ranges.verdict.robustness (1000-1023)
+  set_size: 6                  # the paper's six seeds per condition
+  resampled_sets: 200          # random six-seed sets (without replacement) besides the 4 disjoint ones
+  sets_seed: 0                 # of the resampled sets
+  grid_levels: 3               # sweep levels kept: the ends and the middle (Fmax 1600, 2000, 2500; Fcable 100, 500, 900)
+  processes: 2                 # worker processes of the set evaluations
 
 # Named parameter sets (leadercells.parameter_sets): alternative Table 2 columns, for every
 # substrate or per substrate, standing where the substrate block's values stand. parent: the ref

@@ -62,7 +62,7 @@ RECORD_MODES = ("full", "snapshots")
 _SAFE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 _SAFE_LEVEL = re.compile(r"^[A-Za-z0-9.+_-]+$")
 #: results/<name>/ folders the workflow uses for other stages.
-RESERVED_NAMES = ("figures", "logs", "benchmarks", "numerics")
+RESERVED_NAMES = ("figures", "logs", "benchmarks", "numerics", "robustness")
 
 
 @dataclass(frozen=True)
@@ -161,13 +161,17 @@ def variant_blocks(config: Mapping) -> dict:
 
 
 def experiment_block(config: Mapping, experiment: str) -> Mapping:
-    """The block of a named experiment: one of `experiments:`, or a variant-study pair."""
+    """The block of a named experiment: one of `experiments:`, a variant-study pair or one of
+    the robustness study's copies (`leadercells.robustness.robustness_blocks`)."""
+    from .robustness import robustness_blocks
+
     blocks = config.get("experiments") or {}
     if experiment in blocks:
         return blocks[experiment]
-    variants = variant_blocks(config)
-    if experiment in variants:
-        return variants[experiment]
+    for derived in (variant_blocks, robustness_blocks):
+        found = derived(config)
+        if experiment in found:
+            return found[experiment]
     raise KeyError(f"no experiment named {experiment!r} (experiments: {', '.join(blocks)})")
 
 

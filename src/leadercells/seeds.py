@@ -6,15 +6,17 @@ choose anything. The config's `seed_ranges:` block declares, as inclusive ranges
     seed_ranges:
       verdict:                                  # seeds verdicts are made on; no search draws here
         experiments: {first: 0, last: 999}      # the experiments: blocks (the claims table)
-        robustness: {first: 1000, last: 9999}   # a robustness study of many seeds (to come)
+        robustness: {first: 1000, last: 9999}   # the robustness study (config robustness:)
       search: {first: 10000, last: 19999}       # the variant study, the sensitivity screen, the calibration
 
 and `validate_seed_ranges` checks, before any job: the search range overlaps no verdict range;
 every experiments block's seeds lie in `verdict.experiments`; every search study's seeds
 (`variants:`, `sensitivity:`, `calibration:`, the time-step check `numerics.timestep:`: `seeds`
-runs from `first_seed`, by default the search range's first seed) lie in `search`. `check_held_out` repeats the check on the seeds of
-the tables a verdict is made from. Without a `seed_ranges:` block the ranges above apply
-(`DEFAULT_RANGES`).
+runs from `first_seed`, by default the search range's first seed) lie in `search`; every verdict
+study's seeds (`robustness:`, `VERDICT_STUDIES`: `seeds` from `first_seed`, by default the first
+seed of its own verdict range) lie in that verdict range. `check_held_out` repeats the check on
+the seeds of the tables a verdict is made from. Without a `seed_ranges:` block the ranges above
+apply (`DEFAULT_RANGES`).
 
 An experiments block runs seeds 0 .. seeds-1 (`block_seeds`; a block carrying `first_seed`, as
 the variant study's blocks do, starts there). This module reads only the config.
@@ -26,8 +28,8 @@ from typing import Any, Iterable, Mapping
 
 from .params import ConfigError
 
-__all__ = ["DEFAULT_RANGES", "SEARCH_STUDIES", "block_seeds", "check_held_out", "search_range",
-           "study_seeds", "validate_seed_ranges", "verdict_ranges"]
+__all__ = ["DEFAULT_RANGES", "SEARCH_STUDIES", "VERDICT_STUDIES", "block_seeds", "check_held_out",
+           "search_range", "study_seeds", "validate_seed_ranges", "verdict_ranges"]
 
 DEFAULT_RANGES = {
     "verdict": {"experiments": {"first": 0, "last": 999}, "robustness": {"first": 1000, "last": 9999}},
@@ -36,6 +38,9 @@ DEFAULT_RANGES = {
 #: The config blocks of the studies that choose (parameters, model choices) and so draw their
 #: seeds from the search range.
 SEARCH_STUDIES = ("variants", "sensitivity", "calibration", "numerics.timestep")
+#: The config blocks of the studies that judge (the claims on many seeds): block -> the verdict
+#: range of `seed_ranges.verdict` their seeds come from.
+VERDICT_STUDIES = {"robustness": "robustness"}
 
 
 def _block(config: Mapping, path: str):
@@ -91,11 +96,25 @@ def block_seeds(block: Mapping) -> range:
     return range(first, first + int(block["seeds"]))
 
 
+def _study_range(config: Mapping, study: str) -> tuple[tuple[int, int], str]:
+    """The range a study draws from and its config key: a verdict range for `VERDICT_STUDIES`,
+    else the search range."""
+    if study in VERDICT_STUDIES:
+        name = VERDICT_STUDIES[study]
+        ranges = verdict_ranges(config)
+        if name not in ranges:
+            raise ConfigError(f"seed_ranges.verdict.{name}: missing (the range the {study}: "
+                              "study draws its seeds from)")
+        return ranges[name], f"seed_ranges.verdict.{name}"
+    return search_range(config), "seed_ranges.search"
+
+
 def study_seeds(config: Mapping, study: str) -> range:
-    """The seeds of a search study (`variants`, `sensitivity`, `calibration`): `seeds` of them
-    from the study's `first_seed`, by default the first seed of the search range."""
+    """The seeds of a study: `seeds` of them from the study's `first_seed`, by default the first
+    seed of its range (the search range for `SEARCH_STUDIES`, the study's verdict range for
+    `VERDICT_STUDIES`)."""
     block = _block(config, study) or {}
-    first = block.get("first_seed", search_range(config)[0])
+    first = block.get("first_seed", _study_range(config, study)[0][0])
     return range(int(first), int(first) + int(block.get("seeds", 0)))
 
 
@@ -134,22 +153,25 @@ def validate_seed_ranges(config: Mapping) -> None:
         if seeds and (seeds[0] < lo or seeds[-1] > hi):
             raise ConfigError(f"experiments.{name}.seeds: seeds {seeds[0]}-{seeds[-1]} leave the "
                               f"verdict range seed_ranges.verdict.experiments ({lo}-{hi})")
-    for study in SEARCH_STUDIES:
+    for study in SEARCH_STUDIES + tuple(VERDICT_STUDIES):
         sb = _block(config, study)
         if not isinstance(sb, Mapping) or "seeds" not in sb:
             continue
-        first = sb.get("first_seed", search[0])
+        (lo, hi), key_range = _study_range(config, study)
+        first = sb.get("first_seed", lo)
         if not isinstance(first, int) or isinstance(first, bool) or first < 0:
             raise ConfigError(f"{study}.first_seed: expected an integer >= 0, got {_describe(first)}")
         n = sb["seeds"]
         if not isinstance(n, int) or isinstance(n, bool) or n < 1:
             raise ConfigError(f"{study}.seeds: expected an integer >= 1, got {_describe(n)}")
         last = first + n - 1
-        if first < search[0] or last > search[1]:
+        if first < lo or last > hi:
             key = "first_seed" if "first_seed" in sb else "seeds"
-            raise ConfigError(f"{study}.{key}: seeds {first}-{last} leave the search range "
-                              f"seed_ranges.search ({search[0]}-{search[1]}); a search draws only "
-                              "from seeds no verdict uses")
+            why = ("a search draws only from seeds no verdict uses" if study in SEARCH_STUDIES
+                   else "a verdict study draws only from its own held-out range")
+            what = "the search range" if study in SEARCH_STUDIES else "its verdict range"
+            raise ConfigError(f"{study}.{key}: seeds {first}-{last} leave {what} "
+                              f"{key_range} ({lo}-{hi}); {why}")
 
 
 def check_held_out(config: Mapping, seeds: Iterable, where: str) -> None:

@@ -10,6 +10,7 @@ from leadercells.experiments import (
     stats_block,
     variant_experiment,
 )
+from leadercells.robustness import robustness_experiments
 from leadercells.variant_scores import SANITY_DEFAULTS
 from leadercells.search.calibration import fingerprint as calibration_fingerprint
 from leadercells.search.calibration import scene_substrates as calibration_substrates
@@ -17,8 +18,9 @@ from leadercells.seeds import study_seeds
 from leadercells.variants import scene_names, variant_experiments, variant_names
 
 EXPERIMENTS = list(config["experiments"])
-# The variant study's (choice, scene) pairs run through the same simulate and summary rules.
-ALL_EXPERIMENTS = EXPERIMENTS + variant_experiments(config)
+# The variant study's (choice, scene) pairs and the robustness study's copies of the claims'
+# experiments (robustness/<experiment>) run through the same simulate and summary rules.
+ALL_EXPERIMENTS = EXPERIMENTS + variant_experiments(config) + robustness_experiments(config)
 # The experimental values drawn on Figs 1-4 (leadercells.figures.reference): an input of the
 # figure rules, so editing it redraws them.
 REFERENCE = "config/reference.yaml"

@@ -138,6 +138,20 @@ properties:
           area_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
 
+  robustness:
+    description: "The robustness study (docs/reproduction.md; leadercells.robustness): the claims' experiments on many held-out seeds, and how often six of them give each verdict. Not part of the default run: snakemake --cores 2 robustness."
+    type: object
+    additionalProperties: false
+    required: [seeds]
+    properties:
+      seeds: {type: integer, minimum: 2, description: "runs per condition (substrate, sweep level), from first_seed"}
+      first_seed: {type: integer, minimum: 0, description: "first seed (default: the first of seed_ranges.verdict.robustness)"}
+      set_size: {type: integer, minimum: 2, description: "seeds per set whose verdicts are counted (the paper's 6)"}
+      resampled_sets: {type: integer, minimum: 0, description: "random sets of set_size seeds drawn without replacement, besides the disjoint ones"}
+      sets_seed: {type: integer, minimum: 0, description: "seed of the resampled sets"}
+      grid_levels: {type: integer, minimum: 2, description: "levels kept of each sweep's grid, evenly spaced by index, the ends included (3: the ends and the middle)"}
+      processes: {type: integer, minimum: 1, description: "worker processes of the set evaluations (the rule's threads)"}
+
   seed_ranges:
     description: "Inclusive seed ranges (leadercells.seeds): verdicts are made on the verdict ranges, searches draw from search; checked disjoint before any job."
     type: object
