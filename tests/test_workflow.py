@@ -95,6 +95,24 @@ def test_dry_run_plans_every_default_job(tmp_path):
         assert jobs[rule] == 1, rule
     assert jobs["event_map_figure"] == 3  # figs 6-8
     assert jobs["video"] == 3  # videos: video1-video3
+    assert not [k for k in jobs if "robustness" in k or k == "simulate_1000_1023"]  # on demand only
+
+
+def test_dry_run_plans_the_robustness_study(tmp_path):
+    """`snakemake robustness`: the three experiments the claims read, copied on seeds 1000-1023
+    (one simulate rule for that seed tuple), the events of the substrate runs by the events rule's
+    script, their seeding, and the claims on all seeds and on every six-seed set."""
+    result = snakemake(workdir(tmp_path), "-n", "--cores", "2", "robustness")
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout + result.stderr
+    jobs = planned_jobs(out)
+    assert jobs["simulate_1000_1023"] == simulate_jobs(jobs) == 9   # 3 substrates, 3 + 3 levels
+    assert jobs["summary"] == 3
+    for rule in ("robustness_events", "robustness_seeding", "robustness_claims", "robustness"):
+        assert jobs[rule] == 1, rule
+    assert "results/robustness/fmax_sweep/runs/33kPa_Fmax-2000_seed1023.nc" in out
+    assert "results/robustness/fcable_sweep/runs/33kPa_Fcable-500_seed1000.nc" in out
+    assert "results/reproduction/robustness.csv" in out and "stats" not in jobs
 
 
 def test_dry_run_plans_an_added_experiment_without_code_change(tmp_path):
@@ -248,10 +266,12 @@ def test_tiny_workflow_end_to_end(tmp_path):
 
     # the claims: both readings, every claim, the CRN sweep (fcable) read with its blocked stats
     from leadercells.measure.claims import CLAIM_COLUMNS, EVIDENCE_COLUMNS
+    from leadercells.measure.robustness import SIX_SEED_COLUMNS
     claims = pd.read_csv(work / "results" / "reproduction" / "claims.csv")
     evidence = pd.read_csv(work / "results" / "reproduction" / "evidence.csv", keep_default_na=False,
                            na_values=[""])
-    assert list(claims.columns) == CLAIM_COLUMNS and list(claims["claim"]) == list(range(1, 12))
+    assert list(claims.columns) == CLAIM_COLUMNS + SIX_SEED_COLUMNS
+    assert list(claims["claim"]) == list(range(1, 12)) and claims["six_seeds"].isna().all()
     assert list(evidence.columns) == EVIDENCE_COLUMNS
     stats6 = pd.read_csv(work / "results" / "fcable_sweep" / "stats.csv")
     row6 = evidence[(evidence["claim"] == 6) & (evidence["test"] == "anova")]

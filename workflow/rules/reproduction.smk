@@ -1,7 +1,14 @@
 # The claims table (docs/reproduction.md): the paper's claims 1-11, each read as worded and by the
 # project's stricter tests on the default pipeline's tables. Generated, never typed. Always
 # planned: a claim whose experiment is not in the config is "not testable" and says why.
-CLAIM_ROLES = {"substrates": "substrates", "fmax": "fmax_sweep", "fcable": "fcable_sweep"}
+from leadercells.measure.robustness import last_robustness
+from leadercells.robustness import CLAIM_EXPERIMENTS as CLAIM_ROLES
+
+# The last robustness run's shares (results/reproduction/robustness.csv, `snakemake --cores 2
+# robustness`), read when the workflow is planned: a parameter of the claims and docs_tables rules,
+# not an input, so the default run never plans the robustness study, and a new robustness table
+# reruns them (the params trigger).
+LAST_ROBUSTNESS = last_robustness("results/reproduction/robustness.csv")
 CLAIMS_INPUTS = {
     role: f"results/{exp}/summary.csv" for role, exp in CLAIM_ROLES.items() if exp in EXPERIMENTS
 }
@@ -22,7 +29,8 @@ CLAIMS_TARGETS = ["results/reproduction/claims.csv", "results/reproduction/evide
 
 rule claims:
     """Claims 1-11 of the paper against our runs: each as worded and strict (and, for the event
-    claims, against unmatched controls), with every tested part in evidence.csv."""
+    claims, against unmatched controls), with every tested part in evidence.csv, and how often six
+    seeds of the last robustness run give each verdict."""
     input:
         **CLAIMS_INPUTS,
     output:
@@ -35,6 +43,7 @@ rule claims:
                 if exp in EXPERIMENTS},
         missing=CLAIMS_MISSING,
         bootstrap={k: config["analysis"].get("events", {}).get(k) for k in ("bootstrap", "seed")},
+        robustness=LAST_ROBUSTNESS,
     log:
         "results/logs/reproduction/claims.log",
     conda:
@@ -59,6 +68,8 @@ rule docs_tables:
     output:
         tables=report("results/reproduction/tables.md", caption="../report/claims.rst",
                       category="Reproduction"),
+    params:
+        robustness=LAST_ROBUSTNESS,  # its tables, when a robustness run has written robustness.csv
     log:
         "results/logs/reproduction/docs_tables.log",
     conda:

@@ -2,6 +2,7 @@
 import pandas as pd
 
 from leadercells.measure.claims import ClaimInputs, evaluate
+from leadercells.measure.robustness import six_seed_columns
 from leadercells.seeds import check_held_out
 from wfutil import logged, write_csv
 
@@ -18,5 +19,8 @@ with logged(snakemake.log[0]):
     out = evaluate(inputs)
     print(out.table[["claim", "verdict", "verdict_strict", "verdict_unmatched", "p", "note"]]
           .to_string(), flush=True)
-    write_csv(out.table, snakemake.output.claims)
+    # how often six seeds give each verdict, from the last robustness run (if any)
+    last = snakemake.params.robustness
+    table = six_seed_columns(out.table, pd.DataFrame(last) if last else None)
+    write_csv(table, snakemake.output.claims)
     write_csv(out.evidence, snakemake.output.evidence)

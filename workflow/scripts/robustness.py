@@ -1,0 +1,35 @@
+"""Rule robustness_claims: every claim on all the study's seeds and on every set of six of them
+(measure.robustness.run_study), stamped with the checkout's commit."""
+from pathlib import Path
+
+import pandas as pd
+
+from leadercells.figures.reference import as_reference
+from leadercells.measure.claims import ClaimInputs
+from leadercells.measure.robustness import run_study
+from leadercells.robustness import checkout_commit
+from leadercells.seeds import check_held_out, study_seeds
+from wfutil import logged, write_csv
+
+with logged(snakemake.log[0]):
+    config, p = snakemake.config, snakemake.params
+    files = dict(snakemake.input.items())
+    seeding = pd.read_csv(files.pop("seeding")) if "seeding" in files else None
+    paper = as_reference(files.pop("reference"))["seeding"] if "reference" in files else None
+    t = {k: pd.read_csv(v) for k, v in files.items()}
+    seeds = list(study_seeds(config, "robustness"))
+    for k in ("substrates", "fmax", "fcable"):   # held-out seeds only (leadercells.seeds)
+        if k in t:
+            check_held_out(config, t[k]["seed"], f"robustness ({files[k]})")
+    boot = p.bootstrap
+    inputs = ClaimInputs(**t, blocks=dict(p.blocks), missing=dict(p.missing), alpha=float(p.alpha),
+                         n_boot=int(boot["bootstrap"] or 1000), boot_seed=int(boot["seed"] or 0))
+    out = run_study(inputs, seeds, seeding, paper, set_size=int(p.study["set_size"]),
+                    resampled=int(p.study["resampled_sets"]), sets_seed=int(p.study["sets_seed"]),
+                    processes=snakemake.threads, commit=checkout_commit(Path(snakemake.scriptdir)),
+                    notes={int(k): v for k, v in p.notes.items()})
+    print(out["robustness"][["claim", "verdict", "share", "verdict_strict", "share_strict", "settled",
+                             "seeds_needed"]].to_string(), flush=True)
+    write_csv(out["robustness"], snakemake.output.table)
+    for key in ("sets", "claims", "evidence", "settling"):
+        write_csv(out[key], snakemake.output[key])
