@@ -51,7 +51,8 @@ def test_every_document_has_its_generated_blocks():
     names = set()
     for doc in DOCS:
         names |= set(R.blocks(doc.read_text()))
-    assert {"summary", "claims", "claims-detail", "matched-controls", "control-balance"} <= names
+    assert {"summary", "claims", "claims-detail", "matched-controls", "control-balance",
+            "robustness", "robustness-detail"} <= names
     assert names <= set(R.SECTIONS)
 
 
@@ -80,3 +81,50 @@ def test_matched_controls_table_reads_events_csv():
     assert cells[:5] == ["8: order within 100 um", "21kPa", "-120", "0.34", "0.3"]
     assert cells[5].startswith("+0.04 [") and cells[6] == "0.25" and cells[8] == "104"
     assert np.isclose(float(cells[7].split()[0]), 0.09)
+
+
+def _robustness_rows():
+    from leadercells.measure.robustness import ROBUSTNESS_COLUMNS
+
+    rows = []
+    for claim, (v, share, vs, ss, settled, need) in {
+            1: ("partly", 0.55, "not reproduced", 0.9, "no", 61.0),
+            4: ("reproduced", 1.0, "reproduced", 0.97, "yes", np.nan),
+            10: ("not reproduced", 0.4, "not reproduced", 0.6, "no", np.inf)}.items():
+        r = dict.fromkeys(ROBUSTNESS_COLUMNS, np.nan)
+        r.update(claim=claim, paper=f"claim {claim}", seeds="1000-1023", n_seeds=24, verdict=v,
+                 share=share, verdict_strict=vs, share_strict=ss, disjoint="2/4", disjoint_strict="4/4",
+                 settled=settled, seeds_needed=need, set_size=6, sets_resampled=200, sets_disjoint=4,
+                 commit="abc1234", verdict_unmatched="partly" if claim == 10 else np.nan,
+                 share_unmatched=0.25 if claim == 10 else np.nan, shares_worded=f"{v} {share:.2f}",
+                 effects="top: 1 [0.5, 1.5]", unsettled="top: 61" if claim == 1 else "")
+        rows.append(r)
+    return pd.DataFrame(rows)
+
+
+def test_robustness_tables_read_robustness_csv():
+    md = R.robustness_markdown(_robustness_rows()).splitlines()
+    assert md[0].startswith("| claim | as worded on 24 seeds | sets of 6 giving it | strict on 24 seeds")
+    cells = [c.strip() for c in md[2].split("|")[1:-1]]
+    assert cells == ["1", "partly", "55 %", "not reproduced", "90 %", "2/4, 4/4", "", "no", "61"]
+    assert md[3].endswith("| yes |  |") and "partly (25 %)" in md[4]
+    assert "never (an effect of 0)" in md[4]
+    assert "Seeds 1000-1023 (commit abc1234); shares over 200 sets of 6 seeds" in md[-1]
+    detail = R.robustness_detail_markdown(_robustness_rows()).splitlines()
+    assert [c.strip() for c in detail[2].split("|")[1:-1]][3:5] == ["top: 1 [0.5, 1.5]", "top: 61"]
+
+
+def test_claims_table_shows_how_often_six_seeds_give_each_verdict_when_a_robustness_run_exists():
+    base = pd.DataFrame({"claim": [1, 2], "paper": ["a", "b"], "verdict": ["partly", "reproduced"],
+                         "p": [0.05, 0.9], "verdict_strict": ["not reproduced", "reproduced"],
+                         "p_strict": [1.0, 0.9], "verdict_unmatched": [np.nan, np.nan],
+                         "note": [np.nan, "x"]})
+    plain = R.claims_markdown(base)
+    assert "six seeds" not in plain and len(plain.splitlines()) == 4
+    six = base.assign(six_seeds=[0.55, 1.0], six_seeds_strict=[0.9, 0.97],
+                      robustness_run="commit abc1234, seeds 1000-1023, 200 resampled sets of 6")
+    md = R.claims_markdown(six).splitlines()
+    assert "six seeds give it (worded / strict)" in md[0]
+    assert md[2].endswith("| 55 % / 90 % |  |") and md[3].endswith("| 100 % / 97 % | x |")
+    assert md[-1].startswith("Six seeds give it: the share of the six-seed sets of the last "
+                             "robustness run (commit abc1234, seeds 1000-1023")

@@ -62,15 +62,68 @@ def _p(v) -> str:
     return "" if pd.isna(v) else f"{v:.2g}"
 
 
+def _pct(v) -> str:
+    return "" if pd.isna(v) else f"{100 * float(v):.0f} %"
+
+
+def _text(v) -> str:
+    return "" if pd.isna(v) else str(v)
+
+
 def claims_markdown(table: pd.DataFrame) -> str:
-    """The claims table (``measure.claims.evaluate(...).table``): both readings, short."""
-    lines = ["| claim | as worded | p | strict | p | unmatched controls | note |",
-             "|---|---|---|---|---|---|---|"]
+    """The claims table (results/reproduction/claims.csv): both readings, short. With the shares
+    of the last robustness run (``measure.robustness.six_seed_columns``), a column of how often six
+    seeds give each verdict (as worded / strict) and a line naming that run."""
+    six = "six_seeds" in table and table["six_seeds"].notna().any()
+    head = "| claim | as worded | p | strict | p | unmatched controls |"
+    head += " six seeds give it (worded / strict) |" if six else ""
+    lines = [head + " note |", "|---|---|---|---|---|---|" + ("---|" if six else "") + "---|"]
     for _, r in table.iterrows():
+        shares = f" {_pct(r['six_seeds'])} / {_pct(r['six_seeds_strict'])} |" if six else ""
         lines.append(f"| {r['claim']}. {r['paper']} | {r['verdict']} | {_p(r['p'])} | "
                      f"{r['verdict_strict']} | {_p(r['p_strict'])} | "
-                     f"{'' if pd.isna(r['verdict_unmatched']) else r['verdict_unmatched']} | "
-                     f"{'' if pd.isna(r['note']) else r['note']} |")
+                     f"{_text(r['verdict_unmatched'])} |{shares} {_text(r['note'])} |")
+    if six:
+        runs = sorted({str(v) for v in table["robustness_run"].dropna()})
+        lines += ["", "Six seeds give it: the share of the six-seed sets of the last robustness run "
+                  f"({'; '.join(runs)}) that give this table's verdict (docs/reproduction.md, "
+                  "\"Verdicts on many seeds\")."]
+    return "\n".join(lines)
+
+
+def robustness_markdown(rob: pd.DataFrame) -> str:
+    """The robustness table (results/reproduction/robustness.csv): per claim, the verdicts on all
+    the study's seeds, the share of six-seed sets giving each, how many disjoint sets give it,
+    whether it is settled and the seeds per condition that would settle it."""
+    n, size = int(rob["n_seeds"].iloc[0]), int(rob["set_size"].iloc[0])
+    lines = [f"| claim | as worded on {n} seeds | sets of {size} giving it | strict on {n} seeds | "
+             f"sets of {size} giving it | disjoint sets (worded, strict) | unmatched controls | "
+             f"settled at {n} seeds | seeds per condition to settle it |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for _, r in rob.iterrows():
+        need = r["seeds_needed"]
+        need = "" if pd.isna(need) else "never (an effect of 0)" if np.isinf(need) else f"{need:.0f}"
+        un = _text(r["verdict_unmatched"])
+        un = f"{un} ({_pct(r['share_unmatched'])})" if un else ""
+        lines.append(f"| {r['claim']} | {r['verdict']} | {_pct(r['share'])} | {r['verdict_strict']} | "
+                     f"{_pct(r['share_strict'])} | {_text(r['disjoint'])}, {_text(r['disjoint_strict'])} | "
+                     f"{un} | {r['settled']} | {need} |")
+    r0 = rob.iloc[0]
+    kind = (f"{int(r0['sets_resampled'])} sets of {size} seeds drawn without replacement"
+            if int(r0["sets_resampled"]) else f"the {int(r0['sets_disjoint'])} disjoint sets")
+    lines += ["", f"Seeds {r0['seeds']} (commit {r0['commit']}); shares over {kind}; disjoint: of "
+              f"the {int(r0['sets_disjoint'])} sets of consecutive seeds, how many give the verdict."]
+    return "\n".join(lines)
+
+
+def robustness_detail_markdown(rob: pd.DataFrame) -> str:
+    """Per claim, every verdict's share, the deciding tests' effects with their 95 % intervals on
+    all the study's seeds, and the tests that are not settled with the seeds each needs."""
+    lines = ["| claim | verdicts of the sets, as worded | strict | effects on all seeds [95 % CI] | "
+             "not settled (seeds per condition each needs) | note |", "|---|---|---|---|---|---|"]
+    for _, r in rob.iterrows():
+        lines.append(f"| {r['claim']} | {_text(r['shares_worded'])} | {_text(r['shares_strict'])} | "
+                     f"{_text(r['effects'])} | {_text(r['unsettled'])} | {_text(r['note'])} |")
     return "\n".join(lines)
 
 
@@ -169,6 +222,8 @@ SECTIONS = {
     "matched-controls": (("figures/events.csv",), lambda t: matched_markdown(t[0])),
     "control-balance": (("events/samples.csv.gz",), lambda t: balance_markdown(t[0])),
     "variants": (("variants/scores.csv",), lambda t: variants_markdown(t[0])),
+    "robustness": (("reproduction/robustness.csv",), lambda t: robustness_markdown(t[0])),
+    "robustness-detail": (("reproduction/robustness.csv",), lambda t: robustness_detail_markdown(t[0])),
 }
 
 
