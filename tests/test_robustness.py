@@ -294,3 +294,14 @@ def test_last_robustness_reads_the_file_the_claims_rule_is_given(tmp_path):
     pd.DataFrame({"claim": [1]}).to_csv(tmp_path / "bad.csv", index=False)
     with pytest.raises(ValueError, match="not a robustness table"):
         R.last_robustness(tmp_path / "bad.csv")
+
+
+def test_a_config_without_the_claims_experiments_has_an_empty_study(config):
+    config["experiments"] = {"tiny": {"substrate": "33kPa", "seeds": 1, "hours": 16.0,
+                                      "record": "snapshots"}}
+    validate_robustness(config)                     # no error: nothing to derive, nothing planned
+    assert robustness_blocks(config) == {} and study_notes(config) == {}
+    config["experiments"]["fmax_sweep"] = {"substrate": "33kPa", "seeds": 2, "hours": 16.0,
+                                           "record": "snapshots", "grid": {"Fmax": [1600.0, 2500.0]}}
+    assert list(robustness_blocks(config)) == ["robustness/fmax_sweep"]
+    assert robustness_blocks(config)["robustness/fmax_sweep"]["grid"] == {"Fmax": [1600.0, 2500.0]}

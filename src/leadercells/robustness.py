@@ -125,7 +125,9 @@ def _describe(v: Any) -> str:
 
 def validate_robustness(config: Mapping) -> None:
     """Check the `robustness:` block; ConfigError naming the key. (Its seeds against
-    `seed_ranges.verdict.robustness`: ``leadercells.seeds.validate_seed_ranges``.)"""
+    `seed_ranges.verdict.robustness`: ``leadercells.seeds.validate_seed_ranges``.) A config with
+    none of the claims' experiments is no error: the study then has nothing to run, and the
+    workflow plans no robustness target."""
     study = config.get("robustness")
     if study is None:
         return
@@ -149,10 +151,6 @@ def validate_robustness(config: Mapping) -> None:
     if s["set_size"] > s["seeds"]:
         raise ConfigError(f"robustness.set_size: {s['set_size']} seeds per set, but the study has "
                           f"only {s['seeds']} (robustness.seeds)")
-    have = [e for e in CLAIM_EXPERIMENTS.values() if e in (config.get("experiments") or {})]
-    if not have:
-        raise ConfigError(f"robustness: the config has none of the experiments the claims read "
-                          f"({', '.join(CLAIM_EXPERIMENTS.values())}) to derive the study from")
 
 
 def checkout_commit(path: str | Path = ".") -> str:

@@ -68,7 +68,7 @@ if ROBUSTNESS and "substrates" in ROBUSTNESS_ROLES:
             "../scripts/robustness_seeding.py"
 
 
-if ROBUSTNESS:
+if ROBUSTNESS and ROBUSTNESS_ROLES:
 
     rule robustness_claims:
         """Every claim on all the study's seeds, and on every set of set_size of them (disjoint and
