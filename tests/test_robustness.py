@@ -33,14 +33,15 @@ def config():
 
 
 def test_blocks_are_the_default_experiments_with_the_studys_seeds_and_the_sweeps_ends_and_middle(config):
-    config["experiments"]["fmax_sweep"]["set"]["dt"] = 0.025          # a setting added later
+    config["experiments"]["fmax_sweep"]["set"]["T0"] = 30.0           # a setting added later
     config["experiments"]["substrates"]["set"] = {"integrator": "heun"}
     config["experiments"]["fcable_sweep"]["common_random_numbers"] = True
     blocks = robustness_blocks(config)
     assert list(blocks) == robustness_experiments(config) == [
         "robustness/substrates", "robustness/fmax_sweep", "robustness/fcable_sweep"]
     fmax = blocks["robustness/fmax_sweep"]
-    assert fmax["set"] == {"Fcable": 800.0, "dt": 0.025}             # carried over
+    assert fmax["set"] == {**config["experiments"]["fmax_sweep"]["set"]}   # carried over
+    assert fmax["set"]["T0"] == 30.0 and fmax["set"]["dt"] == "1/24"
     assert fmax["grid"] == {"Fmax": [1600.0, 2000.0, 2500.0]}
     assert blocks["robustness/fcable_sweep"]["grid"] == {"Fcable": [100.0, 500.0, 900.0]}
     assert blocks["robustness/substrates"]["set"] == {"integrator": "heun"}
@@ -50,7 +51,7 @@ def test_blocks_are_the_default_experiments_with_the_studys_seeds_and_the_sweeps
             {k: v for k, v in base.items() if k not in ("seeds", "grid")}, name
     runs = experiment_runs(config, "robustness/fmax_sweep")
     assert len(runs) == 3 * 24 and {r.seed for r in runs} == set(range(1000, 1024))
-    assert all(r.overrides["dt"] == 0.025 for r in runs)
+    assert all(r.overrides["T0"] == 30.0 and r.overrides["dt"] == "1/24" for r in runs)
     assert runs[0].path == "results/robustness/fmax_sweep/runs/33kPa_Fmax-1600_seed1000.nc"
     sub = experiment_runs(config, "robustness/substrates")
     assert {r.record for r in sub} == {"full"} and {r.hours for r in sub} == {20.0}
