@@ -218,7 +218,7 @@ sensitivity:
 calibration:
   seeds: 3                     # per condition, from the search range, the same in every trial
   hours: 16.0
-  trials: 80                   # complete trials the study is run to (raise it and rerun to go on)
+  trials: 120                  # complete trials the study is run to (raise it and rerun to go on)
   workers: 1                   # optuna workers sharing the storage (1: resume = straight through)
   threads: 2                   # processes that run one trial's runs
   sampler: tpe                 # tpe | nsga2
