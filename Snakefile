@@ -74,5 +74,4 @@ rule all:
         FIGURE_TARGETS,
         EVENTS_TARGETS,
         EVENT_FIGURE_TARGETS,
-        NUMERICS_TARGETS,
         CLAIMS_TARGETS,

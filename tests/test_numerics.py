@@ -305,9 +305,15 @@ def test_exponential_pathwise_error_falls_with_dt_on_a_shared_noise_path():
 # --- the workflow's numerics rules ----------------------------------------------------------------
 
 def test_dry_run_plans_the_study_from_the_config_block(tmp_path):
+    """The study is its own target (snakemake --cores 2 numerics), planned from the config block;
+    the default run plans none of it."""
     from test_workflow import planned_jobs, snakemake, workdir
 
-    result = snakemake(workdir(tmp_path), "-n", "--cores", "2")
+    work = workdir(tmp_path)
+    result = snakemake(work, "-n", "--cores", "2")
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert not [r for r in planned_jobs(result.stdout + result.stderr) if r.startswith("numerics")]
+    result = snakemake(work, "-n", "--cores", "2", "numerics")
     assert result.returncode == 0, result.stderr[-3000:]
     jobs = planned_jobs(result.stdout + result.stderr)
     plan = nm.study_plan(config_with_numerics())
@@ -319,9 +325,10 @@ def test_dry_run_plans_the_study_from_the_config_block(tmp_path):
     # without the block, no numerics job
     cfg = config_with_numerics()
     del cfg["numerics"]
-    result = snakemake(workdir(tmp_path / "no", cfg), "-n", "--cores", "2")
+    result = snakemake(workdir(tmp_path / "no", cfg), "-n", "--cores", "2", "numerics")
     assert result.returncode == 0, result.stderr[-3000:]
-    assert not [r for r in planned_jobs(result.stdout + result.stderr) if r.startswith("numerics")]
+    assert not [r for r in planned_jobs(result.stdout + result.stderr)
+                if r.startswith("numerics_")]                # only the empty target itself
 
 
 def test_tiny_numerics_study_end_to_end(tmp_path):

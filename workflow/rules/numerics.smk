@@ -218,3 +218,10 @@ rule timestep:
     input:
         "results/numerics/timestep.csv",
         "results/figures/timestep.png",
+
+
+rule numerics:
+    """Named target: the numerics study (speed against accuracy, stability, the step cost). Not
+    part of the default run: snakemake --cores 2 numerics."""
+    input:
+        NUMERICS_TARGETS,
