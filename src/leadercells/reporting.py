@@ -13,6 +13,7 @@ the blocks that differ. From the shell::
 
     python -m leadercells.reporting README.md docs/reproduction.md          # rewrite them
     python -m leadercells.reporting --check README.md docs/reproduction.md  # exit 1 if stale
+    python -m leadercells.reporting README.md --calibrated ../calibrated/results  # + both claims tables
 
 The workflow's rule ``docs_tables`` writes the same tables to results/reproduction/tables.md, and
 tests/test_reporting.py checks the documents against the results of the checkout.
@@ -214,6 +215,32 @@ def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
     return "\n".join(lines)
 
 
+_SHORT = {"reproduced": "yes", "partly": "partly", "not reproduced": "no", "not testable": "n/t"}
+
+
+def claims_side_by_side_markdown(default: pd.DataFrame, calibrated: pd.DataFrame,
+                                 moved: pd.DataFrame | None = None) -> str:
+    """Two claims tables (results/reproduction/claims.csv of the default run and of the run with
+    the calibrated overlay), claim by claim: the verdict as worded and strict of each, then (from
+    results/calibration/moves.csv) every calibrated parameter with its Table 2 value and its move."""
+    cal = calibrated.set_index("claim")
+    lines = ["| claim | Table 2: as worded | strict | calibrated: as worded | strict |",
+             "|---|---|---|---|---|"]
+    for _, r in default.iterrows():
+        c = cal.loc[r["claim"]] if r["claim"] in cal.index else None
+        other = (f"{_SHORT.get(c['verdict'], c['verdict'])} | "
+                 f"{_SHORT.get(c['verdict_strict'], c['verdict_strict'])}") if c is not None else "- | -"
+        lines.append(f"| {r['claim']} | {_SHORT.get(r['verdict'], r['verdict'])} | "
+                     f"{_SHORT.get(r['verdict_strict'], r['verdict_strict'])} | {other} |")
+    if moved is not None and len(moved):
+        lines += ["", "| parameter | substrate | Table 2 | calibrated | x |", "|---|---|---|---|---|"]
+        for _, m in moved.sort_values(["parameter", "substrate"]).iterrows():
+            lines.append(f"| {m['parameter']} | {m['substrate']} | {m['table2']:.4g} | "
+                         f"{m['calibrated']:.4g} | {2.0 ** m['log2_ratio']:.2f} |")
+    return "\n".join(lines)
+
+
+#: Files named "calibrated:<path>" are read under the calibrated run's results (--calibrated).
 #: name -> (files under results/ it needs, how the table is made from them)
 SECTIONS = {
     "summary": (("substrates/summary.csv",), lambda t: summary_markdown(t[0])),
@@ -224,15 +251,23 @@ SECTIONS = {
     "variants": (("variants/scores.csv",), lambda t: variants_markdown(t[0])),
     "robustness": (("reproduction/robustness.csv",), lambda t: robustness_markdown(t[0])),
     "robustness-detail": (("reproduction/robustness.csv",), lambda t: robustness_detail_markdown(t[0])),
+    "claims-calibrated": (("reproduction/claims.csv", "calibrated:reproduction/claims.csv",
+                           "calibration/moves.csv"),
+                          lambda t: claims_side_by_side_markdown(t[0], t[1], t[2])),
 }
 
 
-def sections(results: str | Path = "results") -> dict:
-    """Every table of ``SECTIONS`` whose input files exist under ``results``: name -> markdown."""
+def sections(results: str | Path = "results", calibrated: str | Path | None = None) -> dict:
+    """Every table of ``SECTIONS`` whose input files exist under ``results`` (and, for the files
+    named ``calibrated:...``, under ``calibrated``: the results folder of the pipeline run with the
+    calibrated overlay; without it those tables are not made): name -> markdown."""
     root = Path(results)
     out = {}
     for name, (files, make) in SECTIONS.items():
-        paths = [root / f for f in files]
+        if calibrated is None and any(f.startswith("calibrated:") for f in files):
+            continue
+        paths = [Path(calibrated) / f.split(":", 1)[1] if f.startswith("calibrated:") else root / f
+                 for f in files]
         if all(p.is_file() for p in paths):
             out[name] = make([pd.read_csv(p) for p in paths]).rstrip("\n") + "\n"
     return out
@@ -270,9 +305,13 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m leadercells.reporting", description=__doc__.split("\n\n")[0])
     ap.add_argument("files", nargs="+", help="documents with generated blocks (README.md, docs/*.md)")
     ap.add_argument("--results", default="results", help="the results folder (default: results)")
+    ap.add_argument("--calibrated", default=None,
+                    help="the results folder of the pipeline run with the calibrated overlay "
+                         "(snakemake --cores 2 --configfile config/calibrated.yaml in a second "
+                         "checkout): makes the side-by-side claims table")
     ap.add_argument("--check", action="store_true", help="only report stale blocks (exit 1 if any)")
     args = ap.parse_args(argv)
-    tables = sections(args.results)
+    tables = sections(args.results, args.calibrated)
     if not tables:
         print(f"no result tables under {args.results}/", file=sys.stderr)
         return 2
