@@ -410,8 +410,8 @@ def claim_5(inp):
             f"{_describe(df, key, 'normalised_area', [lo, hi])}; detached %: "
             f"{_describe(df, key, 'detached_pct', [lo, hi]) if det is not None else 'n/a'}")
     detail = (f"leader % slope without detachment {rise['slope']:.3g} per um/h^2 (n={rise['n']}); "
-              f"ANOVA p = {a['p']:.3g}, detectable difference {a['min_detectable']:.3g} against "
-              f"{ref:.3g}; area slope {area['slope']:.3g}, p = {area['p']:.3g}")
+              f"ANOVA p = {a['p']:.3g}{_detectable(a, ref)}; area slope {area['slope']:.3g}, "
+              f"p = {area['p']:.3g}")
     return _claim_row(claim, parts, test, test_s, ours, detail, central=("not_significant",),
                       note=note, alpha=alpha), parts
 
@@ -434,8 +434,14 @@ def claim_6(inp):
                    min_detectable=a["min_detectable"], reference=ref, row=a)]
     lo, hi = sorted(df[key].unique())[0], sorted(df[key].unique())[-1]
     return _claim_row(claim, parts, test, test_s, _describe(df, key, "leader_pct_border", [lo, hi]),
-                      f"ANOVA p = {a['p']:.3g}; detectable difference {a['min_detectable']:.3g} "
-                      f"against {ref:.3g}", alpha=alpha), parts
+                      f"ANOVA p = {a['p']:.3g}{_detectable(a, ref)}", alpha=alpha), parts
+
+
+def _detectable(row, ref) -> str:
+    """', detectable difference D against REF' for a test that did not reject (measure.stats gives
+    the detectable difference only there: a rejecting test needs none)."""
+    d = row.get("min_detectable", np.nan)
+    return f", detectable difference {d:.3g} against {ref:.3g}" if np.isfinite(d) else ""
 
 
 # --------------------------------------------------------------------------------------------
