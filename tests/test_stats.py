@@ -204,6 +204,10 @@ def test_detectable_differences_of_two_levels_equal_the_t_tests():
                                                                  rel=1e-4)
     assert st.detectable_rm_anova(2, 2, 1.0 / np.sqrt(2), 0.05) == \
         pytest.approx(st.detectable_paired(2, 1.0, 0.05), rel=1e-4)
+    # three runs per level (the variant study's fmax scene), where statsmodels' noncentral F
+    # returns NaN inside the solver's bracket
+    assert st.detectable_anova(2, 6, 1.0, 0.05) == pytest.approx(st.detectable_ttest(3, 3, 1.0, 0.05),
+                                                                 rel=1e-4)
 
 
 @pytest.mark.parametrize("blocked", [False, True])

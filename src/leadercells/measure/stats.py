@@ -99,7 +99,13 @@ def _anova_f(k: int, n_total: int, alpha: float, power: float) -> float:
     # FTestAnovaPower's own solve_power fails to bracket at a few runs per level: solve its power
     # function over a wide bracket instead
     test = FTestAnovaPower()
-    return brentq(lambda e: test.power(e, n_total, alpha, k_groups=k) - power, 1e-6, 1e3)
+    return brentq(lambda e: _saturated(test.power(e, n_total, alpha, k_groups=k)) - power, 1e-6, 1e3)
+
+
+def _saturated(p: float) -> float:
+    """A power value, with NaN read as 1: statsmodels' noncentral F returns NaN for very large
+    noncentralities (effect 24.7 at 2 groups of 3 runs), where the power is 1 to machine precision."""
+    return 1.0 if np.isnan(p) else float(p)
 
 
 @functools.lru_cache(maxsize=None)
@@ -110,7 +116,7 @@ def _rm_anova_f(k: int, n: int, alpha: float, power: float) -> float:
 
     d1, d2 = k - 1, (k - 1) * (n - 1)
     crit = f_dist.isf(alpha, d1, d2)
-    return brentq(lambda e: ncf.sf(crit, d1, d2, n * k * e * e) - power, 1e-6, 1e3)
+    return brentq(lambda e: _saturated(ncf.sf(crit, d1, d2, n * k * e * e)) - power, 1e-6, 1e3)
 
 
 @functools.lru_cache(maxsize=None)
