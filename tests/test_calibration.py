@@ -219,3 +219,33 @@ def test_best_overlay_merges_into_the_default_pipeline(config):
     p = resolve_params(merged, run.substrate, run.overrides)
     assert (p.Fmax, p.Fcable) == (2500.0, 650.0)
     assert [r.seed for r in experiment_runs(merged, "substrates")][:6] == list(range(6))
+
+
+def test_the_shipped_calibrated_overlay_is_a_valid_config_of_calibrated_values():
+    """config/calibrated.yaml merged into the config (as --configfile does) passes every check the
+    workflow makes at start, moves only what the study calibrates, within the study's ranges,
+    and leaves the verdict seeds alone."""
+    import jsonschema
+
+    from test_workflow import _merge
+    from leadercells.seeds import validate_seed_ranges
+    from leadercells.validation import validate_experiments as validate_all
+
+    base = yaml.safe_load(CONFIG.read_text())
+    overlay = yaml.safe_load((CONFIG.parent / "calibrated.yaml").read_text())
+    merged = _merge(base, overlay)
+    schema = yaml.safe_load((CONFIG.parents[1] / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    jsonschema.Draft202012Validator(schema).validate(merged)
+    validate_seed_ranges(merged)
+    validate_all(merged)
+    ranges = base["calibration"]["parameters"]
+    for sub, values in overlay["substrates"].items():
+        assert set(values) == set(ranges), sub
+        for key, v in values.items():
+            lo, hi = ranges[key]["factor"]
+            ratio = v / base["substrates"][sub][key]
+            assert lo - 1e-9 <= ratio <= hi + 1e-9, (sub, key, ratio)
+    assert merged["experiments"]["fmax_sweep"]["set"]["Fcable"] == overlay["substrates"]["33kPa"]["Fcable"]
+    assert merged["experiments"]["fcable_sweep"]["set"]["Fmax"] == overlay["substrates"]["33kPa"]["Fmax"]
+    for name in ("substrates", "fmax_sweep", "fcable_sweep"):
+        assert merged["experiments"][name]["seeds"] == base["experiments"][name]["seeds"]
