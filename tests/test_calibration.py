@@ -11,7 +11,8 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.experiments import experiment_runs, validate_experiments
+from leadercells.experiments import experiment_runs
+from leadercells.validation import validate_experiments
 from leadercells.params import resolve_params
 from leadercells.search import calibration as cal
 

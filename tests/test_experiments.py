@@ -24,8 +24,8 @@ from leadercells.experiments import (
     run_stream,
     snapshot_times,
     stats_block,
-    validate_experiments,
 )
+from leadercells.validation import validate_experiments  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

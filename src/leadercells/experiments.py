@@ -47,7 +47,6 @@ __all__ = [
     "run_meta",
     "snapshot_times",
     "substrates_of",
-    "validate_experiments",
     "variant_blocks",
     "variant_experiment",
 ]
@@ -353,11 +352,3 @@ def run_meta(run: Run, config: Mapping) -> dict:
     if group_column(config, run.experiment) == "level":
         row["level"] = level_label(run, config)
     return row
-
-
-def validate_experiments(config: Mapping, schema=None) -> None:
-    """`leadercells.validation.validate_experiments` (checking a config lives there: it needs the
-    schema and the parameters' types); kept here for the callers that import it from this module."""
-    from .validation import validate_experiments as validate
-
-    validate(config, schema)

@@ -3,7 +3,7 @@ title: leadercells workflow configuration
 description: >
   config/config.yaml (documented key by key in config/README.md). Units: um, h. The Snakefile
   checks the config against this schema before planning any job, then asks
-  leadercells.experiments.validate_experiments for what a schema cannot see (parameter names
+  leadercells.validation.validate_experiments for what a schema cannot see (parameter names
   against leadercells.params.MODEL_KEYS, parameter types per substrate x grid combination).
 type: object
 additionalProperties: false

@@ -53,7 +53,17 @@ Units: um, h.
 
 from .plan import (MEASUREMENTS, SCHEMES, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
                    job_fingerprint, parse_dt, refresh_steps, stat_frames, stat_stream,
-                   study_plan, validate_numerics)  # light: the config only
+                   study_plan, validate_study)  # light: the config only
+from .timestep import timestep_plan  # light: the config only
+
+
+def validate_numerics(config) -> Plan:
+    """Check the whole `numerics:` block before any job (ConfigError naming the key): the
+    time-step check's part (`timestep_plan`), then the study's (`plan.validate_study`). Returns
+    the study's plan."""
+    timestep_plan(config)
+    return validate_study(config)
+
 
 # The rest on first use (PEP 562): `stability` loads the simulator's model, `tables` pandas; the
 # workflow reads the plan at parse time and should not pay for them.

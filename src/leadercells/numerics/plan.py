@@ -346,16 +346,14 @@ def stat_frames(plan: Plan, dt: float) -> list[float]:
     return frames
 
 
-def validate_numerics(config: Mapping) -> Plan:
-    """Check the `numerics:` block before any job: ConfigError naming the key. Returns the plan.
+def validate_study(config: Mapping) -> Plan:
+    """Check the study's part of the `numerics:` block: ConfigError naming the key. Returns the
+    plan. (`numerics.validate_numerics` checks this and the time-step check's block.)
 
     Substrates exist; the pathwise window and every dt are whole multiples of the smallest dt
     (the noise grid), the window a whole multiple of every dt; the statistical hours and
     analysis.measure_time are whole multiples of each statistical dt; every setting resolves.
     """
-    from .timestep import timestep_plan
-
-    timestep_plan(config)                        # the time-step check's block, if any
     plan = study_plan(config)
     subs = config.get("substrates") or {}
     for s in plan.substrates + [plan.stat_substrate]:
