@@ -151,11 +151,7 @@ def symmetrise(nb: np.ndarray) -> np.ndarray:
     key = np.concatenate([i * n + j, j * n + i])
     if len(key) == 0:
         return np.full((n, 1), -1, dtype=np.intp)
-    key.sort()
-    keep = np.empty(len(key), dtype=bool)
-    keep[0] = True
-    np.not_equal(key[1:], key[:-1], out=keep[1:])
-    key = key[keep]
+    key = _sorted_unique(key)
     rows = key // n
     return sorted_padded(rows, key - rows * n, n)
 
@@ -292,14 +288,20 @@ def union_edges(pairs: np.ndarray, slot_pair: np.ndarray, n: int,
     key = lo.astype(np.int32) if n * n < 2 ** 31 else lo
     key = key * n
     key += hi
+    key = _sorted_unique(key).astype(np.intp)
+    i = key // n
+    key -= i * n
+    return Neighbourhood.from_edges(i, key, n)
+
+
+def _sorted_unique(key: np.ndarray) -> np.ndarray:
+    """The distinct values of a non-empty key array, ascending (sorted in place, then the
+    repeats dropped: `np.unique` without its extra passes)."""
     key.sort()
     keep = np.empty(len(key), dtype=bool)
     keep[0] = True
     np.not_equal(key[1:], key[:-1], out=keep[1:])
-    key = key[keep].astype(np.intp)
-    i = key // n
-    key -= i * n
-    return Neighbourhood.from_edges(i, key, n)
+    return key[keep]
 
 
 def extend_for_division(cache: NeighbourList | None, x: np.ndarray, mothers: np.ndarray,
