@@ -145,8 +145,7 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
     labels and the loop's wall time: one simulation after another, in this process."""
     import pandas as pd
 
-    from ..measure.morphology import morphology_of_run
-    from ..measure.observables import measure_run
+    from ..search.evaluate import measure_summary
     from ..simulate import simulate
 
     analysis = config["analysis"]
@@ -159,8 +158,7 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
     for seed in plan.chunk_seeds(chunk):
         ds = simulate(substrate, seed, plan.hours, params=p, record=frames,
                       stream=setting_stream(setting))
-        values = measure_run(ds, t, tuple(analysis["band"]), piv, float(analysis["piv_grid"]))
-        values.update(morphology_of_run(ds, t, analysis))
+        values = measure_summary(ds, analysis)
         rows.append({"setting": setting, "substrate": substrate, "seed": seed,
                      "dt": p.dt, "dt_label": dt_label(p.dt), "wall_time_s": ds.attrs["wall_time_s"],
                      "steps": int(ds.attrs["steps"]), **values})
