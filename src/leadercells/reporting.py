@@ -193,9 +193,12 @@ def balance_markdown(samples: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+#: A verdict in one word, for the wide tables.
+_SHORT = {"reproduced": "yes", "partly": "partly", "not reproduced": "no", "not testable": "n/t"}
+
+
 def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
     """The variant scores (results/variants/scores.csv), per-substrate values 9.4 / 21 / 33 kPa."""
-    short = {"reproduced": "yes", "partly": "partly", "not reproduced": "no", "not testable": "n/t"}
     claims = [c for c in scores.columns if re.fullmatch(r"claim\d+", c)]
     head = ("| choice | overrides | score | sanity | " + " | ".join(c.replace("claim", "C") for c in claims)
             + " | fingers | off sheet % | psi6 | facet | area | leaders % |")
@@ -207,15 +210,12 @@ def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
     for _, r in (scores if rows is None else scores.head(rows)).iterrows():
         knobs = r["knobs"] if isinstance(r["knobs"], str) and r["knobs"] else "(defaults)"
         lines.append(f"| {r['variant']} | {knobs} | {r['score']:g} | {int(r['sanity_passed'])}/4 | "
-                     + " | ".join(short.get(r[c], "?") for c in claims) + " | "
+                     + " | ".join(_SHORT.get(r[c], "?") for c in claims) + " | "
                      + " | ".join([per(r, "n_fingers", "{:.1f}"), per(r, "off_sheet_pct", "{:.1f}"),
                                    per(r, "psi6", "{:.2f}"), per(r, "facet", "{:.3f}"),
                                    per(r, "normalised_area", "{:.2f}"),
                                    per(r, "leader_pct_border", "{:.1f}")]) + " |")
     return "\n".join(lines)
-
-
-_SHORT = {"reproduced": "yes", "partly": "partly", "not reproduced": "no", "not testable": "n/t"}
 
 
 def claims_side_by_side_markdown(default: pd.DataFrame, calibrated: pd.DataFrame,
