@@ -130,6 +130,24 @@ def test_claims_table_shows_how_often_six_seeds_give_each_verdict_when_a_robustn
                              "robustness run (commit abc1234, seeds 1000-1023")
 
 
+def test_a_claims_block_with_six_seed_shares_is_judged_on_the_rest_by_a_run_without_them():
+    """The default run alone makes the claims table without the robustness run's shares: a
+    document carrying them is stale only if a verdict, p or note differs."""
+    base = pd.DataFrame({"claim": [1, 2], "paper": ["a", "b"], "verdict": ["partly", "reproduced"],
+                         "p": [0.05, 0.9], "verdict_strict": ["not reproduced", "reproduced"],
+                         "p_strict": [1.0, 0.9], "verdict_unmatched": [np.nan, np.nan],
+                         "note": [np.nan, "x"]})
+    six = base.assign(six_seeds=[0.55, 1.0], six_seeds_strict=[0.9, 0.97], robustness_run="r")
+    doc = ("<!-- begin generated: claims -->\n" + R.claims_markdown(six)
+           + "\n<!-- end generated: claims -->\n")
+    assert R.without_six_seeds(R.claims_markdown(six) + "\n") == R.claims_markdown(base) + "\n"
+    assert R.stale(doc, {"claims": R.claims_markdown(base) + "\n"}) == []
+    flipped = base.assign(verdict=["reproduced", "reproduced"])
+    assert R.stale(doc, {"claims": R.claims_markdown(flipped) + "\n"}) == ["claims"]
+    other_shares = R.claims_markdown(six.assign(six_seeds=[0.5, 1.0])) + "\n"
+    assert R.stale(doc, {"claims": other_shares}) == ["claims"]   # with shares, shares count
+
+
 def test_side_by_side_claims_pair_each_claim_with_its_calibrated_verdicts(tmp_path):
     """The README's two claims tables: each claim's verdicts from the default run beside those of
     the calibrated run (matched by claim, not by row), and every moved parameter with its factor."""

@@ -71,13 +71,17 @@ def _text(v) -> str:
     return "" if pd.isna(v) else str(v)
 
 
+SIX_SEEDS_HEAD = " six seeds give it (worded / strict) "
+SIX_SEEDS_NOTE = "Six seeds give it:"
+
+
 def claims_markdown(table: pd.DataFrame) -> str:
     """The claims table (results/reproduction/claims.csv): both readings, short. With the shares
     of the last robustness run (``measure.robustness.six_seed_columns``), a column of how often six
     seeds give each verdict (as worded / strict) and a line naming that run."""
     six = "six_seeds" in table and table["six_seeds"].notna().any()
     head = "| claim | as worded | p | strict | p | unmatched controls |"
-    head += " six seeds give it (worded / strict) |" if six else ""
+    head += SIX_SEEDS_HEAD + "|" if six else ""
     lines = [head + " note |", "|---|---|---|---|---|---|" + ("---|" if six else "") + "---|"]
     for _, r in table.iterrows():
         shares = f" {_pct(r['six_seeds'])} / {_pct(r['six_seeds_strict'])} |" if six else ""
@@ -86,7 +90,7 @@ def claims_markdown(table: pd.DataFrame) -> str:
                      f"{_text(r['verdict_unmatched'])} |{shares} {_text(r['note'])} |")
     if six:
         runs = sorted({str(v) for v in table["robustness_run"].dropna()})
-        lines += ["", "Six seeds give it: the share of the six-seed sets of the last robustness run "
+        lines += ["", SIX_SEEDS_NOTE + " the share of the six-seed sets of the last robustness run "
                   f"({'; '.join(runs)}) that give this table's verdict (docs/reproduction.md, "
                   "\"Verdicts on many seeds\")."]
     return "\n".join(lines)
@@ -295,10 +299,35 @@ def update(text: str, tables: Mapping[str, str]) -> str:
     return MARK.sub(repl, text)
 
 
+def without_six_seeds(body: str) -> str:
+    """A claims block as ``claims_markdown`` makes it without a robustness table: the column of
+    six-seed shares and the paragraph naming the robustness run removed."""
+    lines = body.rstrip("\n").split("\n")
+    if not lines or SIX_SEEDS_HEAD not in lines[0].split("|"):
+        return body
+    col = lines[0].split("|").index(SIX_SEEDS_HEAD)
+    out = []
+    for line in lines:
+        if line.startswith(SIX_SEEDS_NOTE):
+            break
+        cells = line.split("|")
+        out.append("|".join(cells[:col] + cells[col + 1:]) if line.startswith("|") else line)
+    while out and out[-1] == "":
+        out.pop()
+    return "\n".join(out) + "\n"
+
+
 def stale(text: str, tables: Mapping[str, str]) -> list[str]:
     """Names of the marked blocks whose body differs from ``tables`` (blocks without a table in
-    ``tables`` are not judged)."""
-    return [name for name, body in blocks(text).items() if name in tables and body != tables[name]]
+    ``tables`` are not judged). A claims block whose table was made without a robustness run (no
+    six-seed column: the default run alone) is judged on everything but the six-seed shares,
+    which only `snakemake --cores 2 robustness` can regenerate."""
+    def differs(name, body):
+        table = tables[name]
+        if name == "claims" and SIX_SEEDS_HEAD not in table.split("\n", 1)[0].split("|"):
+            body = without_six_seeds(body)
+        return body != table
+    return [name for name, body in blocks(text).items() if name in tables and differs(name, body)]
 
 
 def main(argv: list[str] | None = None) -> int:
