@@ -63,6 +63,31 @@ def test_step_is_a_pure_function_of_its_arguments():
     assert c.n != a.n or not np.array_equal(c.x, a.x)
 
 
+def test_a_step_that_requeries_moved_cells_leaves_the_given_verlet_list_as_it_was():
+    """Cells that moved more than half the skin are re-queried (model.neighbours.requery): the
+    returned list has their new build positions, the given one keeps its own arrays."""
+    p = _params(T0=1e6)                          # no division: only the re-query changes the list
+    rngs = rng_streams(4, "21kPa")
+    st, caches = seed_monolayer(p, rngs["seeding"]), Caches()
+    for _ in range(3):
+        st, caches, _ = step(st, caches, p, StepNoise(rngs["noise"].standard_normal(st.eta.shape),
+                                                      rngs["division"]))
+    moved = np.array([0, 1, 2])                  # 3 of 120 cells: under the 5 % of a rebuild
+    st.x[moved] += 0.6 * p.neighbour_skin
+    vl = caches.verlet
+    kept = {name: getattr(vl, name).copy() for name in ("x_built", "order", "rank", "stale")}
+    kept_pairs, kept_size, kept_rebuilds = vl.pairs.copy(), vl.size, vl.rebuilds
+    xi = rngs["noise"].standard_normal(st.eta.shape)
+    _, after, _ = step(st, caches, p, StepNoise(xi, rngs["division"]))
+    assert after.verlet.rebuilds == kept_rebuilds                     # re-queried, not rebuilt
+    np.testing.assert_array_equal(after.verlet.x_built[moved], st.x[moved])
+    np.testing.assert_array_equal(np.sort(after.verlet.stale), moved)
+    for name, value in kept.items():
+        np.testing.assert_array_equal(getattr(vl, name), value, err_msg=name)
+    assert vl.size == kept_size
+    np.testing.assert_array_equal(vl.pairs, kept_pairs)
+
+
 def test_simulate_is_the_sequence_of_steps_fed_by_the_three_streams():
     hours, seed = 0.5, 2
     p = _params()
