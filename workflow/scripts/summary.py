@@ -17,7 +17,7 @@ with logged(snakemake.log[0]):
             values = measure_summary(ds, analysis)
         except Exception as err:
             raise RuntimeError(f"{path}: measurement failed: {err}") from err
-        meta = run_meta(run, config)
+        meta = {**run_meta(run, config), "dt_min": 60.0 * float(ds.attrs["dt"])}  # the step it ran at
         clash = sorted(set(meta) & set(values))
         if clash:
             raise ValueError(f"{path}: measurement column(s) {clash} clash with the run "

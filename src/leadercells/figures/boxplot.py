@@ -296,6 +296,8 @@ def experiment_boxplot(summary_df, stats_df, group: str, out_png: str, out_pdf: 
         figure_legend(fig)
         exps = [str(e) for e in summary.get("experiment", pd.Series(dtype=str)).dropna().unique()]
         name = ", ".join(exps) if exps else "experiment"
+        dt = style.time_step_label(summary)
         fig.suptitle(f"{name}: model measurements per {group} level "
-                     f"(boxes and points over seeds; n seeds per level under each box)")
+                     f"(boxes and points over seeds; n seeds per level under each box"
+                     f"{'; ' + dt if dt else ''})")
         return style.save_figure(fig, out_png, out_pdf)

@@ -55,7 +55,9 @@ def make(fmax_summary_csv, fmax_stats_csv, fcable_summary_csv, fcable_stats_csv,
             boxplot.draw_panel(ax_d, df, stats, group, "detached_pct", order,
                                title="Detached cells at 16 h (same runs)",
                                claim=refs.claim(sweep, "detached_pct"))
-            sub.suptitle(f"{label}   {title}", x=0.02, ha="left", fontweight="bold")
+            dt = style.time_step_label(summary)
+            sub.suptitle(f"{label}   {title}" + (f", {dt}" if dt else ""), x=0.02, ha="left",
+                         fontweight="bold")
         boxplot.figure_legend(fig, "line" if any_ref else None,
                               reference_label="experiment (paper), 33 kPa, mean ± sd")
         fig.suptitle("Fig. 2 (reproduction): leader cells against the border forces on 33 kPa")

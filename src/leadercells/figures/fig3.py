@@ -29,5 +29,7 @@ def make(summary_csv, stats_csv, out_png, out_pdf, reference=None) -> list[str]:
         for ax, (label, _) in zip(axes, PANELS):
             style.panel_label(ax, label)
         boxplot.figure_legend(fig, "marker" if drawn else None)
-        fig.suptitle("Fig. 3 (reproduction): leader cells and monolayer area at 16 h per substrate")
+        dt = style.time_step_label(summary)
+        fig.suptitle("Fig. 3 (reproduction): leader cells and monolayer area at 16 h per substrate"
+                     + (f" ({dt})" if dt else ""))
         return style.save_figure(fig, out_png, out_pdf)

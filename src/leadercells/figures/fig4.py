@@ -32,5 +32,7 @@ def make(summary_csv, stats_csv, out_png, out_pdf, reference=None) -> list[str]:
                        fontweight="bold")
         sub_b.suptitle("b   cell count at 16 h", x=0.02, ha="left", fontweight="bold")
         boxplot.figure_legend(fig, "marker" if drawn else None)
-        fig.suptitle("Fig. 4 (reproduction): velocities and cell counts per substrate")
+        dt = style.time_step_label(summary)
+        fig.suptitle("Fig. 4 (reproduction): velocities and cell counts per substrate"
+                     + (f" ({dt})" if dt else ""))
         return style.save_figure(fig, out_png, out_pdf)

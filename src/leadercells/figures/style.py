@@ -121,6 +121,17 @@ def read_table(table) -> pd.DataFrame:
     return pd.read_csv(table)
 
 
+def time_step_label(summary: pd.DataFrame) -> str:
+    """The runs' time step as a figure says it ("dt 2.5 min"; "dt 1-2.5 min" if the runs differ),
+    from a summary table's ``dt_min`` column; "" for a table without it (older summaries)."""
+    if "dt_min" not in summary or not summary["dt_min"].notna().any():
+        return ""
+    values = sorted({float(v) for v in summary["dt_min"].dropna()})
+    fmt = lambda v: f"{v:.3g}"   # noqa: E731
+    return f"dt {fmt(values[0])} min" if len(values) == 1 else \
+        f"dt {fmt(values[0])}-{fmt(values[-1])} min"
+
+
 def level_key(value) -> str:
     """Canonical string for a group level, so 1600, 1600.0 and "1600.0" all match."""
     if isinstance(value, (bool, np.bool_)):
