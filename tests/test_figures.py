@@ -236,6 +236,20 @@ def test_figures_state_the_time_step_the_runs_took(tmp_path, monkeypatch):
     assert titles[-1].endswith("(dt 1 min)")
 
 
+def test_the_same_tables_give_the_same_figure_bytes(tmp_path):
+    """Seed points are jittered by a seeded generator and PDFs carry no date: a figure repeats
+    bit for bit (matplotlib's global random state is stirred in between)."""
+    subs = make_summary("substrates", "substrate", SUBSTRATES)
+    stats = make_stats(subs, "substrate")
+    out = []
+    for k in range(2):
+        np.random.seed(k)
+        png, pdf = tmp_path / f"fig3_{k}.png", tmp_path / f"fig3_{k}.pdf"
+        fig3.make(subs, stats, str(png), str(pdf))
+        out.append((png.read_bytes(), pdf.read_bytes()))
+    assert out[0] == out[1]
+
+
 # --------------------------------------------------------------------------- Fig 1, Table 1
 def test_table1_and_fig1_on_a_hexagonal_lattice(tmp_path):
     runs = {s: [synthetic_run(s, seed=k) for k in range(2)] for s in ("21kPa", "33kPa")}

@@ -134,6 +134,10 @@ def significant_pairs(stats_df: pd.DataFrame | None, measurement: str,
     return pairs, n_tested
 
 
+#: Seed of the sideways jitter of the seed points (any fixed value: the figures repeat bit for bit).
+JITTER_SEED = 0
+
+
 def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
                measurement: str, order: list[str], *, title: str | None = None,
                ref_by_level: dict[str, tuple[float, float]] | None = None,
@@ -161,8 +165,11 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
     if len(data):
         sns.boxplot(data=data, x=LEVEL, y="value", order=order, ax=ax, color="0.9",
                     linecolor=style.MODEL_COLOR, linewidth=1.0, width=0.55, showfliers=False)
-        sns.stripplot(data=data, x=LEVEL, y="value", order=order, ax=ax,
-                      color=style.MODEL_COLOR, size=3.5, jitter=0.15, alpha=0.85, zorder=3)
+        # one point per seed, jittered sideways by a seeded generator (same figure every run;
+        # seaborn's stripplot draws its jitter from numpy's global random state)
+        jitter = np.random.default_rng(JITTER_SEED).uniform(-0.15, 0.15, len(data))
+        ax.scatter(data[LEVEL].map(pos).to_numpy(float) + jitter, data["value"].to_numpy(float),
+                   s=3.5 ** 2, color=style.MODEL_COLOR, alpha=0.85, zorder=3, linewidths=0)
     else:
         why = "not in the summary table" if measurement not in df.columns else "no finite values"
         ax.text(0.5, 0.5, f"{measurement}: {why}", transform=ax.transAxes,

@@ -110,7 +110,9 @@ def save_figure(fig: matplotlib.figure.Figure, out_png: str, out_pdf: str | None
     paths = [os.fspath(out_png)] + ([os.fspath(out_pdf)] if out_pdf is not None else [])
     with atomic(*paths) as temps:
         for tmp, fmt in zip([temps] if len(paths) == 1 else temps, ("png", "pdf")):
-            fig.savefig(tmp, format=fmt, dpi=dpi)
+            # no creation date in the PDF: the same figure gives the same bytes
+            fig.savefig(tmp, format=fmt, dpi=dpi,
+                        metadata={"CreationDate": None} if fmt == "pdf" else None)
     return paths
 
 
