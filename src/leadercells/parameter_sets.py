@@ -13,15 +13,13 @@ any model knobs, which win over both (`leadercells.experiments.variant_blocks`).
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Mapping
 
+from .config_checks import describe
 from .params import MODEL_KEYS, ConfigError, coerce
 
 __all__ = ["parameter_set", "validate_parameter_sets"]
 
-
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
 
 
 def parameter_set(config: Mapping, name: str, substrate: str) -> dict:
@@ -43,20 +41,20 @@ def validate_parameter_sets(config: Mapping) -> None:
         return
     if not isinstance(sets, Mapping):
         raise ConfigError(f"parameter_sets: expected a mapping of name -> parameters, got "
-                          f"{_describe(sets)}")
+                          f"{describe(sets)}")
     substrates = config.get("substrates") or {}
     for name, block in sets.items():
         where = f"parameter_sets.{name}"
         if not isinstance(block, Mapping) or not block:
             raise ConfigError(f"{where}: expected a non-empty mapping of parameter -> value, got "
-                              f"{_describe(block)}")
+                              f"{describe(block)}")
         for key, value in block.items():
             if key in MODEL_KEYS:
                 coerce(key, value, f"{where}.")
             elif key in substrates:
                 if not isinstance(value, Mapping):
                     raise ConfigError(f"{where}.{key}: expected a mapping of parameter -> value, "
-                                      f"got {_describe(value)}")
+                                      f"got {describe(value)}")
                 for k, v in value.items():
                     coerce(k, v, f"{where}.{key}.")
             else:

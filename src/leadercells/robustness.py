@@ -23,8 +23,9 @@ from __future__ import annotations
 import copy
 import subprocess
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Mapping
 
+from .config_checks import check_keys, describe
 from .params import ConfigError
 from .seeds import study_seeds
 
@@ -119,9 +120,6 @@ def robustness_experiments(config: Mapping) -> list[str]:
     return list(robustness_blocks(config))
 
 
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
-
 
 def validate_robustness(config: Mapping) -> None:
     """Check the `robustness:` block; ConfigError naming the key. (Its seeds against
@@ -131,14 +129,8 @@ def validate_robustness(config: Mapping) -> None:
     study = config.get("robustness")
     if study is None:
         return
-    if not isinstance(study, Mapping):
-        raise ConfigError(f"robustness: expected a mapping of {', '.join(ROBUSTNESS_KEYS)}, got "
-                          f"{_describe(study)}")
-    for key in study:
-        if key not in ROBUSTNESS_KEYS:
-            raise ConfigError(f"robustness.{key}: unknown key (allowed: {', '.join(ROBUSTNESS_KEYS)})")
-    if "seeds" not in study:
-        raise ConfigError("robustness.seeds: missing")
+    check_keys(study, "robustness", ROBUSTNESS_KEYS, ("seeds",),
+               expected=f"a mapping of {', '.join(ROBUSTNESS_KEYS)}")
     minimum = {"seeds": 2, "first_seed": 0, "set_size": 2, "resampled_sets": 0, "sets_seed": 0,
                "grid_levels": 2, "processes": 1}
     s = robustness_settings(config)
@@ -147,7 +139,7 @@ def validate_robustness(config: Mapping) -> None:
             continue
         v = s[key]
         if not isinstance(v, int) or isinstance(v, bool) or v < low:
-            raise ConfigError(f"robustness.{key}: expected an integer >= {low}, got {_describe(v)}")
+            raise ConfigError(f"robustness.{key}: expected an integer >= {low}, got {describe(v)}")
     if s["set_size"] > s["seeds"]:
         raise ConfigError(f"robustness.set_size: {s['set_size']} seeds per set, but the study has "
                           f"only {s['seeds']} (robustness.seeds)")

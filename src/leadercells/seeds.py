@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from typing import Any, Iterable, Mapping
 
+from .config_checks import check_keys, describe
 from .params import ConfigError
 
 __all__ = ["DEFAULT_RANGES", "SEARCH_STUDIES", "VERDICT_STUDIES", "block_seeds", "check_held_out",
@@ -51,18 +52,15 @@ def _block(config: Mapping, path: str):
     return out
 
 
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
-
 
 def _range(value: Any, where: str) -> tuple[int, int]:
     if not isinstance(value, Mapping) or set(value) != {"first", "last"}:
         raise ConfigError(f"{where}: expected a mapping {{first: <seed>, last: <seed>}}, "
-                          f"got {_describe(value)}")
+                          f"got {describe(value)}")
     first, last = value["first"], value["last"]
     for key, v in (("first", first), ("last", last)):
         if not isinstance(v, int) or isinstance(v, bool) or v < 0:
-            raise ConfigError(f"{where}.{key}: expected an integer >= 0, got {_describe(v)}")
+            raise ConfigError(f"{where}.{key}: expected an integer >= 0, got {describe(v)}")
     if last < first:
         raise ConfigError(f"{where}: last ({last}) is below first ({first})")
     return first, last
@@ -77,11 +75,11 @@ def verdict_ranges(config: Mapping) -> dict[str, tuple[int, int]]:
     """name -> (first, last) of every verdict range."""
     block = _ranges(config)
     if not isinstance(block, Mapping):
-        raise ConfigError(f"seed_ranges: expected a mapping of verdict and search, got {_describe(block)}")
+        raise ConfigError(f"seed_ranges: expected a mapping of verdict and search, got {describe(block)}")
     verdict = block.get("verdict")
     if not isinstance(verdict, Mapping) or not verdict:
         raise ConfigError(f"seed_ranges.verdict: expected a non-empty mapping of name -> "
-                          f"{{first, last}}, got {_describe(verdict)}")
+                          f"{{first, last}}, got {describe(verdict)}")
     return {str(k): _range(v, f"seed_ranges.verdict.{k}") for k, v in verdict.items()}
 
 
@@ -126,15 +124,8 @@ def validate_seed_ranges(config: Mapping) -> None:
     """Check the ranges and every study's seeds against them; ConfigError naming the key."""
     block = config.get("seed_ranges")
     if block is not None:
-        if not isinstance(block, Mapping):
-            raise ConfigError(f"seed_ranges: expected a mapping of verdict and search, got "
-                              f"{_describe(block)}")
-        for key in block:
-            if key not in ("verdict", "search"):
-                raise ConfigError(f"seed_ranges.{key}: unknown key (allowed: verdict, search)")
-        for key in ("verdict", "search"):
-            if key not in block:
-                raise ConfigError(f"seed_ranges.{key}: missing")
+        check_keys(block, "seed_ranges", ("verdict", "search"), ("verdict", "search"),
+                   expected="a mapping of verdict and search")
     verdicts = verdict_ranges(config)
     search = search_range(config)
     for name, rng in verdicts.items():
@@ -160,10 +151,10 @@ def validate_seed_ranges(config: Mapping) -> None:
         (lo, hi), key_range = _study_range(config, study)
         first = sb.get("first_seed", lo)
         if not isinstance(first, int) or isinstance(first, bool) or first < 0:
-            raise ConfigError(f"{study}.first_seed: expected an integer >= 0, got {_describe(first)}")
+            raise ConfigError(f"{study}.first_seed: expected an integer >= 0, got {describe(first)}")
         n = sb["seeds"]
         if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-            raise ConfigError(f"{study}.seeds: expected an integer >= 1, got {_describe(n)}")
+            raise ConfigError(f"{study}.seeds: expected an integer >= 1, got {describe(n)}")
         last = first + n - 1
         if first < lo or last > hi:
             key = "first_seed" if "first_seed" in sb else "seeds"

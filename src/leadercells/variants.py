@@ -24,9 +24,10 @@ This module only reads the config (like `leadercells.experiments`).
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Mapping
 
 from .experiments import _SAFE, variant_blocks, variant_experiment
+from .config_checks import check_keys, describe
 from .params import ConfigError
 from .validation import validate_experiments
 
@@ -59,9 +60,6 @@ def variant_experiments(config: Mapping) -> list[str]:
     return [variant_experiment(c, s) for c in variant_names(config) for s in scene_names(config)]
 
 
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
-
 
 def validate_variants(config: Mapping) -> None:
     """Check the `variants:` block; raise ConfigError naming the offending key.
@@ -73,19 +71,12 @@ def validate_variants(config: Mapping) -> None:
     study = config.get("variants")
     if study is None:
         return
-    if not isinstance(study, Mapping):
-        raise ConfigError(f"variants: expected a mapping of {', '.join(VARIANT_KEYS)}, "
-                          f"got {_describe(study)}")
-    for key in study:
-        if key not in VARIANT_KEYS:
-            raise ConfigError(f"variants.{key}: unknown key (allowed: {', '.join(VARIANT_KEYS)})")
-    for key in ("seeds", "hours", "scenes", "choices"):
-        if key not in study:
-            raise ConfigError(f"variants.{key}: missing")
+    check_keys(study, "variants", VARIANT_KEYS, ("seeds", "hours", "scenes", "choices"),
+               expected=f"a mapping of {', '.join(VARIANT_KEYS)}")
     for key in ("scenes", "choices"):
         if not isinstance(study[key], Mapping) or not study[key]:
             raise ConfigError(f"variants.{key}: expected a non-empty mapping, got "
-                              f"{_describe(study[key])}")
+                              f"{describe(study[key])}")
     for name in REQUIRED_SCENES:
         if name not in study["scenes"]:
             raise ConfigError(f"variants.scenes.{name}: missing (the scores need the scenes "
@@ -93,28 +84,21 @@ def validate_variants(config: Mapping) -> None:
     for name, scene in study["scenes"].items():
         if not _SAFE.match(str(name)):
             raise ConfigError(f"variants.scenes.{name}: the name must match {_SAFE.pattern}")
-        if not isinstance(scene, Mapping):
-            raise ConfigError(f"variants.scenes.{name}: expected a mapping of "
-                              f"{', '.join(SCENE_KEYS)}, got {_describe(scene)}")
-        for key in scene:
-            if key not in SCENE_KEYS:
-                raise ConfigError(f"variants.scenes.{name}.{key}: unknown key (allowed: "
-                                  f"{', '.join(SCENE_KEYS)})")
-        if "substrate" not in scene:
-            raise ConfigError(f"variants.scenes.{name}.substrate: missing")
+        check_keys(scene, f"variants.scenes.{name}", SCENE_KEYS, ("substrate",),
+                   expected=f"a mapping of {', '.join(SCENE_KEYS)}")
     for name, choice in study["choices"].items():
         if not _SAFE.match(str(name)):
             raise ConfigError(f"variants.choices.{name}: the name must match {_SAFE.pattern} "
                               "(it becomes a directory name)")
         if choice is not None and not isinstance(choice, Mapping):
             raise ConfigError(f"variants.choices.{name}: expected a mapping of parameter -> "
-                              f"value (or {{}}), got {_describe(choice)}")
+                              f"value (or {{}}), got {describe(choice)}")
         pset = (choice or {}).get("parameter_set")
         if pset is not None:
             sets = config.get("parameter_sets") or {}
             if not isinstance(pset, str) or pset not in sets:
                 raise ConfigError(f"variants.choices.{name}.parameter_set: expected a name under "
-                                  f"parameter_sets: ({', '.join(sets) or 'none'}), got {_describe(pset)}")
+                                  f"parameter_sets: ({', '.join(sets) or 'none'}), got {describe(pset)}")
             per_substrate = [k for k in (sets[pset] or {}) if k in (config.get("substrates") or {})]
             if per_substrate:
                 raise ConfigError(f"variants.choices.{name}.parameter_set: {pset!r} has per-substrate "
@@ -126,11 +110,7 @@ def validate_variants(config: Mapping) -> None:
                     raise ConfigError(f"variants.choices.{name}.{key}: {key!r} is a grid key of "
                                       f"scene {scene!r}; a choice may not override what a scene varies")
     score = study.get("score") or {}
-    if not isinstance(score, Mapping):
-        raise ConfigError(f"variants.score: expected a mapping, got {_describe(score)}")
-    for key in score:
-        if key not in SCORE_KEYS:
-            raise ConfigError(f"variants.score.{key}: unknown key (allowed: {', '.join(SCORE_KEYS)})")
+    check_keys(score, "variants.score", SCORE_KEYS)
     for name, block in variant_blocks(config).items():
         label = "experiments." + name.replace("/", ".")
         block = {k: v for k, v in block.items() if k != "first_seed"}   # leadercells.seeds checks it

@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
+from ..config_checks import check_keys
 from ..params import ConfigError, parse_number, resolve_params
 from .plan import dt_label
 
@@ -87,11 +88,7 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
     if block is None:
         return None
     where = "numerics.timestep"
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"{where}: expected a mapping, got {block!r}")
-    for key in block:
-        if key not in KEYS:
-            raise ConfigError(f"{where}.{key}: unknown key (allowed: {', '.join(KEYS)})")
+    check_keys(block, where, KEYS)
     subs = block.get("substrates")
     if not isinstance(subs, list) or not subs:
         raise ConfigError(f"{where}.substrates: expected a non-empty list, got {subs!r}")

@@ -33,7 +33,7 @@ import json
 import math
 import os
 import warnings
-from typing import Any, Callable, Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -43,7 +43,8 @@ from ..params import ConfigError
 from ..seeds import study_seeds
 from . import margins as mg
 from .evaluate import OBSERVABLES, Progress, Task, make_pool, run_tasks
-from .space import Dimension, check_keys, check_run, dimensions, substrate_values, table2_values
+from ..config_checks import check_keys, describe
+from .space import Dimension, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimensions",
            "evaluate_trial", "open_study", "run_worker", "trial_result", "trial_tasks",
@@ -60,9 +61,6 @@ CONSTRAINT_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", 
 #: Keys that do not change what a trial computes: changing them keeps the stored study.
 _RUN_KEYS = ("trials", "workers", "threads", "storage")
 
-
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
 
 
 def _block(config: Mapping) -> Mapping:
@@ -94,7 +92,7 @@ def _number(v) -> bool:
 def _int(block, key, least, default=None):
     v = block.get(key, default)
     if not isinstance(v, int) or isinstance(v, bool) or v < least:
-        raise ConfigError(f"calibration.{key}: expected an integer >= {least}, got {_describe(v)}")
+        raise ConfigError(f"calibration.{key}: expected an integer >= {least}, got {describe(v)}")
     return v
 
 
@@ -117,30 +115,27 @@ def validate_calibration(config: Mapping) -> None:
                                   ("objective", ("weighted", "front"), "weighted")):
         if block.get(key, default) not in allowed:
             raise ConfigError(f"calibration.{key}: expected one of {', '.join(allowed)}, got "
-                              f"{_describe(block.get(key))}")
+                              f"{describe(block.get(key))}")
     for key in ("storage", "study_name"):
         if key in block and (not isinstance(block[key], str) or not block[key]):
-            raise ConfigError(f"calibration.{key}: expected a non-empty string, got {_describe(block[key])}")
+            raise ConfigError(f"calibration.{key}: expected a non-empty string, got {describe(block[key])}")
     hours = block["hours"]
     if not _number(hours) or hours < float(config["analysis"]["measure_time"]):
         raise ConfigError(f"calibration.hours: expected a number >= analysis.measure_time, got "
-                          f"{_describe(hours)}")
+                          f"{describe(hours)}")
     fixed = block.get("set") or {}
     if not isinstance(fixed, Mapping):
-        raise ConfigError(f"calibration.set: expected a mapping of parameter -> value, got {_describe(fixed)}")
+        raise ConfigError(f"calibration.set: expected a mapping of parameter -> value, got {describe(fixed)}")
     scenes = block["scenes"]
     if not isinstance(scenes, Mapping) or not scenes:
         raise ConfigError(f"calibration.scenes: expected a non-empty mapping of scene -> "
-                          f"{{substrate, set, grid}}, got {_describe(scenes)}")
+                          f"{{substrate, set, grid}}, got {describe(scenes)}")
     known = config.get("substrates") or {}
     for name, sc in scenes.items():
         if not isinstance(sc, Mapping) or "substrate" not in sc:
             raise ConfigError(f"calibration.scenes.{name}: expected a mapping with substrate:, got "
-                              f"{_describe(sc)}")
-        for key in sc:
-            if key not in ("substrate", "set", "grid"):
-                raise ConfigError(f"calibration.scenes.{name}.{key}: unknown key (allowed: "
-                                  "substrate, set, grid)")
+                              f"{describe(sc)}")
+        check_keys(sc, f"calibration.scenes.{name}", ("substrate", "set", "grid"))
         for s in substrates_of(sc):
             if s not in known:
                 raise ConfigError(f"calibration.scenes.{name}.substrate: {s!r} is not under "
@@ -148,7 +143,7 @@ def validate_calibration(config: Mapping) -> None:
         for key, levels in (sc.get("grid") or {}).items():
             if not isinstance(levels, list) or len(levels) < 2 or not all(_number(v) for v in levels):
                 raise ConfigError(f"calibration.scenes.{name}.grid.{key}: expected a list of at "
-                                  f"least two numbers, got {_describe(levels)}")
+                                  f"least two numbers, got {describe(levels)}")
     _validate_loss(block, scenes)
     cons = block["constraints"]
     check_keys(cons, "calibration.constraints", CONSTRAINT_KEYS, CONSTRAINT_KEYS)
@@ -158,7 +153,7 @@ def validate_calibration(config: Mapping) -> None:
             if key == "area_range" else _number(v)
         if not ok:
             raise ConfigError(f"calibration.constraints.{key}: expected "
-                              f"{'[low, high]' if key == 'area_range' else 'a number'}, got {_describe(v)}")
+                              f"{'[low, high]' if key == 'area_range' else 'a number'}, got {describe(v)}")
     dims = calibration_dimensions(config)
     for name, sc in scenes.items():
         for sub in substrates_of(sc):
@@ -176,18 +171,18 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     check_keys(loss, "calibration.loss", LOSS_KEYS)
     for key in ("cap", "tolerance", "distance_weight"):
         if key in loss and (not _number(loss[key]) or loss[key] < 0):
-            raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {_describe(loss[key])}")
+            raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {describe(loss[key])}")
     ms = loss.get("margins")
     if not isinstance(ms, Mapping) or not ms:
         raise ConfigError(f"calibration.loss.margins: expected a non-empty mapping of name -> "
-                          f"margin, got {_describe(ms)}")
+                          f"margin, got {describe(ms)}")
     for name, spec in ms.items():
         w = f"calibration.loss.margins.{name}"
         if not isinstance(spec, Mapping):
-            raise ConfigError(f"{w}: expected a mapping, got {_describe(spec)}")
+            raise ConfigError(f"{w}: expected a mapping, got {describe(spec)}")
         kind = spec.get("kind")
         if kind not in MARGIN_KEYS:
-            raise ConfigError(f"{w}.kind: expected one of {', '.join(MARGIN_KEYS)}, got {_describe(kind)}")
+            raise ConfigError(f"{w}.kind: expected one of {', '.join(MARGIN_KEYS)}, got {describe(kind)}")
         need = ("kind", "scene", "value") + MARGIN_KEYS[kind]
         for key in spec:
             if key not in need + MARGIN_OPTIONAL:
@@ -201,7 +196,7 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
                               f"({', '.join(scenes)})")
         if spec["value"] not in OBSERVABLES:
             raise ConfigError(f"{w}.value: expected a summary column ({', '.join(OBSERVABLES)}), "
-                              f"got {_describe(spec['value'])}")
+                              f"got {describe(spec['value'])}")
         sc = scenes[spec["scene"]]
         subs = substrates_of(sc)
         if kind == "highest" and spec["top"] not in subs:
@@ -213,12 +208,12 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
                     or any(lv not in subs for lv in levels):
                 raise ConfigError(f"{w}.{MARGIN_KEYS[kind][0]}: expected a list of "
                                   f"{'two' if n else 'at least two'} substrates of scene "
-                                  f"{spec['scene']} ({', '.join(subs)}), got {_describe(levels)}")
+                                  f"{spec['scene']} ({', '.join(subs)}), got {describe(levels)}")
         if kind in ("flat", "slope") and spec["x"] not in (sc.get("grid") or {}):
             raise ConfigError(f"{w}.x: {spec['x']!r} is not a grid key of scene {spec['scene']}")
         for key in MARGIN_OPTIONAL:
             if key in spec and (not _number(spec[key]) or spec[key] < 0):
-                raise ConfigError(f"{w}.{key}: expected a number >= 0, got {_describe(spec[key])}")
+                raise ConfigError(f"{w}.{key}: expected a number >= 0, got {describe(spec[key])}")
 
 
 # --------------------------------------------------------------------------------------------

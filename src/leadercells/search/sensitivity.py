@@ -18,7 +18,7 @@ undefined velocity) is left out for that observable; `n_trajectories` says how m
 
 from __future__ import annotations
 
-from typing import Any, Mapping, Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -26,7 +26,8 @@ import pandas as pd
 from ..params import ConfigError
 from ..seeds import study_seeds
 from .evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
-from .space import Dimension, check_keys, check_run, dimensions, substrate_values, table2_values
+from ..config_checks import check_keys, describe
+from .space import Dimension, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["SENSITIVITY_KEYS", "design_table", "indices", "morris_indices", "run_chunk",
            "screen_dimensions", "tasks", "validate_sensitivity"]
@@ -37,9 +38,6 @@ SENSITIVITY_KEYS = ("substrates", "seeds", "first_seed", "hours", "trajectories"
 INDEX_COLUMNS = ["parameter", "observable", "substrate", "mu", "mu_star", "sigma", "mu_star_low",
                  "mu_star_high", "n_trajectories", "n_runs"]
 
-
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
 
 
 def screen_dimensions(config: Mapping) -> list[Dimension]:
@@ -59,31 +57,31 @@ def validate_sensitivity(config: Mapping) -> None:
     known = config.get("substrates") or {}
     if not isinstance(subs, list) or not subs or any(s not in known for s in subs):
         raise ConfigError(f"sensitivity.substrates: expected a list of substrates of substrates: "
-                          f"({', '.join(known)}), got {_describe(subs)}")
+                          f"({', '.join(known)}), got {describe(subs)}")
     for key, least in (("seeds", 1), ("trajectories", 2), ("levels", 2), ("chunks", 1),
                        ("bootstrap", 1), ("design_seed", 0)):
         v = block.get(key, least)
         if not isinstance(v, int) or isinstance(v, bool) or v < least:
-            raise ConfigError(f"sensitivity.{key}: expected an integer >= {least}, got {_describe(v)}")
+            raise ConfigError(f"sensitivity.{key}: expected an integer >= {least}, got {describe(v)}")
     if block.get("levels", 4) % 2:
         raise ConfigError(f"sensitivity.levels: expected an even number (Morris grid), got "
                           f"{block['levels']}")
     conf = block.get("confidence", 0.95)
     if not isinstance(conf, (int, float)) or isinstance(conf, bool) or not 0 < conf < 1:
-        raise ConfigError(f"sensitivity.confidence: expected a number in (0, 1), got {_describe(conf)}")
+        raise ConfigError(f"sensitivity.confidence: expected a number in (0, 1), got {describe(conf)}")
     hours = block["hours"]
     if not isinstance(hours, (int, float)) or isinstance(hours, bool) or \
             hours < float(config["analysis"]["measure_time"]):
         raise ConfigError(f"sensitivity.hours: expected a number >= analysis.measure_time, got "
-                          f"{_describe(hours)}")
+                          f"{describe(hours)}")
     obs = block.get("observables", list(OBSERVABLES))
     if not isinstance(obs, list) or not obs or any(o not in OBSERVABLES for o in obs):
         raise ConfigError(f"sensitivity.observables: expected a list of summary columns "
-                          f"({', '.join(OBSERVABLES)}), got {_describe(obs)}")
+                          f"({', '.join(OBSERVABLES)}), got {describe(obs)}")
     fixed = block.get("set") or {}
     if not isinstance(fixed, Mapping):
         raise ConfigError(f"sensitivity.set: expected a mapping of parameter -> value, got "
-                          f"{_describe(fixed)}")
+                          f"{describe(fixed)}")
     dims = screen_dimensions(config)
     for sub in subs:
         try:

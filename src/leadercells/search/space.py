@@ -16,9 +16,10 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
+from ..config_checks import describe
 from ..params import FIELDS, MODEL_KEYS, ConfigError, resolve_params
 
-__all__ = ["Dimension", "check_keys", "check_run", "dimensions", "substrate_values", "table2_values"]
+__all__ = ["Dimension", "check_run", "dimensions", "substrate_values", "table2_values"]
 
 RANGE_KEYS = ("factor", "range", "per_substrate")
 
@@ -41,28 +42,11 @@ class Dimension:
     high: float
 
 
-def _describe(v: Any) -> str:
-    return f"{v!r} ({type(v).__name__})"
-
-
-def check_keys(block: Any, where: str, allowed: Sequence[str], required: Sequence[str] = ()) -> None:
-    """`block` a mapping with only `allowed` keys and every `required` one; ConfigError naming
-    `where.<key>` otherwise."""
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"{where}: expected a mapping, got {_describe(block)}")
-    for key in block:
-        if key not in allowed:
-            raise ConfigError(f"{where}.{key}: unknown key (allowed: {', '.join(allowed)})")
-    for key in required:
-        if key not in block:
-            raise ConfigError(f"{where}.{key}: missing")
-
-
 def _pair(value: Any, where: str, positive: bool) -> tuple[float, float]:
     ok = (isinstance(value, list) and len(value) == 2
           and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
     if not ok:
-        raise ConfigError(f"{where}: expected [low, high] (two numbers), got {_describe(value)}")
+        raise ConfigError(f"{where}: expected [low, high] (two numbers), got {describe(value)}")
     lo, hi = float(value[0]), float(value[1])
     if not lo < hi:
         raise ConfigError(f"{where}: expected low < high, got {value}")
@@ -77,14 +61,14 @@ def dimensions(ranges: Mapping, substrates: Sequence[str], where: str,
     """The dimensions of a `ranges:` block; ConfigError naming `where.<parameter>.<key>`."""
     if not isinstance(ranges, Mapping) or not ranges:
         raise ConfigError(f"{where}: expected a non-empty mapping of parameter -> range, got "
-                          f"{_describe(ranges)}")
+                          f"{describe(ranges)}")
     out = []
     for param, spec in ranges.items():
         w = f"{where}.{param}"
         if param not in MODEL_KEYS or FIELDS[param].type not in ("float", float):
             raise ConfigError(f"{w}: not a numeric model parameter (see leadercells.params.MODEL_KEYS)")
         if not isinstance(spec, Mapping):
-            raise ConfigError(f"{w}: expected a mapping with factor: or range:, got {_describe(spec)}")
+            raise ConfigError(f"{w}: expected a mapping with factor: or range:, got {describe(spec)}")
         for key in spec:
             if key not in RANGE_KEYS or (key == "per_substrate" and not per_substrate_allowed):
                 allowed = [k for k in RANGE_KEYS if per_substrate_allowed or k != "per_substrate"]
@@ -100,7 +84,7 @@ def dimensions(ranges: Mapping, substrates: Sequence[str], where: str,
             lo, hi = math.log(lo), math.log(hi)
         per = spec.get("per_substrate", False)
         if not isinstance(per, bool):
-            raise ConfigError(f"{w}.per_substrate: expected true or false, got {_describe(per)}")
+            raise ConfigError(f"{w}.per_substrate: expected true or false, got {describe(per)}")
         if per:
             out += [Dimension(f"{param}@{s}", param, s, kind, lo, hi) for s in substrates]
         else:
