@@ -72,9 +72,10 @@ def heatmap(indices: pd.DataFrame, runs: pd.DataFrame, block: Mapping, out_png: 
             lo = int(mine["n_trajectories"].min()) if len(mine) else 0
             n_traj = int(mine["n_trajectories"].max()) if len(mine) else 0
             n_runs = int(mine["n_runs"].max()) if len(mine) else 0
-            fewer = f"; {lo} where a run left the observable undefined" if lo < n_traj else ""
-            ax.set_title(f"{sub}: {n_runs} runs ({n_traj} trajectories x {len(params) + 1} points "
-                         f"x {block.get('seeds', 1)} seed{fewer})", fontsize=7.5)
+            fewer = f"\n({lo} trajectories where a run left an observable undefined)" \
+                if lo < n_traj else ""
+            ax.set_title(f"{sub}\n{n_runs} runs: {n_traj} trajectories x {len(params) + 1} points "
+                         f"x {block.get('seeds', 1)} seed{fewer}", fontsize=7.5)
         fig.colorbar(im, ax=axes, shrink=0.8, label="μ* / sd over the screen (1)")
         fig.suptitle(f"Sensitivity screen at {measure_time:g} h: Morris μ*, the mean |change| of "
                      "each observable as a parameter moves across its range\n(factor ranges "
