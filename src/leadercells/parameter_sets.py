@@ -21,7 +21,6 @@ from .params import MODEL_KEYS, ConfigError, coerce
 __all__ = ["parameter_set", "validate_parameter_sets"]
 
 
-
 def parameter_set(config: Mapping, name: str, substrate: str) -> dict:
     """The values of parameter set `name` for `substrate` (shared values, then per substrate)."""
     sets = config.get("parameter_sets") or {}

@@ -299,12 +299,17 @@ def update(text: str, tables: Mapping[str, str]) -> str:
     return MARK.sub(repl, text)
 
 
+def _has_six_seeds(body: str) -> bool:
+    """A claims block's header has the six-seed column."""
+    return SIX_SEEDS_HEAD in body.split("\n", 1)[0].split("|")
+
+
 def without_six_seeds(body: str) -> str:
     """A claims block as ``claims_markdown`` makes it without a robustness table: the column of
     six-seed shares and the paragraph naming the robustness run removed."""
-    lines = body.rstrip("\n").split("\n")
-    if not lines or SIX_SEEDS_HEAD not in lines[0].split("|"):
+    if not _has_six_seeds(body):
         return body
+    lines = body.rstrip("\n").split("\n")
     col = lines[0].split("|").index(SIX_SEEDS_HEAD)
     out = []
     for line in lines:
@@ -324,7 +329,7 @@ def stale(text: str, tables: Mapping[str, str]) -> list[str]:
     which only `snakemake --cores 2 robustness` can regenerate."""
     def differs(name, body):
         table = tables[name]
-        if name == "claims" and SIX_SEEDS_HEAD not in table.split("\n", 1)[0].split("|"):
+        if name == "claims" and not _has_six_seeds(table):
             body = without_six_seeds(body)
         return body != table
     return [name for name, body in blocks(text).items() if name in tables and differs(name, body)]

@@ -120,7 +120,6 @@ def robustness_experiments(config: Mapping) -> list[str]:
     return list(robustness_blocks(config))
 
 
-
 def validate_robustness(config: Mapping) -> None:
     """Check the `robustness:` block; ConfigError naming the key. (Its seeds against
     `seed_ranges.verdict.robustness`: ``leadercells.seeds.validate_seed_ranges``.) A config with

@@ -52,7 +52,6 @@ def _block(config: Mapping, path: str):
     return out
 
 
-
 def _range(value: Any, where: str) -> tuple[int, int]:
     if not isinstance(value, Mapping) or set(value) != {"first", "last"}:
         raise ConfigError(f"{where}: expected a mapping {{first: <seed>, last: <seed>}}, "

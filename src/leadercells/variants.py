@@ -26,8 +26,8 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from .experiments import _SAFE, variant_blocks, variant_experiment
 from .config_checks import check_keys, describe
+from .experiments import _SAFE, variant_blocks, variant_experiment
 from .params import ConfigError
 from .validation import validate_experiments
 
@@ -58,7 +58,6 @@ def scene_names(config: Mapping) -> list[str]:
 def variant_experiments(config: Mapping) -> list[str]:
     """Every `variants/{choice}/{scene}` experiment name, choices outer."""
     return [variant_experiment(c, s) for c in variant_names(config) for s in scene_names(config)]
-
 
 
 def validate_variants(config: Mapping) -> None:

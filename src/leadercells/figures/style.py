@@ -128,10 +128,8 @@ def time_step_label(summary: pd.DataFrame) -> str:
     from a summary table's ``dt_min`` column; "" for a table without it (older summaries)."""
     if "dt_min" not in summary or not summary["dt_min"].notna().any():
         return ""
-    values = sorted({float(v) for v in summary["dt_min"].dropna()})
-    fmt = lambda v: f"{v:.3g}"   # noqa: E731
-    return f"dt {fmt(values[0])} min" if len(values) == 1 else \
-        f"dt {fmt(values[0])}-{fmt(values[-1])} min"
+    values = sorted({f"{float(v):.3g}" for v in summary["dt_min"].dropna()}, key=float)
+    return f"dt {values[0]} min" if len(values) == 1 else f"dt {values[0]}-{values[-1]} min"
 
 
 def level_key(value) -> str:

@@ -62,7 +62,6 @@ CONSTRAINT_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", 
 _RUN_KEYS = ("trials", "workers", "threads", "storage")
 
 
-
 def _block(config: Mapping) -> Mapping:
     return config["calibration"]
 

@@ -23,10 +23,10 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from ..config_checks import check_keys, describe
 from ..params import ConfigError
 from ..seeds import study_seeds
 from .evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
-from ..config_checks import check_keys, describe
 from .space import Dimension, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["SENSITIVITY_KEYS", "design_table", "indices", "morris_indices", "run_chunk",
@@ -37,7 +37,6 @@ SENSITIVITY_KEYS = ("substrates", "seeds", "first_seed", "hours", "trajectories"
                     "ranges")
 INDEX_COLUMNS = ["parameter", "observable", "substrate", "mu", "mu_star", "sigma", "mu_star_low",
                  "mu_star_high", "n_trajectories", "n_runs"]
-
 
 
 def screen_dimensions(config: Mapping) -> list[Dimension]:
