@@ -218,35 +218,45 @@ sensitivity:
 calibration:
   seeds: 3                     # per condition, from the search range, the same in every trial
   hours: 16.0
-  trials: 120                  # complete trials the study is run to (raise it and rerun to go on)
+  trials: 200                  # complete search trials: the sum of the stages' trials
   workers: 1                   # optuna workers sharing the storage (1: resume = straight through)
   threads: 2                   # processes that run one trial's runs
-  sampler: tpe                 # tpe | nsga2
-  objective: front             # front: minimise (claims loss, distance); weighted: claims loss + distance_weight x distance
-  startup_trials: 10           # random trials before TPE models the history
+  sampler: cmaes               # cmaes (from Table 2 outward) | tpe | nsga2
+  objective: held              # held: claims held first, then summed margins (loss: below); weighted; front
+  cma_sigma: 0.2624            # CMA-ES's first step in ln factor: ln 1.3
+  startup_trials: 10           # tpe only: random trials before TPE models the history
   population: 20               # nsga2 only
   sampler_seed: 0
   storage: results/calibration/study.journal   # optuna journal file (or a database URL)
   study_name: calibration
   set: {dt: 1/24, border_interval: 2, density_interval: 8}   # the sweeps' time step (docs/numerics.md)
+  stages:                      # the paper's own order; each stage starts at the best trial so far
+    - {name: counts, parameters: [T0], trials: 15}
+    - {name: velocities, parameters: [beta, sigma0, sigma1], trials: 40}
+    - {name: border, parameters: [Fmax, Fcable], trials: 80}
+    - {name: cohesion, parameters: [U1, U3, A3], trials: 25}
+    - {name: joint, parameters: all, trials: 40}
+  race: {keep: [10, 3], seeds: [12, 24]}   # the best 10 (and Table 2) on 12 new seeds, the best 3 on 24
   scenes:                      # the calibrated values stand below a scene's set and grid
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
     fmax: {substrate: 33kPa, grid: {Fmax: [1600.0, 2500.0]}}
     fcable: {substrate: 33kPa, grid: {Fcable: [100.0, 900.0]}}
-  parameters:                  # factor: log-uniform multiples of Table 2; per_substrate: one per substrate
-    Fmax: {factor: [0.5, 2.0], per_substrate: true}
-    Fcable: {factor: [0.5, 2.0], per_substrate: true}
-    U1: {factor: [0.5, 2.0], per_substrate: true}
-    U3: {factor: [0.5, 2.0], per_substrate: true}
-    A3: {factor: [0.5, 2.0], per_substrate: true}
-    beta: {factor: [0.5, 2.0]}
-    sigma0: {factor: [0.5, 2.0]}
-    sigma1: {factor: [0.5, 2.0]}
-    T0: {factor: [0.5, 2.0]}
-  loss:                        # margins in pooled sd; loss = sum weight x (cap - margin clipped to [-cap, cap])
-    cap: 1.0                   # a claim holding by this many sd earns nothing more
-    tolerance: 1.0             # sd a similar pair or a flat sweep may differ by
-    distance_weight: 0.5       # per unit of log distance (ln 2 = 0.69: one value doubled or halved)
+  parameters:                  # factor: multiples of Table 2 (searched in ln); every value per substrate, as Table 2 sets it
+    Fmax: {factor: [0.25, 4.0], per_substrate: true}    # holds the paper's sweeps (Fmax 1600-2500, Fcable 100-900 on 33 kPa)
+    Fcable: {factor: [0.125, 4.0], per_substrate: true}  # and its own 9.4 kPa move to Fcable 200 (x0.25)
+    U1: {factor: [0.3333, 3.0], per_substrate: true}
+    U3: {factor: [0.3333, 3.0], per_substrate: true}
+    A3: {factor: [0.3333, 3.0], per_substrate: true}
+    beta: {factor: [0.3333, 3.0], per_substrate: true}
+    sigma0: {factor: [0.3333, 3.0], per_substrate: true}
+    sigma1: {factor: [0.3333, 3.0], per_substrate: true}
+    T0: {factor: [0.3333, 3.0], per_substrate: true}
+  loss:                        # margins in pooled sd (config/README.md: held, weighted, front)
+    alpha: 0.05                # held: a margin holds where its one-sided 95 % lower bound clears 0
+    cap: 1.0                   # a claim holding by this many sd adds nothing more to the sums
+    floor: 10.0                # held: a margin counts at least -floor in the sum (NaN: -floor)
+    tolerance: 1.0             # equivalence margin: sd a similar pair or a flat sweep may differ by
+    distance_weight: 0.5       # weighted only: per unit of log distance (ln 2 = 0.69: one value doubled or halved)
     margins:
       claim1_top: {kind: highest, scene: substrates, value: leader_pct_border, top: 21kPa}
       claim1_similar: {kind: similar, scene: substrates, value: leader_pct_border, pair: [9.4kPa, 33kPa]}

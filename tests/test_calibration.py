@@ -27,8 +27,11 @@ def config():
 def cheap(config, tmp_path, trials, **extra):
     """The shipped config with a 2-dimension calibration stored under tmp_path."""
     cfg = copy.deepcopy(config)
-    cfg["calibration"].update(trials=trials, storage=str(tmp_path / "study.journal"),
-                              objective="weighted", startup_trials=8, **extra)
+    for key in ("stages", "race"):
+        cfg["calibration"].pop(key, None)
+    cfg["calibration"].update(**{"trials": trials, "storage": str(tmp_path / "study.journal"),
+                                 "objective": "weighted", "sampler": "tpe", "startup_trials": 8,
+                                 **extra})
     cfg["calibration"]["parameters"] = {"Fmax": {"factor": [0.5, 2.0]},
                                         "U3": {"factor": [0.5, 2.0]}}
     return cfg
@@ -119,6 +122,7 @@ def test_a_stored_study_of_another_config_is_refused(config, tmp_path):
 def test_trial_result_on_hand_built_tables(config):
     cfg = copy.deepcopy(config)
     cfg["calibration"]["loss"].update(distance_weight=0.5, cap=1.0)
+    cfg["calibration"]["objective"] = "front"
     cfg["calibration"]["loss"]["margins"] = {
         "top": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
         "flat": {"kind": "flat", "scene": "fcable", "value": "leader_pct_border", "x": "Fcable"}}
@@ -139,8 +143,20 @@ def test_trial_result_on_hand_built_tables(config):
     assert res["terms"] == pytest.approx({"top": 0.0, "flat": 2.0})
     assert res["distance"] == pytest.approx(math.log(2))
     assert res["loss"] == pytest.approx(2.0 + 0.5 * math.log(2))
-    assert res["objective"] == pytest.approx([2.0, math.log(2)])   # the shipped objective: front
+    assert res["objective"] == pytest.approx([2.0, math.log(2)])   # objective front
     assert res["feasible"] and res["constraints"]["stable"] == 0
+    # objective held: lower bounds at alpha 0.05 (t(0.95, 4) = 2.132, se sqrt(2/3)); 'top' holds
+    # by 1.5 - 1.741 < 0? no: it fails; the flat sweep's equivalence fails too
+    cfg["calibration"]["objective"] = "held"
+    held = cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
+    t = 2.131847 * math.sqrt(2 / 3)
+    assert held["margins"]["top"] == pytest.approx(1.5 - t, abs=1e-5)
+    assert held["estimates"]["top"] == pytest.approx(1.5)
+    assert held["margins"]["flat"] == pytest.approx(1.0 - 2.0 - t, abs=1e-5)
+    assert held["held"] == 0
+    tie = (1.5 - t) + (-1.0 - t)
+    assert held["tie"] == pytest.approx(tie, abs=1e-5)
+    assert held["objective"] == pytest.approx([2 + 0.999 * (2 - tie) / (2 * 11)], abs=1e-5)
     subs.loc[0, "status"] = "unstable"
     assert not cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)["feasible"]
 
@@ -178,7 +194,13 @@ def test_bad_blocks_are_refused_with_the_key_named(config):
         (("parameters", "U3", "per_substrate"), "yes", r"calibration\.parameters\.U3\.per_substrate"),
         (("constraints", "max_psi6"), "low", r"calibration\.constraints\.max_psi6"),
         (("seeds",), 1, r"calibration\.seeds: expected an integer >= 2"),
-        (("sampler",), "cmaes", r"calibration\.sampler"),
+        (("sampler",), "bogus", r"calibration\.sampler"),
+        (("objective",), "front", r"calibration\.objective: the cmaes sampler takes one objective"),
+        (("trials",), 199, r"calibration\.trials: expected the sum of the stages' trials \(200\)"),
+        (("stages",), [{"name": "a", "parameters": ["F0"], "trials": 200}], r"calibration\.stages\[0\]\.parameters"),
+        (("race",), {"keep": [3, 10], "seeds": [12, 24]}, r"calibration\.race: keep must not grow"),
+        (("race",), {"keep": [3], "seeds": [20000]}, r"calibration\.race\.seeds: the race's last seed"),
+        (("loss", "alpha"), 0.7, r"calibration\.loss\.alpha"),
         (("scenes", "fmax", "grid", "Fmax"), [1600.0], r"calibration\.scenes\.fmax\.grid\.Fmax"),
         (("set",), {"integrator": "rk4"}, r"calibration \(scene substrates, 9\.4kPa, .*\): integrator"),
     ]

@@ -46,8 +46,16 @@ def test_sensitivity_and_calibrate_end_to_end(tmp_path):
 
     trials = pd.read_csv(res / "calibration" / "trials.csv")
     assert list(trials["state"]) == ["COMPLETE"] * 3
-    assert trials.loc[0, "x_U3"] == 0.0                # trial 0: Table 2
-    for col in ("loss", "claims_loss", "distance", "margin_claim6_flat", "term_claim1_top",
+    assert list(trials["stage"]) == ["calibration.border"] * 2 + ["calibration.joint"]
+    assert trials.loc[0, "x_U3"] == 0.0 and trials.loc[0, "table2"]   # trial 0: Table 2
+    assert trials.loc[1, "x_U3"] == 0.0                # stage border holds U3 at Table 2
+    race = pd.read_csv(res / "calibration" / "race.csv")
+    assert set(race["seeds"]) == {"10002-10003"}       # new seeds, after the search's 10000-10001
+    assert race["table2"].any() and trials["best"].sum() == 1
+    raced = trials.dropna(subset=["race0_n_seeds"])
+    assert set(raced["trial"]) == set(race["trial"])
+    for col in ("loss", "held", "tie", "claims_loss", "distance", "margin_claim6_flat",
+                "estimate_claim6_flat", "term_claim1_top",
                 "constraint_fingers", "constraint_stable", "Fmax@21kPa", "U3@9.4kPa"):
         assert col in trials
     assert (trials["n_runs"] == 7 * 2).all()
@@ -56,7 +64,9 @@ def test_sensitivity_and_calibrate_end_to_end(tmp_path):
     assert set(best["experiments"]) == {"fcable_sweep"}            # it fixes Fmax; Fcable not calibrated
     for png in ("sensitivity.png", "calibration.png", "calibration_frames.png"):
         assert (res / "figures" / png).stat().st_size > 10_000
-    assert "calibration worker 0: 3/3 trials" in (res / "logs" / "calibration" / "worker0.log").read_text()
+    log = (res / "logs" / "calibration" / "worker0.log").read_text()
+    assert "calibration worker 0, stage border: 2/2 trials" in log
+    assert "calibration worker 0, stage joint: 1/1 trials" in log
 
     # the overlay runs with the default pipeline: it plans the same jobs with the new values
     plan = snakemake(work, "-n", "--cores", "2", "--configfile", str(res / "calibration" / "best.yaml"))

@@ -27,9 +27,32 @@ rule calibration_worker:
         "../scripts/calibration_worker.py"
 
 
-rule calibration_tables:
-    """trials.csv (every trial), best.yaml (the best trial as a config overlay), moves.csv."""
+rule calibration_race:
+    """The search's best trials and Table 2 re-run on new seeds, level by level (calibration.race);
+    resumes from its run journal (results/calibration/race.jsonl)."""
     input:
+        workers=expand("results/calibration/workers/worker{worker}.txt", worker=CALIBRATION_WORKERS),
+    output:
+        race="results/calibration/race.csv",
+    params:
+        fingerprint=lambda wc: calibration_fingerprint(config),
+        race=CALIBRATION.get("race"),
+    log:
+        "results/logs/calibration/race.log",
+    benchmark:
+        "results/benchmarks/calibration/race.tsv"
+    threads: int(CALIBRATION.get("threads", 1))
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/calibration_race.py"
+
+
+rule calibration_tables:
+    """trials.csv (every trial, with the race's re-runs), best.yaml (the best trial as a config
+    overlay: the race's winner where a race ran), moves.csv."""
+    input:
+        unpack(lambda wc: {"race": "results/calibration/race.csv"} if CALIBRATION.get("race") else {}),
         workers=expand("results/calibration/workers/worker{worker}.txt", worker=CALIBRATION_WORKERS),
     output:
         trials="results/calibration/trials.csv",

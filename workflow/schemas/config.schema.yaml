@@ -213,8 +213,30 @@ properties:
       trials: {type: integer, minimum: 1}
       workers: {type: integer, minimum: 1}
       threads: {type: integer, minimum: 1}
-      sampler: {enum: [tpe, nsga2]}
-      objective: {enum: [weighted, front]}
+      sampler: {enum: [tpe, nsga2, cmaes]}
+      objective: {enum: [weighted, front, held]}
+      cma_sigma: {type: number, exclusiveMinimum: 0, description: "CMA-ES's initial step in ln-factor units (ln 1.3 = 0.262)"}
+      stages:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, parameters, trials]
+          properties:
+            name: {$ref: "#/$defs/name"}
+            parameters:
+              oneOf:
+                - {const: all}
+                - {type: array, minItems: 1, items: {type: string}}
+            trials: {type: integer, minimum: 1}
+      race:
+        type: object
+        additionalProperties: false
+        required: [keep, seeds]
+        properties:
+          keep: {type: array, minItems: 1, items: {type: integer, minimum: 1}}
+          seeds: {type: array, minItems: 1, items: {type: integer, minimum: 2}}
       startup_trials: {type: integer, minimum: 0}
       population: {type: integer, minimum: 2}
       sampler_seed: {type: integer, minimum: 0}
@@ -250,6 +272,8 @@ properties:
           cap: {$ref: "#/$defs/nonnegative"}
           tolerance: {$ref: "#/$defs/nonnegative"}
           distance_weight: {$ref: "#/$defs/nonnegative"}
+          alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+          floor: {$ref: "#/$defs/nonnegative"}
           margins:
             type: object
             minProperties: 1

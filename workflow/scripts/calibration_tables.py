@@ -1,16 +1,24 @@
-"""Rule calibration_tables: trials.csv, best.yaml (a config overlay) and moves.csv."""
-from leadercells.search.calibration import (best_overlay, best_trial, moves, open_study,
-                                            overlay_text, trials_table)
+"""Rule calibration_tables: trials.csv (with the race's re-runs), best.yaml (a config overlay of
+the race's winner) and moves.csv."""
+import pandas as pd
+
+from leadercells.search.calibration import (best_overlay, best_trial, moves, overlay_text,
+                                            stage_studies, trials_table, with_race)
 from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):
     config = snakemake.config
-    trials = trials_table(open_study(config))
-    best = best_trial(trials)
+    trials = trials_table(stage_studies(config))
+    race = snakemake.input.get("race")
+    races = pd.read_csv(race) if race else None
+    best = best_trial(trials, races)
     print(f"{len(trials)} trials; best: trial {int(best['trial'])}, {best['best_reason']}", flush=True)
     text = overlay_text(config, best, best_overlay(config, best))
     print(text, flush=True)
-    write_csv(trials, snakemake.output.trials)
+    table = with_race(trials, races)
+    table["best"] = table["trial"].eq(int(best["trial"]))
+    table["lost_vs_table2"] = table["best"].map({True: best.get("lost_vs_table2", ""), False: ""})
+    write_csv(table, snakemake.output.trials)
     write_csv(moves(config, best), snakemake.output.moves)
     with atomic(snakemake.output.best) as tmp, open(tmp, "w") as f:
         f.write(text)

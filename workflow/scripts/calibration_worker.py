@@ -1,12 +1,12 @@
-"""Rule calibration_worker: one optuna worker, trials into the shared storage until the study
-holds calibration.trials complete trials (leadercells.search.calibration.run_worker)."""
-from leadercells.search.calibration import open_study, run_worker
+"""Rule calibration_worker: one optuna worker, trials into the shared storage until every stage's
+study holds its trials complete (leadercells.search.calibration.run_worker)."""
+from leadercells.search.calibration import run_worker, stage_studies
 from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):
     config = snakemake.config
     worker = int(snakemake.wildcards.worker)
     done = run_worker(config, worker=worker, processes=int(snakemake.threads))
-    n = sum(t.state.name == "COMPLETE" for t in open_study(config).get_trials(deepcopy=False))
+    n = sum(t.state.name == "COMPLETE" for s in stage_studies(config) for t in s.get_trials(deepcopy=False))
     with atomic(snakemake.output.done) as tmp, open(tmp, "w") as f:
-        f.write(f"worker {worker}: {done} trials this run; the study holds {n} complete trials\n")
+        f.write(f"worker {worker}: {done} trials this run; the studies hold {n} complete trials\n")

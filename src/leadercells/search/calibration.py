@@ -52,14 +52,20 @@ __all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimens
 
 CALIBRATION_KEYS = ("seeds", "first_seed", "hours", "trials", "workers", "threads", "sampler",
                     "objective", "startup_trials", "population", "sampler_seed", "storage",
-                    "study_name", "set", "scenes", "parameters", "loss", "constraints")
-LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight")
+                    "study_name", "set", "scenes", "parameters", "loss", "constraints",
+                    "cma_sigma", "stages", "race")
+LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor")
+STAGE_KEYS = ("name", "parameters", "trials")
+SAMPLERS = ("tpe", "nsga2", "cmaes")
+OBJECTIVES = ("weighted", "front", "held")
 MARGIN_KEYS = {"highest": ("top",), "order": ("order",), "similar": ("pair",), "flat": ("x",),
                "slope": ("x",)}
 MARGIN_OPTIONAL = ("weight", "cap", "tolerance")
 CONSTRAINT_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range")
 #: Keys that do not change what a trial computes: changing them keeps the stored study.
-_RUN_KEYS = ("trials", "workers", "threads", "storage")
+_RUN_KEYS = ("trials", "workers", "threads", "storage", "race")
+#: CMA-ES's initial step in ln-factor units: one value x1.3 or /1.3
+CMA_SIGMA = math.log(1.3)
 
 
 def _block(config: Mapping) -> Mapping:
@@ -110,8 +116,8 @@ def validate_calibration(config: Mapping) -> None:
     _int(block, "startup_trials", 0, 10)
     _int(block, "population", 2, 20)
     _int(block, "sampler_seed", 0, 0)
-    for key, allowed, default in (("sampler", ("tpe", "nsga2"), "tpe"),
-                                  ("objective", ("weighted", "front"), "weighted")):
+    for key, allowed, default in (("sampler", SAMPLERS, "tpe"),
+                                  ("objective", OBJECTIVES, "weighted")):
         if block.get(key, default) not in allowed:
             raise ConfigError(f"calibration.{key}: expected one of {', '.join(allowed)}, got "
                               f"{describe(block.get(key))}")
@@ -144,6 +150,16 @@ def validate_calibration(config: Mapping) -> None:
                 raise ConfigError(f"calibration.scenes.{name}.grid.{key}: expected a list of at "
                                   f"least two numbers, got {describe(levels)}")
     _validate_loss(block, scenes)
+    if block.get("sampler") == "cmaes" and block.get("objective", "weighted") == "front":
+        raise ConfigError("calibration.objective: the cmaes sampler takes one objective "
+                          "(weighted or held), got front")
+    sigma = block.get("cma_sigma", CMA_SIGMA)
+    if not _number(sigma) or not sigma > 0:
+        raise ConfigError(f"calibration.cma_sigma: expected a number > 0, got {describe(sigma)}")
+    _validate_stages(block)
+    from .racing import validate_race
+
+    validate_race(config)
     cons = block["constraints"]
     check_keys(cons, "calibration.constraints", CONSTRAINT_KEYS, CONSTRAINT_KEYS)
     for key in cons:
@@ -165,10 +181,46 @@ def validate_calibration(config: Mapping) -> None:
                               f"parameters at their {end} end)", "calibration.hours")
 
 
+def _validate_stages(block: Mapping) -> None:
+    stages = block.get("stages")
+    if stages is None:
+        return
+    if not isinstance(stages, list) or not stages:
+        raise ConfigError(f"calibration.stages: expected a non-empty list of {{name, parameters, "
+                          f"trials}}, got {describe(stages)}")
+    names, total = set(), 0
+    for i, st in enumerate(stages):
+        w = f"calibration.stages[{i}]"
+        if not isinstance(st, Mapping):
+            raise ConfigError(f"{w}: expected a mapping {{name, parameters, trials}}, got {describe(st)}")
+        check_keys(st, w, STAGE_KEYS, STAGE_KEYS)
+        if not isinstance(st["name"], str) or not st["name"] or st["name"] in names:
+            raise ConfigError(f"{w}.name: expected a new non-empty name, got {describe(st['name'])}")
+        names.add(st["name"])
+        ps = st["parameters"]
+        known = list(block["parameters"])
+        if ps != "all" and (not isinstance(ps, list) or not ps or any(p not in known for p in ps)):
+            raise ConfigError(f"{w}.parameters: expected 'all' or a list of calibration.parameters "
+                              f"({', '.join(known)}), got {describe(ps)}")
+        t = st["trials"]
+        if not isinstance(t, int) or isinstance(t, bool) or t < 1:
+            raise ConfigError(f"{w}.trials: expected an integer >= 1, got {describe(t)}")
+        total += t
+    if total != block["trials"]:
+        raise ConfigError(f"calibration.trials: expected the sum of the stages' trials ({total}), "
+                          f"got {block['trials']}")
+
+
 def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     loss = block["loss"]
     check_keys(loss, "calibration.loss", LOSS_KEYS)
-    for key in ("cap", "tolerance", "distance_weight"):
+    a = loss.get("alpha")
+    if a is not None and (not _number(a) or not 0 < a < 0.5):
+        raise ConfigError(f"calibration.loss.alpha: expected a number in (0, 0.5), got {describe(a)}")
+    if block.get("objective") == "held" and a is None:
+        raise ConfigError("calibration.loss.alpha: missing (objective held counts the margins "
+                          "whose 1 - alpha lower bound clears 0)")
+    for key in ("cap", "tolerance", "distance_weight", "floor"):
         if key in loss and (not _number(loss[key]) or loss[key] < 0):
             raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {describe(loss[key])}")
     ms = loss.get("margins")
@@ -243,11 +295,13 @@ def trial_values(config: Mapping, x: Mapping[str, float]) -> dict:
     return out
 
 
-def trial_tasks(config: Mapping, values: Mapping[str, Mapping]) -> list[Task]:
-    """Every run of a trial: scene x substrate x grid point x seed (labels: scene, grid keys)."""
+def trial_tasks(config: Mapping, values: Mapping[str, Mapping],
+                seeds: Sequence[int] | None = None) -> list[Task]:
+    """Every run of a trial: scene x substrate x grid point x seed (labels: scene, grid keys);
+    seeds: the calibration's own by default (the racing passes its own)."""
     block = _block(config)
     fixed = dict(block.get("set") or {})
-    seeds = list(study_seeds(config, "calibration"))
+    seeds = list(study_seeds(config, "calibration") if seeds is None else seeds)
     out = []
     for name, sc in block["scenes"].items():
         for sub in substrates_of(sc):
@@ -268,7 +322,12 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
     loss = block["loss"]
     specs = loss["margins"]
     tol = float(loss.get("tolerance", 1.0))
-    margins = {n: mg.margin(s, tables, tol) for n, s in specs.items()}
+    held_objective = block.get("objective", "weighted") == "held"
+    alpha = loss.get("alpha")
+    estimates = {n: mg.margin(s, tables, tol) for n, s in specs.items()}
+    bounds = {n: mg.margin(s, tables, tol, alpha=alpha) for n, s in specs.items()} \
+        if alpha is not None else estimates
+    margins = bounds if held_objective else estimates      # what the objective reads
     claims, terms = mg.claims_loss(margins, {n: s.get("weight", 1.0) for n, s in specs.items()},
                                    {n: s["cap"] for n, s in specs.items() if "cap" in s},
                                    float(loss.get("cap", 1.0)))
@@ -283,10 +342,22 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
     distance = mg.log_distance(base, new)
     dw = float(loss.get("distance_weight", 0.0))
     front = block.get("objective", "weighted") == "front"
-    return {"margins": margins, "terms": terms, "claims_loss": claims, "constraints": cons,
-            "distance": distance, "loss": claims + dw * distance,
-            "feasible": all(v <= 0 for v in cons.values()),
-            "objective": [claims, distance] if front else [claims + dw * distance]}
+    feasible = all(v <= 0 for v in cons.values())
+    out = {"margins": margins, "estimates": estimates, "terms": terms, "claims_loss": claims,
+           "constraints": cons, "distance": distance, "loss": claims + dw * distance,
+           "feasible": feasible}
+    held_value, held, tie = mg.held_loss(bounds, feasible, _violation(cons),
+                                         float(loss.get("cap", 1.0)), float(loss.get("floor", 10.0)))
+    out.update(held=held, tie=tie)
+    if held_objective:
+        out["loss"] = held_value
+    out["objective"] = [claims, distance] if front else [out["loss"]]
+    return out
+
+
+def _violation(cons: Mapping[str, float]) -> float:
+    """The summed positive constraint values (each in its own units: fingers, %, psi6, ...)."""
+    return float(sum(max(float(v), 0.0) if np.isfinite(v) else 1e12 for v in cons.values()))
 
 
 def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, pool=None) -> dict:
@@ -332,14 +403,32 @@ def _storage(path: str):
     return JournalStorage(JournalFileBackend(path))
 
 
-def open_study(config: Mapping, sampler=None, storage=None):
-    """The study of the config's storage (or of `storage`, an optuna storage object), created on
-    first use; ConfigError if it holds a study of another configuration (`fingerprint`)."""
+def stage_plan(config: Mapping) -> list[dict]:
+    """The search's stages: [{name, study, dims, trials}], in order. Without `stages:` one stage
+    over every dimension (study: the study_name); with them, stage k's study is
+    `<study_name>.<stage name>` and searches the dimensions of its parameters (every substrate's),
+    the others held at the best trial of the stages before it (`incumbent`)."""
+    block = _block(config)
+    dims = calibration_dimensions(config)
+    base = block.get("study_name", "calibration")
+    stages = block.get("stages")
+    if not stages:
+        return [{"name": "all", "study": base, "dims": [d.name for d in dims],
+                 "trials": int(block["trials"])}]
+    return [{"name": st["name"], "study": f"{base}.{st['name']}",
+             "dims": [d.name for d in dims if st["parameters"] == "all" or d.parameter in st["parameters"]],
+             "trials": int(st["trials"])} for st in stages]
+
+
+def open_study(config: Mapping, sampler=None, storage=None, name: str | None = None):
+    """The study `name` (default: the first stage's) of the config's storage (or of `storage`, an
+    optuna storage object), created on first use; ConfigError if it holds a study of another
+    configuration (`fingerprint`)."""
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     block = _block(config)
-    name = block.get("study_name", "calibration")
+    name = stage_plan(config)[0]["study"] if name is None else name
     path = storage_path(config)
     storage = _storage(path) if storage is None else storage
     n_obj = 2 if block.get("objective", "weighted") == "front" else 1
@@ -362,15 +451,26 @@ def open_study(config: Mapping, sampler=None, storage=None):
     return study
 
 
-def make_sampler(config: Mapping, worker: int, k: int):
-    """The sampler of the k-th complete trial of `worker`, seeded by (sampler_seed, worker, k)."""
+def make_sampler(config: Mapping, worker: int, k: int, stage: int = 0,
+                 x0: Mapping[str, float] | None = None):
+    """The sampler of the k-th complete trial of `worker` in stage `stage`, seeded by
+    (sampler_seed, worker, k) (stage 0) or (sampler_seed, worker, k, stage). cmaes: CMA-ES from
+    x0 (default: Table 2, every coordinate 0) with step `cma_sigma` (ln-factor units); its state
+    lives in the storage, so a resumed study goes on where it stopped."""
     import optuna
 
     block = _block(config)
-    seed = int(np.random.SeedSequence([int(block.get("sampler_seed", 0)), int(worker), int(k)])
-               .generate_state(1)[0])
+    key = [int(block.get("sampler_seed", 0)), int(worker), int(k)] + ([int(stage)] if stage else [])
+    seed = int(np.random.SeedSequence(key).generate_state(1)[0])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        if block.get("sampler", "tpe") == "cmaes":
+            # x0 and sigma0 are deprecated since optuna 4.9 (to OptunaHub) and kept up to 6.0
+            warnings.simplefilter("ignore", FutureWarning)
+            return optuna.samplers.CmaEsSampler(
+                x0=dict(x0) if x0 is not None else None,
+                sigma0=float(block.get("cma_sigma", CMA_SIGMA)), seed=seed, n_startup_trials=0,
+                warn_independent_sampling=False)
         if block.get("sampler", "tpe") == "nsga2":
             return optuna.samplers.NSGAIISampler(seed=seed, population_size=int(block.get("population", 20)))
         return optuna.samplers.TPESampler(seed=seed, n_startup_trials=int(block.get("startup_trials", 10)),
@@ -386,63 +486,103 @@ def _distributions(config: Mapping) -> dict:
 def run_worker(config: Mapping, worker: int = 0,
                evaluate: Callable[[Mapping, Mapping[str, float]], dict] | None = None,
                processes: int | None = None) -> int:
-    """Run trials into the config's study until it holds `trials` complete ones (counting those
-    other workers are running). Returns the number of trials this call completed.
+    """Run trials into the config's studies, stage by stage (`stage_plan`), until each holds its
+    trials complete (counting those other workers are running). Returns the number of trials
+    this call completed.
 
     evaluate(config, x) -> a `trial_result`-like dict (default: the simulations,
     `evaluate_trial`, their runs on `processes` processes, default the block's `threads`).
     """
-    import optuna
-    from optuna.trial import TrialState
-
     block = _block(config)
-    target = int(block["trials"])
     storage = _storage(storage_path(config))
-    study = open_study(config, storage=storage)
-    for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
-        if t.user_attrs.get("worker") == worker:       # left running by a kill of this worker
-            study.tell(t.number, state=TrialState.FAIL, skip_if_finished=True)
-    dists = _distributions(config)
     processes = int(block.get("threads", 1)) if processes is None else processes
     pool = make_pool(processes) if evaluate is None and processes > 1 else None
     done = 0
-    best = math.inf
     try:
-        while True:
-            trials = study.get_trials(deepcopy=False)
-            complete = [t for t in trials if t.state == TrialState.COMPLETE]
-            running = [t for t in trials if t.state == TrialState.RUNNING]
-            if len(complete) + len(running) >= target:
-                break
-            if done == 0:
-                progress = Progress(f"calibration worker {worker}", target, every=0.0,
-                                    start=len(complete), unit="trials")
-                feasible = [t.user_attrs.get("loss", math.inf) for t in complete
-                            if t.user_attrs.get("feasible")]
-                best = min(feasible, default=math.inf)
-            study = optuna.load_study(study_name=study.study_name, storage=storage,
-                                      sampler=make_sampler(config, worker, len(complete)))
-            if worker == 0 and not any(t.user_attrs.get("table2") for t in complete) and \
-                    not any(t.state == TrialState.WAITING for t in trials):
-                # the first trial is Table 2 itself (every coordinate 0): the front's origin
-                study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
-            trial = study.ask(dists)
-            trial.set_user_attr("worker", worker)
-            x = dict(trial.params)
-            res = evaluate(config, x) if evaluate is not None else \
-                evaluate_trial(config, x, processes, pool)
-            _record(trial, res)
-            study.tell(trial, res["objective"])
-            done += 1
-            if res["feasible"]:
-                best = min(best, res["loss"])
-            progress(len(complete) + 1, extra=f"trial {trial.number}: loss {res['loss']:.3g} "
-                     f"(claims {res['claims_loss']:.3g}, distance {res['distance']:.3g}), "
-                     f"{'feasible' if res['feasible'] else 'infeasible'}; best feasible {best:.3g}")
+        for k, stage in enumerate(stage_plan(config)):
+            done += _run_stage(config, worker, k, stage, storage, evaluate, processes, pool)
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
     return done
+
+
+def incumbent(config: Mapping, stage: int, storage=None) -> dict:
+    """The full coordinates of the best complete trial of the stages before `stage` (smallest
+    loss, then the earliest); every coordinate 0 (Table 2) before the first stage."""
+    dims = [d.name for d in calibration_dimensions(config)]
+    if stage == 0:
+        return {d: 0.0 for d in dims}
+    table = trials_table(stage_studies(config, storage)[:stage])
+    done = table[table["state"] == "COMPLETE"]
+    if done.empty:
+        raise ValueError(f"calibration stage {stage}: the stages before it hold no complete trial")
+    row = done.sort_values(["loss", "trial"]).iloc[0]
+    return {d: float(row[f"x_{d}"]) for d in dims}
+
+
+def _run_stage(config, worker, k, stage, storage, evaluate, processes, pool) -> int:
+    with warnings.catch_warnings():
+        # CMA-ES ignores optuna's constraints: the held objective ranks infeasible trials last
+        warnings.filterwarnings("ignore", "Constraints have been set, but CmaEsSampler",
+                                UserWarning)
+        return _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool)
+
+
+def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) -> int:
+    import optuna
+    from optuna.trial import TrialState
+
+    study = open_study(config, storage=storage, name=stage["study"])
+    for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+        if t.user_attrs.get("worker") == worker:       # left running by a kill of this worker
+            study.tell(t.number, state=TrialState.FAIL, skip_if_finished=True)
+    dists = {n: d for n, d in _distributions(config).items() if n in stage["dims"]}
+    start = incumbent(config, k, storage)
+    fixed = {n: v for n, v in start.items() if n not in dists}
+    label = f"calibration worker {worker}" + (f", stage {stage['name']}" if k or fixed else "")
+    done = 0
+    best = math.inf
+    while True:
+        trials = study.get_trials(deepcopy=False)
+        complete = [t for t in trials if t.state == TrialState.COMPLETE]
+        running = [t for t in trials if t.state == TrialState.RUNNING]
+        if len(complete) + len(running) >= stage["trials"]:
+            break
+        if done == 0:
+            progress = Progress(label, stage["trials"], every=0.0, start=len(complete), unit="trials")
+            feasible = [t.user_attrs.get("loss", math.inf) for t in complete
+                        if t.user_attrs.get("feasible")]
+            best = min(feasible, default=math.inf)
+        study = optuna.load_study(study_name=study.study_name, storage=storage,
+                                  sampler=make_sampler(config, worker, len(complete), k,
+                                                       {n: start[n] for n in dists}))
+        if k == 0 and worker == 0 and not any(t.user_attrs.get("table2") for t in complete) and \
+                not any(t.state == TrialState.WAITING for t in trials):
+            # the first trial is Table 2 itself (every coordinate 0): the front's origin
+            study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
+        trial = study.ask(dists)
+        trial.set_user_attr("worker", worker)
+        x = {**fixed, **trial.params}
+        trial.set_user_attr("x", x)
+        res = evaluate(config, x) if evaluate is not None else \
+            evaluate_trial(config, x, processes, pool)
+        _record(trial, res)
+        study.tell(trial, res["objective"])
+        done += 1
+        if res["feasible"]:
+            best = min(best, res["loss"])
+        progress(len(complete) + 1, extra=f"trial {trial.number}: loss {res['loss']:.4g} "
+                 f"(held {res.get('held', '-')}, claims {res['claims_loss']:.3g}, distance "
+                 f"{res['distance']:.3g}), {'feasible' if res['feasible'] else 'infeasible'}; "
+                 f"best feasible {best:.4g}")
+    return done
+
+
+def stage_studies(config: Mapping, storage=None) -> list:
+    """The stages' studies, in order (created empty where a stage has not started)."""
+    storage = _storage(storage_path(config)) if storage is None else storage
+    return [open_study(config, storage=storage, name=st["study"]) for st in stage_plan(config)]
 
 
 def _record(trial, res: Mapping) -> None:
@@ -452,10 +592,12 @@ def _record(trial, res: Mapping) -> None:
     trial.set_user_attr("constraint_names", list(cons))
     trial.set_user_attr("constraint_values", [float(v) if np.isfinite(v) else 1e300
                                               for v in cons.values()])
-    for key in ("loss", "claims_loss", "distance"):
-        trial.set_user_attr(key, float(res[key]))
+    for key in ("loss", "claims_loss", "distance", "held", "tie"):
+        if key in res:
+            trial.set_user_attr(key, float(res[key]))
     trial.set_user_attr("feasible", bool(res["feasible"]))
     trial.set_user_attr("margins", {k: _finite(v) for k, v in res["margins"].items()})
+    trial.set_user_attr("estimates", {k: _finite(v) for k, v in (res.get("estimates") or {}).items()})
     trial.set_user_attr("terms", {k: float(v) for k, v in res["terms"].items()})
     if "values" in res:
         trial.set_user_attr("values", {s: dict(v) for s, v in res["values"].items()})
@@ -468,36 +610,61 @@ def _finite(v: float):
     return float(v) if np.isfinite(v) else str(v)
 
 
-def trials_table(study) -> pd.DataFrame:
-    """results/calibration/trials.csv: one row per trial (every state): trial, state, worker,
-    loss, claims_loss, distance, feasible, the coordinates (x_<dimension>: ln factor), the
-    parameter values (<parameter>@<substrate>), margin_<name>, term_<name>, constraint_<name>,
-    n_runs, wall_s."""
+def trials_table(studies) -> pd.DataFrame:
+    """results/calibration/trials.csv: one row per trial (every state) of a study or of a list of
+    stage studies (`stage_studies`), numbered on across the stages: trial, stage, state, worker,
+    loss, held, tie, claims_loss, distance, feasible, the coordinates (x_<dimension>: ln factor,
+    those a stage held fixed included), the parameter values (<parameter>@<substrate>),
+    margin_<name> (the objective's margins: lower confidence bounds with objective held),
+    estimate_<name> (the point estimates), term_<name>, constraint_<name>, n_runs, wall_s."""
+    studies = studies if isinstance(studies, (list, tuple)) else [studies]
     rows = []
-    for t in study.get_trials(deepcopy=False):
-        ua = t.user_attrs
-        row = {"trial": t.number, "state": t.state.name, "worker": ua.get("worker")}
-        for key in ("loss", "claims_loss", "distance", "feasible"):
-            row[key] = ua.get(key)
-        row.update({f"x_{k}": v for k, v in t.params.items()})
-        for sub, vals in (ua.get("values") or {}).items():
-            row.update({f"{p}@{sub}": v for p, v in vals.items()})
-        row.update({f"margin_{k}": float(v) for k, v in (ua.get("margins") or {}).items()})
-        row.update({f"term_{k}": v for k, v in (ua.get("terms") or {}).items()})
-        row.update({f"constraint_{k}": v for k, v in zip(ua.get("constraint_names") or [],
-                                                          ua.get("constraint_values") or [])})
-        row["n_runs"], row["wall_s"] = ua.get("n_runs"), ua.get("wall_s")
-        rows.append(row)
+    offset = 0
+    for study in studies:
+        stage = study.study_name
+        trials = study.get_trials(deepcopy=False)
+        for t in trials:
+            ua = t.user_attrs
+            row = {"trial": offset + t.number, "stage": stage, "state": t.state.name,
+                   "worker": ua.get("worker"), "table2": bool(ua.get("table2", False))}
+            for key in ("loss", "held", "tie", "claims_loss", "distance", "feasible"):
+                row[key] = ua.get(key)
+            row.update({f"x_{k}": v for k, v in {**(ua.get("x") or {}), **t.params}.items()})
+            for sub, vals in (ua.get("values") or {}).items():
+                row.update({f"{p}@{sub}": v for p, v in vals.items()})
+            row.update({f"margin_{k}": float(v) for k, v in (ua.get("margins") or {}).items()})
+            row.update({f"estimate_{k}": float(v) for k, v in (ua.get("estimates") or {}).items()})
+            row.update({f"term_{k}": v for k, v in (ua.get("terms") or {}).items()})
+            row.update({f"constraint_{k}": v for k, v in zip(ua.get("constraint_names") or [],
+                                                              ua.get("constraint_values") or [])})
+            row["n_runs"], row["wall_s"] = ua.get("n_runs"), ua.get("wall_s")
+            rows.append(row)
+        offset += len(trials)
     return pd.DataFrame(rows)
 
 
-def best_trial(trials: pd.DataFrame) -> pd.Series:
-    """The feasible complete trial with the smallest loss (claims loss + distance_weight x
-    distance); if none is feasible, the complete trial with the smallest total constraint
-    violation (then loss). Its `best_reason` says which."""
+def best_trial(trials: pd.DataFrame, races: pd.DataFrame | None = None) -> pd.Series:
+    """With a race (`racing.race`'s table): the race's winner, its trials-table row with the
+    race's loss, held, seeds and the claims it gives up against Table 2 (`lost_vs_table2`).
+    Without: the feasible complete trial with the smallest loss; if none is feasible, the
+    complete trial with the smallest total constraint violation (then loss). Its `best_reason`
+    says which."""
     done = trials[trials["state"] == "COMPLETE"].copy()
     if done.empty:
         raise ValueError("no complete trial in the study")
+    if races is not None and len(races):
+        from .racing import lost_claims, race_winner
+
+        win = race_winner(races)
+        row = done[done["trial"] == int(win["trial"])].iloc[0].copy()
+        last = races[races["level"] == win["level"]]
+        row["best_reason"] = (f"the best of the race's last level ({len(last)} candidates on "
+                              f"{int(win['n_seeds'])} new seeds {win['seeds']}, ranked by claims "
+                              f"held, then summed margins)")
+        for key in ("loss", "held", "tie", "feasible", "n_seeds", "seeds"):
+            row[f"race_{key}"] = win[key]
+        row["lost_vs_table2"] = " ".join(lost_claims(races, int(win["trial"])))
+        return row
     feasible = done[done["feasible"].astype(bool)]
     if len(feasible):
         row = feasible.sort_values(["loss", "trial"]).iloc[0].copy()
@@ -510,6 +677,19 @@ def best_trial(trials: pd.DataFrame) -> pd.Series:
     return row
 
 
+def with_race(trials: pd.DataFrame, races: pd.DataFrame | None) -> pd.DataFrame:
+    """trials.csv's table with, per race level r that re-ran a trial, race<r>_n_seeds,
+    race<r>_seeds, race<r>_loss, race<r>_held, race<r>_feasible (the seeds behind each
+    estimate: the search's own are in `seeds`)."""
+    if races is None or races.empty:
+        return trials
+    out = trials.copy()
+    for level, part in races.groupby("level"):
+        cols = {k: f"race{int(level)}_{k}" for k in ("n_seeds", "seeds", "loss", "held", "feasible")}
+        out = out.merge(part[["trial", *cols]].rename(columns=cols), on="trial", how="left")
+    return out
+
+
 def best_overlay(config: Mapping, best: pd.Series) -> dict:
     """The best trial as a config overlay (`snakemake --configfile best.yaml`): its values in the
     substrate blocks, and in every experiments block whose `set:` fixes a calibrated parameter
@@ -518,7 +698,7 @@ def best_overlay(config: Mapping, best: pd.Series) -> dict:
     fixed it too)."""
     values: dict[str, dict] = {}
     for col, v in best.items():
-        if isinstance(col, str) and "@" in col and not col.startswith(("x_", "margin_", "term_")):
+        if isinstance(col, str) and "@" in col and not col.startswith(("x_", "margin_", "estimate_", "term_")):
             p, sub = col.split("@", 1)
             if pd.notna(v):
                 values.setdefault(sub, {})[p] = float(v)
@@ -547,14 +727,26 @@ def overlay_text(config: Mapping, best: pd.Series, overlay: Mapping) -> str:
     """best.yaml: a header saying what it is, then the overlay."""
     import yaml
 
+    seeds = study_seeds(config, "calibration")
     head = [
         "# The calibrated parameter set (leadercells.search.calibration; docs/reproduction.md).",
         f"# Trial {int(best['trial'])} of study {_block(config).get('study_name', 'calibration')!r}: "
         f"{best['best_reason']}.",
-        f"# loss {best['loss']:.4g} = claims loss {best['claims_loss']:.4g} + "
-        f"{float(_block(config)['loss'].get('distance_weight', 0.0)):g} x log distance "
-        f"{best['distance']:.4g}; seeds {format_level(study_seeds(config, 'calibration').start)}"
-        f"-{study_seeds(config, 'calibration')[-1]} (search range).",
+    ]
+    if _block(config).get("objective") == "held" and pd.notna(best.get("held")):
+        head.append(f"# search: {int(best['held'])} of {len(_block(config)['loss']['margins'])} "
+                    f"claim margins held, loss {best['loss']:.4g}, log distance {best['distance']:.4g}"
+                    f" on seeds {format_level(seeds.start)}-{seeds[-1]} (search range).")
+        if "race_held" in best:
+            lost = best.get("lost_vs_table2") or "none"
+            head.append(f"# race: {int(best['race_held'])} held, loss {best['race_loss']:.4g} on "
+                        f"seeds {best['race_seeds']}; held by Table 2 and given up: {lost}.")
+    else:
+        head.append(
+            f"# loss {best['loss']:.4g} = claims loss {best['claims_loss']:.4g} + "
+            f"{float(_block(config)['loss'].get('distance_weight', 0.0)):g} x log distance "
+            f"{best['distance']:.4g}; seeds {format_level(seeds.start)}-{seeds[-1]} (search range).")
+    head += [
         "# Use: snakemake --cores 2 --configfile results/calibration/best.yaml (merged into the config).",
     ]
     return "\n".join(head) + "\n" + yaml.safe_dump(json.loads(json.dumps(overlay)), sort_keys=False)
@@ -564,7 +756,7 @@ def moves(config: Mapping, best: pd.Series) -> pd.DataFrame:
     """parameter, substrate, table2, calibrated, log2 ratio: each calibrated value against Table 2."""
     rows = []
     for col, v in best.items():
-        if isinstance(col, str) and "@" in col and not col.startswith(("x_", "margin_", "term_")) \
+        if isinstance(col, str) and "@" in col and not col.startswith(("x_", "margin_", "estimate_", "term_")) \
                 and pd.notna(v):
             p, sub = col.split("@", 1)
             t2 = table2_values(config, sub, [p])[p]

@@ -19,6 +19,14 @@ with d(a, b) = (mean a - mean b) / pooled sd of a and b. Where the pooled sd is 
 difference is +-inf (clipped by the loss's cap) and a zero one 0; with fewer than two finite values
 in a group the margin is NaN, which the loss counts as the worst.
 
+With `alpha` given, each margin is instead its lower confidence bound at level 1 - alpha (the
+interval reading the calibration's `held` objective counts): a difference d of two groups of
+na and nb runs becomes d - t(1 - alpha, na + nb - 2) sqrt(1/na + 1/nb) (positive iff a one-sided
+t-test at alpha says the claimed sign); `similar` and `flat` become equivalence margins
+(two one-sided tests, TOST): tolerance - (|d| + t se), positive iff the interval of the
+difference lies within +-tolerance; `slope` becomes its fitted change minus t times the
+change's standard error. `held_loss` counts the margins that clear 0 and ranks by that count first.
+
 `claims_loss` turns margins into a loss, sum of weight x (cap - margin clipped to [-cap, cap])
 (0 when every claim holds by at least its cap), `sanity_constraints` the sanity checks into constraint values
 (feasible where <= 0) and `log_distance` measures how far a parameter set moved from Table 2.
@@ -32,7 +40,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-__all__ = ["KINDS", "claims_loss", "flat", "highest", "log_distance", "margin", "order",
+__all__ = ["KINDS", "claims_loss", "flat", "held_loss", "highest", "log_distance", "margin", "order",
            "pooled_sd", "sanity_constraints", "similar", "slope", "standardised_difference"]
 
 KINDS = ("highest", "order", "similar", "flat", "slope")
@@ -69,35 +77,61 @@ def _level(groups: dict, level) -> np.ndarray:
     return groups.get(str(level), np.empty(0))
 
 
-def standardised_difference(df: pd.DataFrame, value: str, a, b, group: str = "substrate") -> float:
-    """(mean of a - mean of b) / pooled sd of a and b."""
-    g = _groups(df, group, value)
+def _t(alpha: float | None, df: int) -> float:
+    """The one-sided t quantile t(1 - alpha, df) (0 without alpha: the point estimate)."""
+    if alpha is None:
+        return 0.0
+    from scipy.stats import t
+
+    return float(t.ppf(1.0 - float(alpha), df))
+
+
+def _difference(g: dict, a, b) -> tuple[float, float, int]:
+    """(d, se, df) of levels a and b: d = (mean a - mean b) / pooled sd, se = sqrt(1/na + 1/nb)
+    (d's standard error in sd units), df = na + nb - 2. d NaN with fewer than two runs a side."""
     va, vb = _level(g, a), _level(g, b)
     if len(va) < 2 or len(vb) < 2:
-        return float("nan")
-    return _ratio(float(va.mean() - vb.mean()), pooled_sd([va, vb]))
+        return float("nan"), float("nan"), 0
+    d = _ratio(float(va.mean() - vb.mean()), pooled_sd([va, vb]))
+    return d, math.sqrt(1.0 / len(va) + 1.0 / len(vb)), len(va) + len(vb) - 2
+
+
+def standardised_difference(df: pd.DataFrame, value: str, a, b, group: str = "substrate",
+                            alpha: float | None = None) -> float:
+    """(mean of a - mean of b) / pooled sd of a and b; with `alpha`, its lower confidence bound
+    d - t(1 - alpha, na + nb - 2) sqrt(1/na + 1/nb)."""
+    d, se, dof = _difference(_groups(df, group, value), a, b)
+    if not np.isfinite(d) or alpha is None:
+        return d
+    return d - _t(alpha, dof) * se
 
 
 def highest(df: pd.DataFrame, value: str, top, others: Sequence | None = None,
-            group: str = "substrate") -> float:
-    """min over `others` (default: every other level) of d(top, other)."""
+            group: str = "substrate", alpha: float | None = None) -> float:
+    """min over `others` (default: every other level) of d(top, other) (or its lower bound)."""
     levels = list(_groups(df, group, value)) if others is None else [str(o) for o in others]
     rest = [lv for lv in levels if lv != str(top)]
     if not rest:
         return float("nan")
-    return min(standardised_difference(df, value, top, o, group) for o in rest)
+    return min(standardised_difference(df, value, top, o, group, alpha) for o in rest)
 
 
-def order(df: pd.DataFrame, value: str, levels: Sequence, group: str = "substrate") -> float:
-    """min over consecutive pairs of d(levels[i], levels[i + 1]): positive iff the means fall in
-    the order given."""
-    return min(standardised_difference(df, value, a, b, group) for a, b in zip(levels, levels[1:]))
+def order(df: pd.DataFrame, value: str, levels: Sequence, group: str = "substrate",
+          alpha: float | None = None) -> float:
+    """min over consecutive pairs of d(levels[i], levels[i + 1]) (or its lower bound): positive
+    iff the means fall in the order given."""
+    return min(standardised_difference(df, value, a, b, group, alpha)
+               for a, b in zip(levels, levels[1:]))
 
 
 def similar(df: pd.DataFrame, value: str, pair: Sequence, tolerance: float,
-            group: str = "substrate") -> float:
-    """tolerance - |d(a, b)|: positive while the pair differs by less than `tolerance` pooled sd."""
-    return float(tolerance) - abs(standardised_difference(df, value, pair[0], pair[1], group))
+            group: str = "substrate", alpha: float | None = None) -> float:
+    """tolerance - |d(a, b)|: positive while the pair differs by less than `tolerance` pooled sd;
+    with `alpha`, tolerance - (|d| + t se): positive iff the 1 - 2 alpha interval of d lies
+    within +-tolerance (equivalence by two one-sided tests)."""
+    d, se, dof = _difference(_groups(df, group, value), pair[0], pair[1])
+    spread = abs(d) + (_t(alpha, dof) * se if alpha is not None and np.isfinite(d) else 0.0)
+    return float(tolerance) - spread
 
 
 def _sweep(df: pd.DataFrame, value: str, x: str):
@@ -105,18 +139,29 @@ def _sweep(df: pd.DataFrame, value: str, x: str):
     return g, pooled_sd(list(g.values()))
 
 
-def flat(df: pd.DataFrame, value: str, x: str, tolerance: float) -> float:
-    """tolerance - (largest - smallest mean over the levels of x) / pooled sd over the levels."""
+def flat(df: pd.DataFrame, value: str, x: str, tolerance: float,
+         alpha: float | None = None) -> float:
+    """tolerance - (largest - smallest mean over the levels of x) / pooled sd over the levels;
+    with `alpha`, the spread plus t(1 - alpha, N - k) sqrt(1/n_max + 1/n_min) (the equivalence
+    reading of `similar`, applied to the two extreme levels; k levels, N runs)."""
     g, sd = _sweep(df, value, x)
     if len(g) < 2 or not np.isfinite(sd):
         return float("nan")
-    means = [v.mean() for v in g.values()]
-    return float(tolerance) - _ratio(float(max(means) - min(means)), sd)
+    groups = list(g.values())
+    means = [v.mean() for v in groups]
+    spread = _ratio(float(max(means) - min(means)), sd)
+    if alpha is not None and np.isfinite(spread):
+        hi, lo = groups[int(np.argmax(means))], groups[int(np.argmin(means))]
+        dof = sum(len(v) for v in groups) - len(groups)
+        spread += _t(alpha, dof) * math.sqrt(1.0 / len(hi) + 1.0 / len(lo))
+    return float(tolerance) - spread
 
 
-def slope(df: pd.DataFrame, value: str, x: str) -> float:
+def slope(df: pd.DataFrame, value: str, x: str, alpha: float | None = None) -> float:
     """Least-squares slope of `value` on `x` times (max x - min x), over the pooled sd of the
-    levels: the fitted change across the sweep in sd units (positive: rises with x)."""
+    levels: the fitted change across the sweep in sd units (positive: rises with x). With
+    `alpha`, minus t(1 - alpha, N - k) times its standard error, range / sqrt(sum (x - mean x)^2)
+    in the same units."""
     g, sd = _sweep(df, value, x)
     xs = pd.to_numeric(df[x]).to_numpy(float)
     ys = pd.to_numeric(df[value], errors="coerce").to_numpy(float)
@@ -124,27 +169,34 @@ def slope(df: pd.DataFrame, value: str, x: str) -> float:
     if len(g) < 2 or not np.isfinite(sd) or np.ptp(xs[ok]) == 0:
         return float("nan")
     b = np.polyfit(xs[ok], ys[ok], 1)[0]
-    return _ratio(float(b * np.ptp(xs[ok])), sd)
+    change = _ratio(float(b * np.ptp(xs[ok])), sd)
+    if alpha is None or not np.isfinite(change):
+        return change
+    sxx = float(np.sum((xs[ok] - xs[ok].mean()) ** 2))
+    dof = int(ok.sum()) - len(g)
+    return change - _t(alpha, dof) * float(np.ptp(xs[ok])) / math.sqrt(sxx)
 
 
-def margin(spec: Mapping, tables: Mapping[str, pd.DataFrame], tolerance: float = 1.0) -> float:
+def margin(spec: Mapping, tables: Mapping[str, pd.DataFrame], tolerance: float = 1.0,
+           alpha: float | None = None) -> float:
     """One margin of a loss's `margins:` entry: spec = {kind, scene, value, ...} (the kind's
-    arguments: top; order; pair; x), tables = scene -> summary table."""
+    arguments: top; order; pair; x), tables = scene -> summary table; with `alpha`, its lower
+    confidence bound (module docstring)."""
     df = tables[spec["scene"]]
     kind, value = spec["kind"], spec["value"]
     if value not in df:                 # no run of the scene measured it (all unstable)
         return float("nan")
     tol = float(spec.get("tolerance", tolerance))
     if kind == "highest":
-        return highest(df, value, spec["top"])
+        return highest(df, value, spec["top"], alpha=alpha)
     if kind == "order":
-        return order(df, value, spec["order"])
+        return order(df, value, spec["order"], alpha=alpha)
     if kind == "similar":
-        return similar(df, value, spec["pair"], tol)
+        return similar(df, value, spec["pair"], tol, alpha=alpha)
     if kind == "flat":
-        return flat(df, value, spec["x"], tol)
+        return flat(df, value, spec["x"], tol, alpha=alpha)
     if kind == "slope":
-        return slope(df, value, spec["x"])
+        return slope(df, value, spec["x"], alpha=alpha)
     raise ValueError(f"margin kind {kind!r}: expected one of {', '.join(KINDS)}")
 
 
@@ -163,6 +215,29 @@ def claims_loss(margins: Mapping[str, float], weights: Mapping[str, float] | Non
         m = -c if math.isnan(m) else min(max(float(m), -c), c)
         terms[name] = w * (c - m)
     return float(sum(terms.values())), terms
+
+
+def held_loss(bounds: Mapping[str, float], feasible: bool, violation: float = 0.0,
+              cap: float = 1.0, floor: float = 10.0) -> tuple[float, int, float]:
+    """The `held` objective of margins' lower confidence bounds: (loss, held, tie).
+
+    held: how many bounds clear 0 (the claim's interval excludes failing); tie: the sum of the
+    bounds clipped to [-floor, cap] (a NaN, a claim that could not be judged, counts -floor).
+    loss = (P - held) + (P cap - tie) / (P (cap + floor)) x 0.999, with P the number of margins:
+    the tie term lies in [0, 1), so a trial that holds more claims always ranks first, however
+    much more the other gains on the rest; among equal counts the larger sum of margins wins.
+    An infeasible trial (a sanity check failed) adds P + 1 + violation / (1 + violation), which
+    ranks it behind every feasible one and still orders infeasible trials by how far out they are.
+    """
+    vals = [float(v) for v in bounds.values()]
+    n = len(vals)
+    held = sum(1 for v in vals if v > 0)              # NaN compares False: not held
+    tie = float(sum(-floor if math.isnan(v) else min(max(v, -floor), cap) for v in vals))
+    loss = (n - held) + 0.999 * (n * cap - tie) / (n * (cap + floor)) if n else 0.0
+    if not feasible:
+        v = max(float(violation), 0.0) if np.isfinite(violation) else 1e12
+        loss += n + 1 + v / (1.0 + v)
+    return float(loss), int(held), tie
 
 
 def sanity_constraints(subs: pd.DataFrame, limits: Mapping) -> dict:

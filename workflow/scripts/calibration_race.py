@@ -1,0 +1,18 @@
+"""Rule calibration_race: the search's best trials and Table 2 re-run on new seeds of the search
+range, level by level (leadercells.search.racing.race); resumes from its run journal."""
+from leadercells.search.calibration import stage_studies, trials_table
+from leadercells.search.evaluate import make_pool
+from leadercells.search.racing import race
+from wfutil import logged, write_csv
+
+with logged(snakemake.log[0]):
+    config = snakemake.config
+    trials = trials_table(stage_studies(config))
+    threads = int(snakemake.threads)
+    pool = make_pool(threads) if threads > 1 else None
+    try:
+        races = race(config, trials, processes=threads, pool=pool)
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+    write_csv(races, snakemake.output.race)
