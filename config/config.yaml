@@ -169,6 +169,8 @@ robustness:
   sets_seed: 0                 # of the resampled sets
   grid_levels: 3               # sweep levels kept: the ends and the middle (Fmax 1600, 2000, 2500; Fcable 100, 500, 900)
   processes: 2                 # worker processes of the set evaluations
+  overlays:                    # config overlays judged on the same seeds, each its own study and target
+    calibrated: config/calibrated.yaml   # snakemake --cores 2 robustness_calibrated -> results/robustness_calibrated/
 
 # Named parameter sets (leadercells.parameter_sets): alternative Table 2 columns, for every
 # substrate or per substrate, standing where the substrate block's values stand. parent: the ref
@@ -218,7 +220,7 @@ sensitivity:
 calibration:
   seeds: 3                     # per condition, from the search range, the same in every trial
   hours: 16.0
-  trials: 200                  # complete search trials: the sum of the stages' trials
+  trials: 80                   # complete search trials: the sum of the stages' trials
   workers: 1                   # optuna workers sharing the storage (1: resume = straight through)
   threads: 2                   # processes that run one trial's runs
   sampler: cmaes               # cmaes (from Table 2 outward) | tpe | nsga2
@@ -231,12 +233,12 @@ calibration:
   study_name: calibration
   set: {dt: 1/24, border_interval: 2, density_interval: 8}   # the sweeps' time step (docs/numerics.md)
   stages:                      # the paper's own order; each stage starts at the best trial so far
-    - {name: counts, parameters: [T0], trials: 15}
-    - {name: velocities, parameters: [beta, sigma0, sigma1], trials: 40}
-    - {name: border, parameters: [Fmax, Fcable], trials: 80}
-    - {name: cohesion, parameters: [U1, U3, A3], trials: 25}
-    - {name: joint, parameters: all, trials: 40}
-  race: {keep: [10, 3], seeds: [12, 24]}   # the best 10 (and Table 2) on 12 new seeds, the best 3 on 24
+    - {name: counts, parameters: [T0], trials: 4}
+    - {name: velocities, parameters: [beta, sigma0, sigma1], trials: 12}
+    - {name: border, parameters: [Fmax, Fcable], trials: 44}
+    - {name: cohesion, parameters: [U1, U3, A3], trials: 6}
+    - {name: joint, parameters: all, trials: 14}
+  race: {keep: [4, 2], seeds: [12, 24]}    # the best 4 (and Table 2) on 12 new seeds, the best 2 on 24
   scenes:                      # the calibrated values stand below a scene's set and grid
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
     fmax: {substrate: 33kPa, grid: {Fmax: [1600.0, 2500.0]}}

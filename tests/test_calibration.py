@@ -196,8 +196,8 @@ def test_bad_blocks_are_refused_with_the_key_named(config):
         (("seeds",), 1, r"calibration\.seeds: expected an integer >= 2"),
         (("sampler",), "bogus", r"calibration\.sampler"),
         (("objective",), "front", r"calibration\.objective: the cmaes sampler takes one objective"),
-        (("trials",), 199, r"calibration\.trials: expected the sum of the stages' trials \(200\)"),
-        (("stages",), [{"name": "a", "parameters": ["F0"], "trials": 200}], r"calibration\.stages\[0\]\.parameters"),
+        (("trials",), 79, r"calibration\.trials: expected the sum of the stages' trials \(80\)"),
+        (("stages",), [{"name": "a", "parameters": ["F0"], "trials": 80}], r"calibration\.stages\[0\]\.parameters"),
         (("race",), {"keep": [3, 10], "seeds": [12, 24]}, r"calibration\.race: keep must not grow"),
         (("race",), {"keep": [3], "seeds": [20000]}, r"calibration\.race\.seeds: the race's last seed"),
         (("loss", "alpha"), 0.7, r"calibration\.loss\.alpha"),
@@ -272,3 +272,16 @@ def test_the_shipped_calibrated_overlay_is_a_valid_config_of_calibrated_values()
     assert merged["experiments"]["fcable_sweep"]["set"]["Fmax"] == overlay["substrates"]["33kPa"]["Fmax"]
     for name in ("substrates", "fmax_sweep", "fcable_sweep"):
         assert merged["experiments"][name]["seeds"] == base["experiments"][name]["seeds"]
+
+
+def test_conflicts_count_the_trials_that_hold_both_claims():
+    from leadercells.search.conflicts import conflicts
+
+    t = pd.DataFrame({"trial": [0, 1, 2], "state": "COMPLETE", "loss": [3.0, 1.0, 2.0],
+                      "margin_claim1_top": [0.5, 0.5, -1], "margin_claim1_similar": [0.1, -0.1, 1],
+                      "margin_claim6_flat": [0.2, 0.3, 0.4],
+                      "estimate_claim1_top": [1, 1, 1], "estimate_claim1_similar": [1, 1, 1],
+                      "estimate_claim6_flat": [1, -1, 1]})
+    c = conflicts(t, claims=(1, 6)).set_index("reading")
+    assert c.loc["interval", "n_both"] == 1 and c.loc["interval", "best_trial"] == 0  # both parts of 1
+    assert c.loc["estimate", "n_both"] == 2 and c.loc["estimate", "best_trial"] == 2  # smaller loss

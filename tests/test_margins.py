@@ -135,3 +135,57 @@ def test_log_distance_by_hand():
     assert mg.log_distance(base, both) == pytest.approx(math.sqrt(2) * math.log(2))
     with pytest.raises(ValueError, match="positive"):
         mg.log_distance({("F0", "x"): 0.0}, {("F0", "x"): 1.0})
+
+
+# --- interval readings and the held loss -------------------------------------------------------
+
+T95_4 = 2.131847        # t(0.95, 4): two groups of three runs
+T95_22 = 1.717144       # t(0.95, 22): two groups of twelve
+
+
+def test_lower_bound_is_the_one_sided_t_test():
+    df = subs_table({"21kPa": [2, 3, 4], "9.4kPa": [0, 1, 2]})        # d = 2, sd 1
+    se = math.sqrt(2 / 3)
+    assert mg.highest(df, "leader_pct_border", "21kPa") == pytest.approx(2.0)
+    assert mg.highest(df, "leader_pct_border", "21kPa", alpha=0.05) == pytest.approx(2 - T95_4 * se, abs=1e-5)
+    # the bound clears 0 exactly when scipy's one-sided two-sample t-test rejects at 0.05
+    from scipy.stats import ttest_ind
+    p = ttest_ind([2, 3, 4], [0, 1, 2], alternative="greater").pvalue
+    assert (p < 0.05) == (mg.highest(df, "leader_pct_border", "21kPa", alpha=0.05) > 0)
+
+
+def test_equivalence_needs_enough_runs_to_hold():
+    # equal means: point margin = tolerance; at 3 runs a side the interval is wider than +-1 sd
+    three = subs_table({"9.4kPa": [0, 1, 2], "33kPa": [0, 1, 2]})
+    assert mg.similar(three, "leader_pct_border", ["9.4kPa", "33kPa"], 1.0) == pytest.approx(1.0)
+    eq3 = mg.similar(three, "leader_pct_border", ["9.4kPa", "33kPa"], 1.0, alpha=0.05)
+    assert eq3 == pytest.approx(1 - T95_4 * math.sqrt(2 / 3), abs=1e-5) and eq3 < 0
+    rng = np.random.default_rng(1)
+    a = rng.normal(0, 1, 12)
+    twelve = subs_table({"9.4kPa": list(a), "33kPa": list(a - a.mean() + a.mean())})
+    eq12 = mg.similar(twelve, "leader_pct_border", ["9.4kPa", "33kPa"], 1.0, alpha=0.05)
+    assert eq12 == pytest.approx(1 - T95_22 * math.sqrt(2 / 12), abs=1e-5) and eq12 > 0
+
+
+def test_flat_and_slope_bounds_by_hand():
+    df = sweep_table({100: [1, 2, 3], 900: [1, 2, 3]})                 # flat, sd 1
+    assert mg.flat(df, "leader_pct_border", "Fcable", 1.0, alpha=0.05) == \
+        pytest.approx(1 - T95_4 * math.sqrt(2 / 3), abs=1e-5)
+    rise = sweep_table({0: [0, 1, 2], 1: [2, 3, 4]}, x="Fmax")          # change 2 sd over the range
+    sxx = 6 * 0.25
+    assert mg.slope(rise, "leader_pct_border", "Fmax", alpha=0.05) == \
+        pytest.approx(2 - T95_4 * 1 / math.sqrt(sxx), abs=1e-5)
+
+
+def test_held_loss_ranks_the_count_first():
+    many_weak = {"a": 0.01, "b": 0.01, "c": -10.0}      # two held, one hopeless
+    one_strong = {"a": 1.0, "b": -0.01, "c": -0.01}      # one held, the others close
+    assert mg.held_loss(many_weak, True)[1:] == (2, pytest.approx(-9.98))
+    assert mg.held_loss(many_weak, True)[0] < mg.held_loss(one_strong, True)[0]
+    # among equal counts, the larger sum of bounds ranks first
+    assert mg.held_loss({"a": 0.5, "b": -1}, True)[0] < mg.held_loss({"a": 0.5, "b": -2}, True)[0]
+    # NaN counts as not held and as -floor; an infeasible trial ranks behind every feasible one
+    assert mg.held_loss({"a": float("nan")}, True)[1:] == (0, -10.0)
+    worst_feasible = mg.held_loss({"a": -10.0, "b": float("nan")}, True)[0]
+    assert mg.held_loss({"a": 1.0, "b": 1.0}, False, violation=0.1)[0] > worst_feasible
+    assert mg.held_loss({"a": 1.0}, False, 0.1)[0] < mg.held_loss({"a": 1.0}, False, 5.0)[0]

@@ -306,3 +306,35 @@ def test_a_config_without_the_claims_experiments_has_an_empty_study(config):
                                            "record": "snapshots", "grid": {"Fmax": [1600.0, 2500.0]}}
     assert list(robustness_blocks(config)) == ["robustness/fmax_sweep"]
     assert robustness_blocks(config)["robustness/fmax_sweep"]["grid"] == {"Fmax": [1600.0, 2500.0]}
+
+
+def test_an_overlay_study_runs_the_same_copies_with_the_overlays_values(tmp_path, monkeypatch):
+    from leadercells.robustness import robustness_studies
+
+    _yaml = yaml
+    cfg = _yaml.safe_load(CONFIG.read_text())
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "over.yaml").write_text(_yaml.safe_dump({
+        "substrates": {"21kPa": {"Fcable": 240.0}, "33kPa": {"Fcable": 600.0, "Fmax": 1500.0}},
+        "experiments": {"fcable_sweep": {"set": {"Fmax": 1500.0}}}}))
+    cfg["robustness"]["overlays"] = {"trial": "over.yaml"}
+    assert robustness_studies(cfg) == ["robustness", "robustness_trial"]
+    blocks = robustness_blocks(cfg)
+    plain = {r.name: r for r in experiment_runs(cfg, "robustness/substrates")}
+    over = {r.name: r for r in experiment_runs(cfg, "robustness_trial/substrates")}
+    assert plain.keys() == over.keys()                           # the same runs, seeds and streams
+    for name, run in over.items():
+        assert run.seed == plain[name].seed and run.stream == plain[name].stream
+        want = {"21kPa": {"Fcable": 240.0}, "33kPa": {"Fcable": 600.0, "Fmax": 1500.0}}.get(run.substrate, {})
+        assert run.overrides == {**plain[name].overrides, **want}
+        assert run.path.startswith("results/robustness_trial/substrates/runs/")
+    # a sweep: its grid wins over the overlay, the overlay's experiments set over the block's
+    fc = experiment_runs(cfg, "robustness_trial/fcable_sweep")
+    assert {r.overrides["Fmax"] for r in fc} == {1500.0}
+    assert sorted({r.overrides["Fcable"] for r in fc}) == [100.0, 500.0, 900.0]
+    fm = experiment_runs(cfg, "robustness_trial/fmax_sweep")
+    assert {r.overrides["Fcable"] for r in fm} == {blocks["robustness/fmax_sweep"]["set"]["Fcable"]}
+    # a bad overlay is refused naming the key and the file
+    (tmp_path / "over.yaml").write_text(_yaml.safe_dump({"substrates": {"50kPa": {"Fcable": 1.0}}}))
+    with pytest.raises(ConfigError, match=r"robustness\.overlays\.trial \(over\.yaml\): substrates\.50kPa"):
+        validate_robustness(cfg)

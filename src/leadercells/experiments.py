@@ -202,6 +202,8 @@ def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
     """The runs of one experiment block: substrate x grid x seed, in that nesting order."""
     block = experiment_block(config, experiment)
     fixed = dict(block.get("set") or {})
+    # a derived block's per-substrate values (a robustness overlay) stand below set and grid
+    per_substrate = block.get("substrate_set") or {}
     common = bool(block.get("common_random_numbers", False))
     runs = []
     for substrate in substrates_of(block):
@@ -213,7 +215,7 @@ def experiment_runs(config: Mapping, experiment: str) -> list[Run]:
                     substrate=substrate,
                     seed=seed,
                     grid=dict(point),
-                    overrides={**fixed, **point},
+                    overrides={**dict(per_substrate.get(substrate) or {}), **fixed, **point},
                     hours=float(block["hours"]),
                     record=block["record"],
                     name=name,

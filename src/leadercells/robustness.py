@@ -14,6 +14,14 @@ carries over; only the seeds (`seeds` of them from `first_seed`, by default the 
 `grid_levels` levels evenly spaced by index, the ends included (``grid_subset``; 3: the ends and
 the middle). The workflow's simulate, summary and events rules make their files.
 
+`overlays:` ({calibrated: config/calibrated.yaml}) names config overlays (files a user would
+pass with `--configfile`: per-substrate values under `substrates:`, and `experiments:` blocks'
+`set:`) to judge on the same held-out seeds: each is a study of its own, ``robustness_<name>``,
+whose experiments ``robustness_<name>/<experiment>`` are the same copies with the overlay's
+values: its substrate values where Table 2's stand (below the block's `set:` and grid,
+`substrate_set`), its experiments' `set:` merged over the block's. Its outputs go to
+results/robustness_<name>/ and results/reproduction/robustness_<name>.csv; Table 2's stay.
+
 This module only reads the config (like ``leadercells.variants``), and names the checkout's commit
 (``checkout_commit``) that a robustness table is stamped with.
 """
@@ -30,21 +38,67 @@ from .params import ConfigError
 from .seeds import study_seeds
 
 __all__ = ["CLAIM_EXPERIMENTS", "ROBUSTNESS_KEYS", "DEFAULTS", "checkout_commit", "grid_subset",
-           "robustness_blocks", "robustness_experiment", "robustness_experiments",
-           "robustness_settings", "study_notes", "validate_robustness"]
+           "load_overlay", "robustness_blocks", "robustness_experiment", "robustness_experiments",
+           "robustness_settings", "robustness_studies", "study_notes", "validate_robustness"]
 
 #: the claims' roles (``measure.claims.ClaimInputs``) -> the experiments they read
 CLAIM_EXPERIMENTS = {"substrates": "substrates", "fmax": "fmax_sweep", "fcable": "fcable_sweep"}
 ROBUSTNESS_KEYS = ("seeds", "first_seed", "set_size", "resampled_sets", "sets_seed", "grid_levels",
-                   "processes")
+                   "processes", "overlays")
 #: the defaults of the optional keys
 DEFAULTS = {"set_size": 6, "resampled_sets": 200, "sets_seed": 0, "grid_levels": 3, "processes": 2}
 PREFIX = "robustness"
 
 
-def robustness_experiment(experiment: str) -> str:
-    """The robustness study's copy of a default experiment: `robustness/<experiment>`."""
-    return f"{PREFIX}/{experiment}"
+def robustness_experiment(experiment: str, study: str = PREFIX) -> str:
+    """A robustness study's copy of a default experiment: `<study>/<experiment>`
+    (`robustness/<experiment>` for Table 2's study)."""
+    return f"{study}/{experiment}"
+
+
+def robustness_studies(config: Mapping) -> list[str]:
+    """The studies: `robustness` (the config's own values) and `robustness_<name>` per overlay
+    ([] without a `robustness:` block)."""
+    study = robustness_settings(config)
+    if not study:
+        return []
+    return [PREFIX] + [f"{PREFIX}_{name}" for name in (study.get("overlays") or {})]
+
+
+def load_overlay(config: Mapping, name: str) -> dict:
+    """The overlay file of `robustness.overlays.<name>` (yaml.safe_load), checked: only
+    `substrates:` (known substrates, numeric model values that resolve) and `experiments:`
+    (known experiments, only `set:`); ConfigError naming the key and the file."""
+    import yaml
+
+    from .params import resolve_params
+
+    path = (robustness_settings(config).get("overlays") or {})[name]
+    where = f"robustness.overlays.{name}"
+    if not isinstance(path, str) or not path:
+        raise ConfigError(f"{where}: expected the path of a config overlay file, got {describe(path)}")
+    try:
+        with open(path) as f:
+            data = yaml.safe_load(f)
+    except OSError as err:
+        raise ConfigError(f"{where}: cannot read {path}: {err.strerror}") from None
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{where}: {path} holds {describe(data)}, expected a mapping")
+    check_keys(data, f"{where} ({path})", ("substrates", "experiments"), ("substrates",))
+    subs = data["substrates"] or {}
+    for sub, values in subs.items():
+        if sub not in (config.get("substrates") or {}):
+            raise ConfigError(f"{where} ({path}): substrates.{sub}: not a substrate of the config")
+        try:
+            resolve_params(config, sub, dict(values or {}))
+        except ConfigError as err:
+            raise ConfigError(f"{where} ({path}): substrates.{sub}: {err}") from None
+    for exp, block in (data.get("experiments") or {}).items():
+        if exp not in (config.get("experiments") or {}):
+            raise ConfigError(f"{where} ({path}): experiments.{exp}: not an experiment of the config")
+        check_keys(block, f"{where} ({path}): experiments.{exp}", ("set",))
+    return {"substrates": {s: dict(v or {}) for s, v in subs.items()},
+            "experiments": {e: dict(b) for e, b in (data.get("experiments") or {}).items()}}
 
 
 def robustness_settings(config: Mapping) -> dict:
@@ -78,16 +132,22 @@ def robustness_blocks(config: Mapping) -> dict:
         return {}
     seeds = study_seeds(config, "robustness")
     out = {}
-    for exp in CLAIM_EXPERIMENTS.values():
-        base = (config.get("experiments") or {}).get(exp)
-        if not isinstance(base, Mapping):
-            continue
-        block = copy.deepcopy(dict(base))
-        block["seeds"], block["first_seed"] = len(seeds), seeds.start
-        if block.get("grid"):
-            block["grid"] = {k: grid_subset(list(v), int(study["grid_levels"]))
-                             for k, v in block["grid"].items()}
-        out[robustness_experiment(exp)] = block
+    for name in robustness_studies(config):
+        overlay = load_overlay(config, name[len(PREFIX) + 1:]) if name != PREFIX else None
+        for exp in CLAIM_EXPERIMENTS.values():
+            base = (config.get("experiments") or {}).get(exp)
+            if not isinstance(base, Mapping):
+                continue
+            block = copy.deepcopy(dict(base))
+            block["seeds"], block["first_seed"] = len(seeds), seeds.start
+            if block.get("grid"):
+                block["grid"] = {k: grid_subset(list(v), int(study["grid_levels"]))
+                                 for k, v in block["grid"].items()}
+            if overlay is not None:
+                block["set"] = {**dict(block.get("set") or {}),
+                                **dict((overlay["experiments"].get(exp) or {}).get("set") or {})}
+                block["substrate_set"] = overlay["substrates"]
+            out[robustness_experiment(exp, name)] = block
     return out
 
 
@@ -139,6 +199,12 @@ def validate_robustness(config: Mapping) -> None:
         v = s[key]
         if not isinstance(v, int) or isinstance(v, bool) or v < low:
             raise ConfigError(f"robustness.{key}: expected an integer >= {low}, got {describe(v)}")
+    overlays = s.get("overlays") or {}
+    if not isinstance(overlays, Mapping):
+        raise ConfigError(f"robustness.overlays: expected a mapping of name -> overlay file, got "
+                          f"{describe(overlays)}")
+    for name in overlays:
+        load_overlay(config, name)
     if s["set_size"] > s["seeds"]:
         raise ConfigError(f"robustness.set_size: {s['set_size']} seeds per set, but the study has "
                           f"only {s['seeds']} (robustness.seeds)")

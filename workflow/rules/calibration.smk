@@ -58,6 +58,7 @@ rule calibration_tables:
         trials="results/calibration/trials.csv",
         best="results/calibration/best.yaml",
         moves="results/calibration/moves.csv",
+        conflicts="results/calibration/conflicts.csv",
     log:
         "results/logs/calibration/tables.log",
     conda:
@@ -69,6 +70,7 @@ rule calibration_tables:
 rule calibration_figure:
     """Loss history, the front of claims loss against distance, each parameter's move."""
     input:
+        unpack(lambda wc: {"race": "results/calibration/race.csv"} if CALIBRATION.get("race") else {}),
         trials="results/calibration/trials.csv",
         moves="results/calibration/moves.csv",
     output:

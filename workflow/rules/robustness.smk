@@ -8,60 +8,86 @@ from leadercells.robustness import (
     CLAIM_EXPERIMENTS,
     robustness_experiment,
     robustness_settings,
+    robustness_studies,
     study_notes,
 )
 
 ROBUSTNESS = robustness_settings(config)
+# robustness (Table 2's values) and robustness_<overlay> (robustness.overlays): the same rules,
+# {study} the folder under results/
+ROBUSTNESS_STUDIES = robustness_studies(config)
 ROBUSTNESS_SUBSTRATES = robustness_experiment(CLAIM_EXPERIMENTS["substrates"])
-# role -> robustness experiment, for the claims' experiments the config has
-ROBUSTNESS_ROLES = {
-    role: robustness_experiment(exp)
-    for role, exp in CLAIM_EXPERIMENTS.items()
-    if robustness_experiment(exp) in ALL_EXPERIMENTS
-}
+
+
+def robustness_roles(study):
+    """role -> the study's experiment, for the claims' experiments the config has."""
+    return {
+        role: robustness_experiment(exp, study)
+        for role, exp in CLAIM_EXPERIMENTS.items()
+        if robustness_experiment(exp, study) in ALL_EXPERIMENTS
+    }
+
+
+ROBUSTNESS_ROLES = robustness_roles("robustness")
 ROBUSTNESS_EVENTS = {
-    "onsets": "results/robustness/events/leader_onsets.csv",
-    "divisions": "results/robustness/events/divisions.csv",
-    "samples": "results/robustness/events/samples.csv.gz",
-    "per_run": "results/robustness/events/per_run.csv",
-    "regions": "results/robustness/events/order_regions.csv",
-    "maps": "results/robustness/events/maps.nc",
-    "table": "results/robustness/events/events.csv",
+    "onsets": "results/{study}/events/leader_onsets.csv",
+    "divisions": "results/{study}/events/divisions.csv",
+    "samples": "results/{study}/events/samples.csv.gz",
+    "per_run": "results/{study}/events/per_run.csv",
+    "regions": "results/{study}/events/order_regions.csv",
+    "maps": "results/{study}/events/maps.nc",
+    "table": "results/{study}/events/events.csv",
 }
-ROBUSTNESS_INPUTS = {role: f"results/{exp}/summary.csv" for role, exp in ROBUSTNESS_ROLES.items()}
-if "substrates" in ROBUSTNESS_ROLES:
-    ROBUSTNESS_INPUTS.update(
-        onsets=ROBUSTNESS_EVENTS["onsets"],
-        per_run=ROBUSTNESS_EVENTS["per_run"],
-        regions=ROBUSTNESS_EVENTS["regions"],
-        seeding="results/robustness/seeding.csv",
-        reference=REFERENCE,
-    )
+
+
+def robustness_inputs(wc):
+    roles = robustness_roles(wc.study)
+    out = {role: f"results/{exp}/summary.csv" for role, exp in roles.items()}
+    if "substrates" in roles:
+        out.update(
+            onsets=ROBUSTNESS_EVENTS["onsets"].format(study=wc.study),
+            per_run=ROBUSTNESS_EVENTS["per_run"].format(study=wc.study),
+            regions=ROBUSTNESS_EVENTS["regions"].format(study=wc.study),
+            seeding=f"results/{wc.study}/seeding.csv",
+            reference=REFERENCE,
+        )
+    return out
+
+
+def robustness_substrate_runs(wc):
+    return experiment_runs(config, robustness_experiment(CLAIM_EXPERIMENTS["substrates"], wc.study))
+
+
+if ROBUSTNESS_STUDIES:
+
+    wildcard_constraints:
+        study="|".join(re.escape(s) for s in ROBUSTNESS_STUDIES),
+
 
 if ROBUSTNESS and "substrates" in ROBUSTNESS_ROLES:
 
     use rule events as robustness_events with:
         input:
-            runs=lambda wc: [run.path for run in experiment_runs(config, ROBUSTNESS_SUBSTRATES)],
+            runs=lambda wc: [run.path for run in robustness_substrate_runs(wc)],
         output:
             **ROBUSTNESS_EVENTS,
         params:
             analysis={k: config["analysis"].get(k) for k in ("piv_interval", "piv_grid", "events")},
-            names=lambda wc: [run.name for run in experiment_runs(config, ROBUSTNESS_SUBSTRATES)],
+            names=lambda wc: [run.name for run in robustness_substrate_runs(wc)],
         log:
-            "results/logs/robustness/events.log",
+            "results/logs/{study}/events.log",
         benchmark:
-            "results/benchmarks/robustness/events.tsv"
+            "results/benchmarks/{study}/events.tsv"
 
     rule robustness_seeding:
         """Per run of the study's substrates, its seeding at 0 h as Table 1 sums it
         (measure.seeding_stats.seeding_runs): Table 1 of any set of its seeds, for claim 11."""
         input:
-            runs=lambda wc: [run.path for run in experiment_runs(config, ROBUSTNESS_SUBSTRATES)],
+            runs=lambda wc: [run.path for run in robustness_substrate_runs(wc)],
         output:
-            seeding="results/robustness/seeding.csv",
+            seeding="results/{study}/seeding.csv",
         log:
-            "results/logs/robustness/seeding.log",
+            "results/logs/{study}/seeding.log",
         conda:
             "../envs/leadercells.yaml"
         script:
@@ -75,27 +101,28 @@ if ROBUSTNESS and ROBUSTNESS_ROLES:
         resampled): how often a set gives each verdict, whether each verdict is settled and the
         seeds per condition that would settle it (measure.robustness.run_study)."""
         input:
-            **ROBUSTNESS_INPUTS,
+            unpack(robustness_inputs),
         output:
-            table=report("results/reproduction/robustness.csv", caption="../report/robustness.rst",
+            table=report("results/reproduction/{study}.csv", caption="../report/robustness.rst",
                          category="Reproduction"),
-            sets="results/robustness/sets.csv",
-            claims="results/robustness/claims.csv",
-            evidence="results/robustness/evidence.csv",
-            settling="results/robustness/settling.csv",
+            sets="results/{study}/sets.csv",
+            claims="results/{study}/claims.csv",
+            evidence="results/{study}/evidence.csv",
+            settling="results/{study}/settling.csv",
         params:
             alpha=0.05,
             study=ROBUSTNESS,
-            blocks={role: stats_block(config, exp) for role, exp in ROBUSTNESS_ROLES.items()},
+            blocks=lambda wc: {role: stats_block(config, exp)
+                               for role, exp in robustness_roles(wc.study).items()},
             missing={role: f"the config has no {exp} experiment"
                      for role, exp in CLAIM_EXPERIMENTS.items() if role not in ROBUSTNESS_ROLES},
             bootstrap={k: config["analysis"].get("events", {}).get(k) for k in ("bootstrap", "seed")},
             notes=study_notes(config),
         threads: ROBUSTNESS["processes"]
         log:
-            "results/logs/robustness/claims.log",
+            "results/logs/{study}/claims.log",
         benchmark:
-            "results/benchmarks/robustness/claims.tsv"
+            "results/benchmarks/{study}/claims.tsv"
         conda:
             "../envs/leadercells.yaml"
         script:
@@ -105,3 +132,11 @@ if ROBUSTNESS and ROBUSTNESS_ROLES:
         """Named target: the robustness study (results/reproduction/robustness.csv)."""
         input:
             "results/reproduction/robustness.csv",
+
+    for _study in ROBUSTNESS_STUDIES[1:]:
+
+        rule:
+            name:
+                _study
+            input:
+                f"results/reproduction/{_study}.csv",

@@ -151,6 +151,11 @@ properties:
       sets_seed: {type: integer, minimum: 0, description: "seed of the resampled sets"}
       grid_levels: {type: integer, minimum: 2, description: "levels kept of each sweep's grid, evenly spaced by index, the ends included (3: the ends and the middle)"}
       processes: {type: integer, minimum: 1, description: "worker processes of the set evaluations (the rule's threads)"}
+      overlays:
+        description: "name -> a config overlay file (substrates: values, experiments: set:) judged on the same seeds as study robustness_<name>"
+        type: object
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties: {type: string, minLength: 1}
 
   seed_ranges:
     description: "Inclusive seed ranges (leadercells.seeds): verdicts are made on the verdict ranges, searches draw from search; checked disjoint before any job."

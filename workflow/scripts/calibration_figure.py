@@ -1,9 +1,17 @@
-"""Rule calibration_figure: loss history, front, parameter moves (leadercells.figures.calibration)."""
+"""Rule calibration_figure: the calibration's figure (leadercells.figures.calibration): with the
+held objective claims held per trial, held against distance, claim 1 against claim 6, the race;
+otherwise loss history and front; the parameter moves in both."""
 import pandas as pd
 
-from leadercells.figures.calibration import history
+from leadercells.figures.calibration import held_figure, history
 from wfutil import logged
 
 with logged(snakemake.log[0]):
-    history(pd.read_csv(snakemake.input.trials), pd.read_csv(snakemake.input.moves),
-            snakemake.config["calibration"], snakemake.output.png, snakemake.output.pdf)
+    block = snakemake.config["calibration"]
+    trials, moves = pd.read_csv(snakemake.input.trials), pd.read_csv(snakemake.input.moves)
+    if block.get("objective") == "held":
+        race = snakemake.input.get("race")
+        held_figure(trials, moves, pd.read_csv(race) if race else None, block,
+                    snakemake.output.png, snakemake.output.pdf)
+    else:
+        history(trials, moves, block, snakemake.output.png, snakemake.output.pdf)

@@ -4,6 +4,7 @@ import pandas as pd
 
 from leadercells.search.calibration import (best_overlay, best_trial, moves, overlay_text,
                                             stage_studies, trials_table, with_race)
+from leadercells.search.conflicts import conflicts
 from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):
@@ -20,5 +21,6 @@ with logged(snakemake.log[0]):
     table["lost_vs_table2"] = table["best"].map({True: best.get("lost_vs_table2", ""), False: ""})
     write_csv(table, snakemake.output.trials)
     write_csv(moves(config, best), snakemake.output.moves)
+    write_csv(conflicts(trials, races), snakemake.output.conflicts)
     with atomic(snakemake.output.best) as tmp, open(tmp, "w") as f:
         f.write(text)

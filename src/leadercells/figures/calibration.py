@@ -1,6 +1,9 @@
 """The calibration's figure (results/figures/calibration.png): the loss of every trial and the
 best so far, the front of claims loss against the log distance from Table 2 (trial 0 is Table 2
-itself, at distance 0), and each calibrated parameter's move from Table 2 per substrate."""
+itself, at distance 0), and each calibrated parameter's move from Table 2 per substrate. With the
+`held` objective (`held_figure`): claims held per trial by stage, held against log distance,
+claim 1's margin against claim 6's over every trial, the race's margins on new seeds against
+the search's (the winner's curse) and the parameter moves."""
 
 from __future__ import annotations
 
@@ -83,4 +86,123 @@ def history(trials: pd.DataFrame, moves: pd.DataFrame, block: Mapping, out_png: 
         ax3.set_xlabel("log2(calibrated / Table 2): 0 = Table 2, +-1 = doubled / halved")
         ax3.set_title("Each parameter's move from Table 2 (the best trial)", fontsize=8)
         ax3.legend(fontsize=6)
+        return style.save_figure(fig, out_png, out_pdf)
+
+
+def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame | None,
+                block: Mapping, out_png: str, out_pdf: str | None = None) -> list[str]:
+    """The figure of a `held` calibration (module docstring); `races`: the race table or None."""
+    trials = style.read_table(trials)
+    done = trials[trials["state"] == "COMPLETE"].sort_values("trial")
+    feas = done["feasible"].astype(bool).to_numpy()
+    n_m = len(block["loss"]["margins"])
+    seeds = block.get("seeds")
+    best = done[done["best"].astype(bool)] if "best" in done else done.iloc[:0]
+    t2 = done[done["table2"].astype(bool)] if "table2" in done else done[done["trial"] == 0]
+
+    def marks(ax, x, y):
+        if len(t2):
+            ax.plot(t2[x], t2[y], "s", mfc="none", mec=style.EXP_COLOR, ms=8, label="Table 2")
+        if len(best):
+            ax.plot(best[x], best[y], "*", color=style.EXP_COLOR, ms=13,
+                    label=f"chosen (trial {int(best['trial'].iloc[0])})")
+
+    with style.style():
+        fig = style.new_figure((15.0, 8.6))
+        axes = [fig.add_subplot(2, 3, i) for i in range(1, 7)]
+        ax = axes[0]
+        held = done["held"].to_numpy(float)
+        ax.plot(done["trial"][~feas], held[~feas], "o", mfc="none", mec="0.6", ms=4, label="infeasible")
+        ax.plot(done["trial"][feas], held[feas], "o", color="k", ms=4, label="feasible")
+        for stage, part in done.groupby("stage", sort=False):
+            ax.axvline(part["trial"].min() - 0.5, color="0.8", lw=0.8)
+            ax.text(part["trial"].min(), n_m + 0.3, str(stage).split(".")[-1], fontsize=6, rotation=90,
+                    va="top")
+        marks(ax, "trial", "held")
+        ax.set_ylim(-0.3, n_m + 0.5)
+        ax.set_xlabel("trial (stages in order)")
+        ax.set_ylabel(f"claim margins held of {n_m} (95 % lower bound > 0)")
+        ax.set_title(f"Claims held per trial, {seeds} seeds per condition", fontsize=8)
+        ax.legend(fontsize=6, loc="lower right")
+
+        ax = axes[1]
+        d = done["distance"].to_numpy(float)
+        ax.plot(d[~feas], held[~feas], "o", mfc="none", mec="0.6", ms=4, label="infeasible")
+        ax.plot(d[feas], held[feas], "o", color="k", ms=4, label="feasible")
+        ax.axvline(0.5, color="0.5", ls=":", lw=1, label="log distance 0.5")
+        marks(ax, "distance", "held")
+        ax.set_xlabel("log distance from Table 2, sqrt(Σ ln(value / Table 2)²) (1)")
+        ax.set_ylabel(f"claim margins held of {n_m}")
+        ax.set_title(f"{int((d <= 0.5).sum())} trials within log distance 0.5 of Table 2", fontsize=8)
+        ax.legend(fontsize=6)
+
+        ax = axes[2]
+        x, y = "estimate_claim1_top", "estimate_claim6_flat"
+        if x in done and y in done:
+            ax.plot(done[x][~feas], done[y][~feas], "o", mfc="none", mec="0.6", ms=4, label="infeasible")
+            ax.plot(done[x][feas], done[y][feas], "o", color="k", ms=4, label="feasible")
+            ax.axhline(0, color="k", lw=0.6)
+            ax.axvline(0, color="k", lw=0.6)
+            marks(ax, x, y)
+            tol = float(block["loss"].get("tolerance", 1.0))
+            ax.set_xlabel("claim 1: 21 kPa's leader % above the next substrate's (pooled sd)")
+            ax.set_ylabel(f"claim 6: {tol:g} - leader % spread over Fcable 100-900 (pooled sd)")
+            both = int(((done[x] > 0) & (done[y] > 0)).sum())
+            ax.set_title(f"Claim 1 against claim 6 (point estimates, {seeds} seeds): "
+                         f"{both} of {len(done)} trials hold both", fontsize=8)
+            ax.legend(fontsize=6)
+
+        ax = axes[3]
+        if races is not None and len(races):
+            search = done.set_index("trial")
+            cols = [c for c in races if c.startswith("estimate_")]
+            for level, part in races.groupby("level"):
+                a = np.concatenate([search.loc[part["trial"], c].to_numpy(float) for c in cols])
+                b = np.concatenate([part[c].to_numpy(float) for c in cols])
+                ok = np.isfinite(a) & np.isfinite(b)
+                ax.plot(a[ok], b[ok], "o", ms=3, alpha=0.7,
+                        label=f"level {int(level)}: {int(part['n_seeds'].iloc[0])} new seeds, "
+                              f"{len(part)} candidates; mean change {np.mean(b[ok] - a[ok]):+.2f} sd")
+            lim = ax.get_xlim()
+            ax.plot(lim, lim, color="0.5", lw=0.8, ls=":")
+            ax.set_xlabel(f"margin estimate on the search's {seeds} seeds (pooled sd)")
+            ax.set_ylabel("the same margin on the race's new seeds (pooled sd)")
+            ax.set_title("Winner's curse: every raced candidate's margins, search vs race", fontsize=8)
+            ax.legend(fontsize=6)
+        else:
+            ax.set_axis_off()
+
+        ax = axes[4]
+        if races is not None and len(races):
+            for trial, part in races.groupby("trial"):
+                row = done[done["trial"] == trial]
+                xs = [int(seeds)] + list(part["n_seeds"])
+                ys = [float(row["held"].iloc[0])] + list(part["held"].astype(float))
+                is_t2 = bool(part["table2"].astype(bool).iloc[0])
+                ax.plot(xs, ys, "-o", ms=4, color=style.EXP_COLOR if is_t2 else "0.3",
+                        lw=2 if is_t2 else 0.8, label="Table 2" if is_t2 else None)
+                ax.text(xs[-1], ys[-1], f" {int(trial)}", fontsize=6, va="center")
+            ax.set_xlabel("seeds per condition")
+            ax.set_ylabel(f"claim margins held of {n_m}")
+            ax.set_title("The race: claims held as seeds are added (candidate trial numbers)",
+                         fontsize=8)
+            ax.legend(fontsize=6)
+        else:
+            ax.set_axis_off()
+
+        ax = axes[5]
+        m = style.read_table(moves)
+        params = list(dict.fromkeys(m["parameter"]))
+        subs = [s for s in style.SUBSTRATE_ORDER if s in set(m["substrate"])]
+        h = 0.8 / max(len(subs), 1)
+        for k, sub in enumerate(subs):
+            mine = m[m["substrate"] == sub].set_index("parameter")
+            yy = np.arange(len(params)) + (k - (len(subs) - 1) / 2) * h
+            ax.barh(yy, [mine["log2_ratio"].get(p, np.nan) for p in params], height=h,
+                    color=SUB_COLOURS.get(sub, "0.5"), label=sub)
+        ax.axvline(0, color="k", lw=0.8)
+        ax.set_yticks(range(len(params)), params)
+        ax.set_xlabel("log2(calibrated / Table 2): 0 = Table 2, +-1 = doubled / halved")
+        ax.set_title("Each parameter's move from Table 2 (the chosen trial)", fontsize=8)
+        ax.legend(fontsize=6)
         return style.save_figure(fig, out_png, out_pdf)

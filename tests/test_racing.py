@@ -1,0 +1,123 @@
+"""The race (leadercells.search.racing) on a planted problem: a candidate that leads the search
+on three lucky seeds and one that truly holds more claims; only the race's new seeds tell them
+apart. Also: the claims a winner gives up against Table 2 are named, the race resumes from its
+journal without re-running a run, and its seeds are new seeds of the search range."""
+
+import copy
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from leadercells import ConfigError
+from leadercells.search import calibration as cal
+from leadercells.search import racing
+
+from conftest import CONFIG
+
+#: candidate -> true mean of each measurement on 21 kPa (the other substrates have mean 0)
+COLUMNS = ("leader_pct_border", "n_cells", "radial_velocity")
+PLANTED = {1000.0: dict(zip(COLUMNS, (0.3, 0.3, 0.0))),      # lucky: worse in truth
+           2000.0: dict(zip(COLUMNS, (3.0, 3.0, -3.0))),     # the true best: two claims
+           1900.0: dict(zip(COLUMNS, (-3.0, -3.0, 3.0)))}    # Table 2: one, which the best loses
+
+
+@pytest.fixture
+def config(tmp_path):
+    cfg = yaml.safe_load(CONFIG.read_text())
+    block = cfg["calibration"]
+    block.pop("stages")
+    block.update(storage=str(tmp_path / "study.journal"), trials=3,
+                 scenes={"substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]}},
+                 parameters={"Fmax": {"factor": [0.25, 4.0]}},
+                 race={"keep": [2], "seeds": [12]})
+    block["loss"]["margins"] = {
+        "leaders": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
+        "count": {"kind": "highest", "scene": "substrates", "value": "n_cells", "top": "21kPa"},
+        "velocity": {"kind": "highest", "scene": "substrates", "value": "radial_velocity", "top": "21kPa"}}
+    cal.validate_calibration(cfg)
+    return cfg
+
+
+def fake_runs(calls):
+    """The planted model: each run's measurements are the candidate's mean on 21 kPa (0
+    elsewhere) plus unit normal noise seeded by the run's seed and substrate; sanity columns
+    inside every limit."""
+    def run(cfg, tasks):
+        calls.extend(tasks)
+        rows = []
+        for t in tasks:
+            rng = np.random.default_rng([t.seed, hash(t.substrate) % 2**32])
+            means = PLANTED[t.overrides["Fmax"]] if t.substrate == "21kPa" else {}
+            row = {**t.labels, "substrate": t.substrate, "seed": t.seed, "status": "ok",
+                   "n_fingers": 2.0, "off_sheet_pct": 0.5, "psi6": 0.02, "facet": 0.02,
+                   "normalised_area": 2.0}
+            for k in COLUMNS:
+                row[k] = means.get(k, 0.0) + rng.normal()
+            rows.append(row)
+        return rows
+    return run
+
+
+def search_table():
+    """The search's trials: the lucky candidate ranks first on its 3-seed loss."""
+    rows = []
+    for trial, (fmax, loss, t2) in enumerate(((1900.0, 3.5, True), (1000.0, 0.2, False),
+                                              (2000.0, 1.4, False))):
+        row = {"trial": trial, "state": "COMPLETE", "loss": loss, "distance": 0.1 * trial,
+               "table2": t2}
+        row.update({f"Fmax@{s}": fmax for s in ("9.4kPa", "21kPa", "33kPa")})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_the_race_finds_the_planted_best_and_names_what_it_gives_up(config, tmp_path):
+    calls = []
+    journal = tmp_path / "race.jsonl"
+    races = racing.race(config, search_table(), run=fake_runs(calls), journal=str(journal))
+    assert sorted(races["trial"]) == [0, 1, 2]                  # the best 2 and Table 2
+    assert set(races["seeds"]) == {"10003-10014"}               # new seeds after 10000-10002
+    assert {t.seed for t in calls} == set(range(10003, 10015))
+    win = racing.race_winner(races)
+    assert int(win["trial"]) == 2 and win["held"] == 2          # the true best, not the lucky one
+    assert races.set_index("trial").loc[1, "held"] == 0
+    # Table 2 holds the velocity claim; the winner gives it up, and that is named
+    assert racing.lost_claims(races, 2) == ["velocity"]
+    assert racing.lost_claims(races, 0) == []
+    best = cal.best_trial(search_table(), races)
+    assert int(best["trial"]) == 2 and best["lost_vs_table2"] == "velocity"
+    assert best["race_n_seeds"] == 12
+
+    # rerun: every run is read from the journal, none re-run, the same table
+    again = racing.race(config, search_table(), run=fake_runs(more := []), journal=str(journal))
+    assert more == []
+    pd.testing.assert_frame_equal(again, races)
+
+    # a journal cut by a kill mid-candidate: only the missing runs re-run
+    lines = journal.read_text().splitlines(keepends=True)
+    journal.write_text("".join(lines[:-5]) + lines[-5][:10])
+    cut = racing.race(config, search_table(), run=fake_runs(rerun := []), journal=str(journal))
+    assert len(rerun) == 5
+    pd.testing.assert_frame_equal(cut, races)
+
+
+def test_a_second_level_reuses_the_first_levels_runs(config, tmp_path):
+    cfg = copy.deepcopy(config)
+    cfg["calibration"]["race"] = {"keep": [2, 1], "seeds": [4, 6]}
+    calls = []
+    races = racing.race(cfg, search_table(), run=fake_runs(calls), journal=str(tmp_path / "r.jsonl"))
+    level1 = races[races["level"] == 1]
+    assert set(level1["seeds"]) == {"10003-10008"}
+    # level 0: 3 candidates x 4 seeds x 3 substrates; level 1: the best and Table 2, 2 new seeds
+    assert len(calls) == 3 * 4 * 3 + len(level1) * 2 * 3
+
+
+def test_race_blocks_are_checked(config):
+    for race, match in (({"keep": [2]}, r"calibration\.race\.seeds: missing"),
+                        ({"keep": [2, 3], "seeds": [4, 6]}, "keep must not grow"),
+                        ({"keep": [2], "seeds": [1]}, "at least 2 seeds")):
+        cfg = copy.deepcopy(config)
+        cfg["calibration"]["race"] = race
+        with pytest.raises(ConfigError, match=match):
+            cal.validate_calibration(cfg)
