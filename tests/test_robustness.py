@@ -38,7 +38,9 @@ def test_blocks_are_the_default_experiments_with_the_studys_seeds_and_the_sweeps
     config["experiments"]["fcable_sweep"]["common_random_numbers"] = True
     blocks = robustness_blocks(config)
     assert list(blocks) == robustness_experiments(config) == [
-        "robustness/substrates", "robustness/fmax_sweep", "robustness/fcable_sweep"]
+        "robustness/substrates", "robustness/fmax_sweep", "robustness/fcable_sweep",
+        "robustness_calibrated/substrates", "robustness_calibrated/fmax_sweep",
+        "robustness_calibrated/fcable_sweep"]                  # robustness.overlays.calibrated
     fmax = blocks["robustness/fmax_sweep"]
     assert fmax["set"] == {**config["experiments"]["fmax_sweep"]["set"]}   # carried over
     assert fmax["set"]["T0"] == 30.0 and fmax["set"]["dt"] == "1/24"

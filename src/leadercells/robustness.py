@@ -67,8 +67,8 @@ def robustness_studies(config: Mapping) -> list[str]:
 
 def load_overlay(config: Mapping, name: str) -> dict:
     """The overlay file of `robustness.overlays.<name>` (yaml.safe_load), checked: only
-    `substrates:` (known substrates, numeric model values that resolve) and `experiments:`
-    (known experiments, only `set:`); ConfigError naming the key and the file."""
+    `substrates:` (known substrates, model values that resolve) and `experiments:` (only
+    `set:`); ConfigError naming the key and the file."""
     import yaml
 
     from .params import resolve_params
@@ -94,8 +94,7 @@ def load_overlay(config: Mapping, name: str) -> dict:
         except ConfigError as err:
             raise ConfigError(f"{where} ({path}): substrates.{sub}: {err}") from None
     for exp, block in (data.get("experiments") or {}).items():
-        if exp not in (config.get("experiments") or {}):
-            raise ConfigError(f"{where} ({path}): experiments.{exp}: not an experiment of the config")
+        # an experiment the config does not have is no error: the study has nothing of it to run
         check_keys(block, f"{where} ({path}): experiments.{exp}", ("set",))
     return {"substrates": {s: dict(v or {}) for s, v in subs.items()},
             "experiments": {e: dict(b) for e, b in (data.get("experiments") or {}).items()}}
