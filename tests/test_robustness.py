@@ -48,6 +48,8 @@ def test_blocks_are_the_default_experiments_with_the_studys_seeds_and_the_sweeps
     assert blocks["robustness/fcable_sweep"]["grid"] == {"Fcable": [100.0, 500.0, 900.0]}
     assert blocks["robustness/substrates"]["set"] == {"integrator": "heun"}
     for name, b in blocks.items():
+        if not name.startswith("robustness/"):
+            continue                                # the overlay's copies: their own test below
         base = config["experiments"][name.split("/")[1]]
         assert {k: v for k, v in b.items() if k not in ("seeds", "first_seed", "grid")} == \
             {k: v for k, v in base.items() if k not in ("seeds", "grid")}, name
@@ -306,7 +308,7 @@ def test_a_config_without_the_claims_experiments_has_an_empty_study(config):
     assert robustness_blocks(config) == {} and study_notes(config) == {}
     config["experiments"]["fmax_sweep"] = {"substrate": "33kPa", "seeds": 2, "hours": 16.0,
                                            "record": "snapshots", "grid": {"Fmax": [1600.0, 2500.0]}}
-    assert list(robustness_blocks(config)) == ["robustness/fmax_sweep"]
+    assert list(robustness_blocks(config)) == ["robustness/fmax_sweep", "robustness_calibrated/fmax_sweep"]
     assert robustness_blocks(config)["robustness/fmax_sweep"]["grid"] == {"Fmax": [1600.0, 2500.0]}
 
 
