@@ -6,6 +6,7 @@ best trial becomes a config overlay the default pipeline accepts."""
 import copy
 import math
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -285,3 +286,25 @@ def test_conflicts_count_the_trials_that_hold_both_claims():
     c = conflicts(t, claims=(1, 6)).set_index("reading")
     assert c.loc["interval", "n_both"] == 1 and c.loc["interval", "best_trial"] == 0  # both parts of 1
     assert c.loc["estimate", "n_both"] == 2 and c.loc["estimate", "best_trial"] == 2  # smaller loss
+
+
+def test_cma_es_steps_from_table2_in_ln_units(config, tmp_path):
+    """CMA-ES's first generation spreads each ln factor by about cma_sigma (optuna scales every
+    dimension to [0, 1]: the sampler divides by the widest ln range), around x0 = Table 2."""
+    cfg = copy.deepcopy(config)
+    cfg["calibration"].pop("race")
+    cfg["calibration"].update(storage=str(tmp_path / "study.journal"), trials=9, sampler="cmaes",
+                              stages=[{"name": "border", "parameters": ["Fmax", "Fcable"], "trials": 9}])
+
+    def flat(config, x):
+        return {"objective": [1.0], "constraints": {"c": -1.0}, "margins": {}, "terms": {},
+                "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
+
+    cal.run_worker(cfg, evaluate=flat)
+    t = cal.trials_table(cal.stage_studies(cfg))
+    assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
+    gen = t.iloc[1:9]                                          # the first generation (popsize 9)
+    fcable = gen[[c for c in gen if c.startswith("x_Fcable@")]].to_numpy()
+    rms = float(np.sqrt(np.mean(fcable ** 2)))
+    assert 0.12 < rms < 0.45, rms                              # about ln 1.3 = 0.26, not 0.26 x 3.5
+    assert (gen[[c for c in gen if c.startswith("x_U1@")]] == 0).all().all()   # held at Table 2

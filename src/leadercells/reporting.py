@@ -237,11 +237,96 @@ def claims_side_by_side_markdown(default: pd.DataFrame, calibrated: pd.DataFrame
         lines.append(f"| {r['claim']} | {_SHORT.get(r['verdict'], r['verdict'])} | "
                      f"{_SHORT.get(r['verdict_strict'], r['verdict_strict'])} | {other} |")
     if moved is not None and len(moved):
-        lines += ["", "| parameter | substrate | Table 2 | calibrated | x |", "|---|---|---|---|---|"]
-        for _, m in moved.sort_values(["parameter", "substrate"]).iterrows():
-            lines.append(f"| {m['parameter']} | {m['substrate']} | {m['table2']:.4g} | "
-                         f"{m['calibrated']:.4g} | {2.0 ** m['log2_ratio']:.2f} |")
+        lines += ["", moves_markdown(moved)]
     return "\n".join(lines)
+
+
+def moves_markdown(moved: pd.DataFrame) -> str:
+    """results/calibration/moves.csv: every calibrated parameter, its Table 2 value and its move."""
+    lines = ["| parameter | substrate | Table 2 | calibrated | x |", "|---|---|---|---|---|"]
+    for _, m in moved.sort_values(["parameter", "substrate"]).iterrows():
+        lines.append(f"| {m['parameter']} | {m['substrate']} | {m['table2']:.4g} | "
+                     f"{m['calibrated']:.4g} | {2.0 ** m['log2_ratio']:.2f} |")
+    return "\n".join(lines)
+
+
+#: the 16 h means (and sanity measures) shown per substrate beside the held-out verdicts
+HELDOUT_MEANS = [("leader_pct_border", "leaders (%)", ".1f"), ("normalised_area", "area", ".2f"),
+                 ("radial_velocity", "radial v (um/h)", ".2f"), ("piv_velocity", "PIV (um/h)", ".2f"),
+                 ("n_cells", "cells", ".0f"), ("n_fingers", "fingers", ".1f"),
+                 ("off_sheet_pct", "off sheet (%)", ".1f"), ("psi6", "abs(psi6)", ".3f"),
+                 ("facet", "facet", ".3f")]
+
+
+def heldout_margins(tables: Mapping[str, pd.DataFrame], margins: Mapping[str, Mapping],
+                    tolerance: float = 1.0, alpha: float = 0.05) -> pd.DataFrame:
+    """The calibration's claim margins (config `calibration.loss.margins`, scene -> table) on a
+    study's tables: part, estimate (pooled sd) and its one-sided 1 - alpha bound (the similar and
+    flat parts: equivalence within +-tolerance sd, TOST), held where the bound > 0."""
+    from .search.margins import margin
+
+    rows = []
+    for name, spec in margins.items():
+        if spec["scene"] not in tables:
+            continue
+        est = margin(spec, tables, tolerance)
+        bound = margin(spec, tables, tolerance, alpha=alpha)
+        rows.append({"part": name, "kind": spec["kind"], "estimate": est, "bound": bound,
+                     "held": bool(bound > 0)})
+    return pd.DataFrame(rows)
+
+
+def heldout_markdown(rob: pd.DataFrame, rob_cal: pd.DataFrame, tables: Mapping[str, pd.DataFrame],
+                     tables_cal: Mapping[str, pd.DataFrame], margins: Mapping[str, Mapping],
+                     tolerance: float = 1.0, alpha: float = 0.05) -> str:
+    """Table 2 against the calibrated overlay on the robustness study's held-out seeds: each
+    claim's verdicts (as worded, strict) with the share of six-seed sets giving them; each claim
+    margin's estimate and bound (equivalence for the similar and flat parts); the 16 h means and
+    sanity measures per substrate."""
+    cal = rob_cal.set_index("claim")
+    n = int(rob["n_seeds"].iloc[0])
+    lines = [f"| claim | Table 2: as worded (six seeds give it) | strict | calibrated: as worded | strict |",
+             "|---|---|---|---|---|"]
+    for _, r in rob.iterrows():
+        c = cal.loc[r["claim"]] if r["claim"] in cal.index else None
+        def v(x, key):
+            return f"{_SHORT.get(x[key], x[key])} ({_pct(x['share' + key[len('verdict'):]])})"
+        other = f"{v(c, 'verdict')} | {v(c, 'verdict_strict')}" if c is not None else "- | -"
+        lines.append(f"| {r['claim']} | {v(r, 'verdict')} | {v(r, 'verdict_strict')} | {other} |")
+    m2 = heldout_margins(tables, margins, tolerance, alpha).set_index("part")
+    mc = heldout_margins(tables_cal, margins, tolerance, alpha).set_index("part")
+    lines += ["", f"| claim part | kind | Table 2: estimate (sd) | {100 * (1 - alpha):.0f} % bound | "
+              "calibrated: estimate | bound |", "|---|---|---|---|---|---|"]
+    for part, r in m2.iterrows():
+        c = mc.loc[part] if part in mc.index else None
+        def b(x):
+            return f"{x['bound']:+.2f} {'held' if x['held'] else 'not held'}"
+        other = f"{c['estimate']:+.2f} | {b(c)}" if c is not None else "- | -"
+        lines.append(f"| {part} | {r['kind']} | {r['estimate']:+.2f} | {b(r)} | {other} |")
+    subs = [s for s in SUBSTRATES if s in set(tables["substrates"]["substrate"])]
+    cols = [c for c in HELDOUT_MEANS if c[0] in tables["substrates"]]
+    lines += ["", "| set | " + " | ".join(c[1] for c in cols) + " |", "|---|" + "---|" * len(cols)]
+    for label, t in (("Table 2", tables["substrates"]), ("calibrated", tables_cal["substrates"])):
+        means = t.groupby("substrate").mean(numeric_only=True)
+        cells = [" / ".join(_fmt(means.loc[s, c], f) if s in means.index else "" for s in subs)
+                 for c, _, f in cols]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    r0 = rob.iloc[0]
+    lines += ["", f"Seeds {r0['seeds']} ({n} per condition; commits {r0['commit']} and "
+              f"{rob_cal.iloc[0]['commit']}); shares over the six-seed sets of each study; bounds "
+              f"one-sided at {alpha:g}, the similar and flat parts as equivalence within "
+              f"+-{tolerance:g} pooled sd; means at 16 h per substrate "
+              f"({' / '.join(s.replace('kPa', ' kPa') for s in subs)})."]
+    return "\n".join(lines)
+
+
+def _heldout(t, config):
+    block = (config or {}).get("calibration") or {}
+    loss = block.get("loss") or {}
+    names = ("substrates", "fmax", "fcable")
+    return heldout_markdown(t[0], t[1], dict(zip(names, t[2:5])), dict(zip(names, t[5:8])),
+                            loss.get("margins") or {}, float(loss.get("tolerance", 1.0)),
+                            float(loss.get("alpha", 0.05)))
 
 
 #: Files named "calibrated:<path>" are read under the calibrated run's results (--calibrated).
@@ -258,16 +343,32 @@ SECTIONS = {
     "claims-calibrated": (("reproduction/claims.csv", "calibrated:reproduction/claims.csv",
                            "calibration/moves.csv"),
                           lambda t: claims_side_by_side_markdown(t[0], t[1], t[2])),
+    # Table 2 against the calibrated overlay on the held-out seeds (robustness, robustness_calibrated)
+    "heldout-calibrated": (("reproduction/robustness.csv", "reproduction/robustness_calibrated.csv",
+                            *(f"robustness/{e}/summary.csv" for e in ("substrates", "fmax_sweep", "fcable_sweep")),
+                            *(f"robustness_calibrated/{e}/summary.csv"
+                              for e in ("substrates", "fmax_sweep", "fcable_sweep"))),
+                           "config"),
+    "calibration-moves": (("calibration/moves.csv",), lambda t: moves_markdown(t[0])),
 }
 
 
-def sections(results: str | Path = "results", calibrated: str | Path | None = None) -> dict:
+def sections(results: str | Path = "results", calibrated: str | Path | None = None,
+             config: str | Path = "config/config.yaml") -> dict:
     """Every table of ``SECTIONS`` whose input files exist under ``results`` (and, for the files
     named ``calibrated:...``, under ``calibrated``: the results folder of the pipeline run with the
-    calibrated overlay; without it those tables are not made): name -> markdown."""
+    calibrated overlay; without it those tables are not made): name -> markdown. `config`: the
+    config whose calibration margins the held-out block reads (skipped where it is missing)."""
     root = Path(results)
     out = {}
     for name, (files, make) in SECTIONS.items():
+        if make == "config":
+            if not Path(config).is_file():
+                continue
+            import yaml
+
+            cfg = yaml.safe_load(Path(config).read_text())
+            make = (lambda c: (lambda t: _heldout(t, c)))(cfg)
         if calibrated is None and any(f.startswith("calibrated:") for f in files):
             continue
         paths = [Path(calibrated) / f.split(":", 1)[1] if f.startswith("calibrated:") else root / f

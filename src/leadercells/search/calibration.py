@@ -452,11 +452,14 @@ def open_study(config: Mapping, sampler=None, storage=None, name: str | None = N
 
 
 def make_sampler(config: Mapping, worker: int, k: int, stage: int = 0,
-                 x0: Mapping[str, float] | None = None):
+                 x0: Mapping[str, float] | None = None, width: float | None = None):
     """The sampler of the k-th complete trial of `worker` in stage `stage`, seeded by
     (sampler_seed, worker, k) (stage 0) or (sampler_seed, worker, k, stage). cmaes: CMA-ES from
-    x0 (default: Table 2, every coordinate 0) with step `cma_sigma` (ln-factor units); its state
-    lives in the storage, so a resumed study goes on where it stopped."""
+    x0 (default: Table 2, every coordinate 0) with step `cma_sigma` in ln-factor units: optuna's
+    CMA-ES works on every dimension scaled to [0, 1], so its sigma is cma_sigma / `width`, the
+    widest of the searched dimensions' ln ranges (the widest takes steps of cma_sigma, a narrower
+    one proportionally less). Its state lives in the storage, so a resumed study goes on where
+    it stopped."""
     import optuna
 
     block = _block(config)
@@ -467,10 +470,12 @@ def make_sampler(config: Mapping, worker: int, k: int, stage: int = 0,
         if block.get("sampler", "tpe") == "cmaes":
             # x0 and sigma0 are deprecated since optuna 4.9 (to OptunaHub) and kept up to 6.0
             warnings.simplefilter("ignore", FutureWarning)
+            if width is None:
+                width = max(d.high - d.low for d in calibration_dimensions(config))
             return optuna.samplers.CmaEsSampler(
                 x0=dict(x0) if x0 is not None else None,
-                sigma0=float(block.get("cma_sigma", CMA_SIGMA)), seed=seed, n_startup_trials=0,
-                warn_independent_sampling=False)
+                sigma0=float(block.get("cma_sigma", CMA_SIGMA)) / float(width), seed=seed,
+                n_startup_trials=0, warn_independent_sampling=False)
         if block.get("sampler", "tpe") == "nsga2":
             return optuna.samplers.NSGAIISampler(seed=seed, population_size=int(block.get("population", 20)))
         return optuna.samplers.TPESampler(seed=seed, n_startup_trials=int(block.get("startup_trials", 10)),
@@ -538,6 +543,7 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
         if t.user_attrs.get("worker") == worker:       # left running by a kill of this worker
             study.tell(t.number, state=TrialState.FAIL, skip_if_finished=True)
     dists = {n: d for n, d in _distributions(config).items() if n in stage["dims"]}
+    width = max(d.high - d.low for d in dists.values())      # ln units: CMA-ES's [0, 1] scale
     start = incumbent(config, k, storage)
     fixed = {n: v for n, v in start.items() if n not in dists}
     label = f"calibration worker {worker}" + (f", stage {stage['name']}" if k or fixed else "")
@@ -556,7 +562,7 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
             best = min(feasible, default=math.inf)
         study = optuna.load_study(study_name=study.study_name, storage=storage,
                                   sampler=make_sampler(config, worker, len(complete), k,
-                                                       {n: start[n] for n in dists}))
+                                                       {n: start[n] for n in dists}, width))
         if k == 0 and worker == 0 and not any(t.user_attrs.get("table2") for t in complete) and \
                 not any(t.state == TrialState.WAITING for t in trials):
             # the first trial is Table 2 itself (every coordinate 0): the front's origin
