@@ -90,11 +90,11 @@ def test_killed_and_resumed_ends_as_straight_through(config, tmp_path, sampler):
         cal.run_worker(resumed, evaluate=dies_at_the_seventh)
     states = cal.trials_table(cal.open_study(resumed))["state"].tolist()
     assert states == ["COMPLETE"] * 6 + ["RUNNING"]
-    assert cal.run_worker(resumed, evaluate=bowl) == 6
+    assert cal.run_worker(resumed, evaluate=bowl) == 6       # the killed trial, then five more
     a, b = complete(straight), complete(resumed)
     cols = ["x_Fmax", "x_U3", "loss", "feasible"]
     pd.testing.assert_frame_equal(a[cols], b[cols], check_dtype=False)
-    assert cal.trials_table(cal.open_study(resumed))["state"].tolist().count("FAIL") == 1
+    assert cal.trials_table(cal.open_study(resumed))["state"].tolist() == ["COMPLETE"] * 12  # re-run, not failed
     assert cal.best_trial(a)["loss"] == cal.best_trial(b)["loss"]
 
 
@@ -308,3 +308,39 @@ def test_cma_es_steps_from_table2_in_ln_units(config, tmp_path):
     rms = float(np.sqrt(np.mean(fcable ** 2)))
     assert 0.12 < rms < 0.45, rms                              # about ln 1.3 = 0.26, not 0.26 x 3.5
     assert (gen[[c for c in gen if c.startswith("x_U1@")]] == 0).all().all()   # held at Table 2
+
+
+def test_staged_cma_es_killed_midway_resumes_with_the_same_trials(config, tmp_path):
+    """Two stages (U3, then both): killed in the second stage's first generation, resumed, the
+    same trials as straight through; stage 2 starts at stage 1's best."""
+    def staged(where):
+        cfg = cheap(config, where, trials=14, sampler="cmaes")
+        cfg["calibration"]["stages"] = [{"name": "one", "parameters": ["U3"], "trials": 6},
+                                        {"name": "all", "parameters": "all", "trials": 8}]
+        return cfg
+
+    straight = staged(tmp_path / "a")
+    cal.run_worker(straight, evaluate=bowl)
+    resumed = staged(tmp_path / "b")
+    calls = []
+
+    def dies_at_the_ninth(cfg, x):
+        calls.append(x)
+        if len(calls) == 9:
+            raise Killed()
+        return bowl(cfg, x)
+
+    with pytest.raises(Killed):
+        cal.run_worker(resumed, evaluate=dies_at_the_ninth)
+    assert cal.run_worker(resumed, evaluate=bowl) == 6
+    a = cal.trials_table(cal.stage_studies(straight))
+    b = cal.trials_table(cal.stage_studies(resumed))
+    a, b = (t[t["state"] == "COMPLETE"].reset_index(drop=True) for t in (a, b))
+    cols = ["stage", "x_Fmax", "x_U3", "loss"]
+    pd.testing.assert_frame_equal(a[cols], b[cols], check_dtype=False)
+    one = a[a["stage"] == "calibration.one"]
+    assert (one["x_Fmax"] == 0).all()                           # stage one holds Fmax at Table 2
+    best_one = one.sort_values(["loss", "trial"]).iloc[0]
+    first_all = a[a["stage"] == "calibration.all"]
+    # CMA-ES of stage 'all' is centred on stage one's best: its samples spread around it
+    assert abs(first_all["x_U3"].mean() - best_one["x_U3"]) < 0.5

@@ -22,8 +22,9 @@ Persistence and resume: trials live in an optuna storage (`storage:`, a journal 
 results/ by default, or a database URL), so a killed worker loses only the trial it was running.
 Each trial's sampler is seeded by (sampler_seed, worker, number of complete trials), so with one
 worker the study is a function of its config: a study killed midway and resumed proposes the
-same points as one run straight through. A worker marks its own trials left running by a kill as
-failed when it starts again. Several workers (`workers:`, each its own worker index) share one
+same points as one run straight through. A worker re-runs its own trial left running by a kill,
+as that same trial (same number, same point), when it starts again: CMA-ES seeds its samples by
+the trial number, so a new trial in its place would go on elsewhere. Several workers (`workers:`, each its own worker index) share one
 storage; their trials interleave, so that study is reproducible only in distribution.
 """
 
@@ -539,9 +540,9 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
     from optuna.trial import TrialState
 
     study = open_study(config, storage=storage, name=stage["study"])
-    for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
-        if t.user_attrs.get("worker") == worker:       # left running by a kill of this worker
-            study.tell(t.number, state=TrialState.FAIL, skip_if_finished=True)
+    # this worker's trials left running by a kill: re-run as the same trials, first
+    pending = [t for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,))
+               if t.user_attrs.get("worker") == worker]
     dists = {n: d for n, d in _distributions(config).items() if n in stage["dims"]}
     width = max(d.high - d.low for d in dists.values())      # ln units: CMA-ES's [0, 1] scale
     start = incumbent(config, k, storage)
@@ -553,7 +554,7 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
         trials = study.get_trials(deepcopy=False)
         complete = [t for t in trials if t.state == TrialState.COMPLETE]
         running = [t for t in trials if t.state == TrialState.RUNNING]
-        if len(complete) + len(running) >= stage["trials"]:
+        if not pending and len(complete) + len(running) >= stage["trials"]:
             break
         if done == 0:
             progress = Progress(label, stage["trials"], every=0.0, start=len(complete), unit="trials")
@@ -563,14 +564,19 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
         study = optuna.load_study(study_name=study.study_name, storage=storage,
                                   sampler=make_sampler(config, worker, len(complete), k,
                                                        {n: start[n] for n in dists}, width))
-        if k == 0 and worker == 0 and not any(t.user_attrs.get("table2") for t in complete) and \
-                not any(t.state == TrialState.WAITING for t in trials):
-            # the first trial is Table 2 itself (every coordinate 0): the front's origin
-            study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
-        trial = study.ask(dists)
-        trial.set_user_attr("worker", worker)
-        x = {**fixed, **trial.params}
-        trial.set_user_attr("x", x)
+        if pending:
+            left = pending.pop(0)
+            trial = optuna.trial.Trial(study, left._trial_id)
+            x = dict(left.user_attrs.get("x") or {**fixed, **left.params})
+        else:
+            if k == 0 and worker == 0 and not any(t.user_attrs.get("table2") for t in trials) and \
+                    not any(t.state == TrialState.WAITING for t in trials):
+                # the first trial is Table 2 itself (every coordinate 0): the front's origin
+                study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
+            trial = study.ask(dists)
+            trial.set_user_attr("worker", worker)
+            x = {**fixed, **trial.params}
+            trial.set_user_attr("x", x)
         res = evaluate(config, x) if evaluate is not None else \
             evaluate_trial(config, x, processes, pool)
         _record(trial, res)
