@@ -569,10 +569,13 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
             trial = optuna.trial.Trial(study, left._trial_id)
             x = dict(left.user_attrs.get("x") or {**fixed, **left.params})
         else:
-            if k == 0 and worker == 0 and not any(t.user_attrs.get("table2") for t in trials) and \
-                    not any(t.state == TrialState.WAITING for t in trials):
-                # the first trial is Table 2 itself (every coordinate 0): the front's origin
-                study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
+            if worker == 0 and not trials:
+                # the first trial is the stage's start: Table 2 itself (every coordinate 0, the
+                # front's origin) in the first stage, the best trial so far in the others. It
+                # also gives CMA-ES its search space, which it reads from complete trials: without
+                # it a stage's first trial would be drawn uniformly over the whole range.
+                study.enqueue_trial({name: start[name] for name in dists},
+                                    user_attrs={"table2": True} if k == 0 else {"start": True})
             trial = study.ask(dists)
             trial.set_user_attr("worker", worker)
             x = {**fixed, **trial.params}
@@ -625,7 +628,7 @@ def _finite(v: float):
 def trials_table(studies) -> pd.DataFrame:
     """results/calibration/trials.csv: one row per trial (every state) of a study or of a list of
     stage studies (`stage_studies`), numbered on across the stages: trial, stage, state, worker,
-    loss, held, tie, claims_loss, distance, feasible, the coordinates (x_<dimension>: ln factor,
+    table2, start (a stage's first trial: Table 2, or the best of the stages before), loss, held, tie, claims_loss, distance, feasible, the coordinates (x_<dimension>: ln factor,
     those a stage held fixed included), the parameter values (<parameter>@<substrate>),
     margin_<name> (the objective's margins: lower confidence bounds with objective held),
     estimate_<name> (the point estimates), term_<name>, constraint_<name>, n_runs, wall_s."""
@@ -638,7 +641,8 @@ def trials_table(studies) -> pd.DataFrame:
         for t in trials:
             ua = t.user_attrs
             row = {"trial": offset + t.number, "stage": stage, "state": t.state.name,
-                   "worker": ua.get("worker"), "table2": bool(ua.get("table2", False))}
+                   "worker": ua.get("worker"), "table2": bool(ua.get("table2", False)),
+                   "start": bool(ua.get("table2", False) or ua.get("start", False))}
             for key in ("loss", "held", "tie", "claims_loss", "distance", "feasible"):
                 row[key] = ua.get(key)
             row.update({f"x_{k}": v for k, v in {**(ua.get("x") or {}), **t.params}.items()})
