@@ -131,6 +131,7 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
         ax.plot(d[feas], held[feas], "o", color="k", ms=4, label="feasible")
         ax.axvline(0.5, color="0.5", ls=":", lw=1, label="log distance 0.5")
         marks(ax, "distance", "held")
+        ax.set_ylim(-0.3, n_m + 0.5)
         ax.set_xlabel("log distance from Table 2, sqrt(Σ ln(value / Table 2)²) (1)")
         ax.set_ylabel(f"claim margins held of {n_m}")
         ax.set_title(f"{int((d <= 0.5).sum())} trials within log distance 0.5 of Table 2", fontsize=8)
@@ -160,12 +161,14 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
                 a = np.concatenate([search.loc[part["trial"], c].to_numpy(float) for c in cols])
                 b = np.concatenate([part[c].to_numpy(float) for c in cols])
                 ok = np.isfinite(a) & np.isfinite(b)
-                ax.plot(a[ok], b[ok], "o", ms=3, alpha=0.7,
+                ax.plot(np.clip(a[ok], -6, 6), np.clip(b[ok], -6, 6), "o", ms=3, alpha=0.7,
                         label=f"level {int(level)}: {int(part['n_seeds'].iloc[0])} new seeds, "
-                              f"{len(part)} candidates; mean change {np.mean(b[ok] - a[ok]):+.2f} sd")
-            lim = ax.get_xlim()
-            ax.plot(lim, lim, color="0.5", lw=0.8, ls=":")
-            ax.set_xlabel(f"margin estimate on the search's {seeds} seeds (pooled sd)")
+                              f"{len(part)} candidates; median change "
+                              f"{np.median(b[ok] - a[ok]):+.2f} sd")
+            ax.plot([-6, 6], [-6, 6], color="0.5", lw=0.8, ls=":")
+            ax.set_xlim(-6.3, 6.3)
+            ax.set_ylim(-6.3, 6.3)
+            ax.set_xlabel(f"margin estimate on the search's {seeds} seeds (pooled sd; clipped to +-6)")
             ax.set_ylabel("the same margin on the race's new seeds (pooled sd)")
             ax.set_title("Winner's curse: every raced candidate's margins, search vs race", fontsize=8)
             ax.legend(fontsize=6)
@@ -183,6 +186,7 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
                         lw=2 if is_t2 else 0.8, label="Table 2" if is_t2 else None)
                 ax.text(xs[-1], ys[-1], f" {int(trial)}", fontsize=6, va="center")
             ax.set_xlabel("seeds per condition")
+            ax.set_ylim(-0.3, n_m + 0.5)
             ax.set_ylabel(f"claim margins held of {n_m}")
             ax.set_title("The race: claims held as seeds are added (candidate trial numbers)",
                          fontsize=8)
