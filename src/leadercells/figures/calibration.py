@@ -72,21 +72,26 @@ def history(trials: pd.DataFrame, moves: pd.DataFrame, block: Mapping, out_png: 
         ax2.set_title("How far the parameters move against how much of the claims", fontsize=8)
         ax2.legend(fontsize=6)
 
-        m = style.read_table(moves)
-        params = list(dict.fromkeys(m["parameter"]))
-        subs = [s for s in style.SUBSTRATE_ORDER if s in set(m["substrate"])]
-        h = 0.8 / max(len(subs), 1)
-        for k, sub in enumerate(subs):
-            mine = m[m["substrate"] == sub].set_index("parameter")
-            y = np.arange(len(params)) + (k - (len(subs) - 1) / 2) * h
-            ax3.barh(y, [mine["log2_ratio"].get(p, np.nan) for p in params], height=h,
-                     color=SUB_COLOURS.get(sub, "0.5"), label=sub)
-        ax3.axvline(0, color="k", lw=0.8)
-        ax3.set_yticks(range(len(params)), params)
-        ax3.set_xlabel("log2(calibrated / Table 2): 0 = Table 2, +-1 = doubled / halved")
-        ax3.set_title("Each parameter's move from Table 2 (the best trial)", fontsize=8)
-        ax3.legend(fontsize=6)
+        moves_panel(ax3, moves, "the best trial")
         return style.save_figure(fig, out_png, out_pdf)
+
+
+def moves_panel(ax, moves: pd.DataFrame, which: str) -> None:
+    """Each calibrated parameter's move, log2(calibrated / Table 2), one bar per substrate."""
+    m = style.read_table(moves)
+    params = list(dict.fromkeys(m["parameter"]))
+    subs = [s for s in style.SUBSTRATE_ORDER if s in set(m["substrate"])]
+    h = 0.8 / max(len(subs), 1)
+    for k, sub in enumerate(subs):
+        mine = m[m["substrate"] == sub].set_index("parameter")
+        y = np.arange(len(params)) + (k - (len(subs) - 1) / 2) * h
+        ax.barh(y, [mine["log2_ratio"].get(p, np.nan) for p in params], height=h,
+                color=SUB_COLOURS.get(sub, "0.5"), label=sub)
+    ax.axvline(0, color="k", lw=0.8)
+    ax.set_yticks(range(len(params)), params)
+    ax.set_xlabel("log2(calibrated / Table 2): 0 = Table 2, +-1 = doubled / halved")
+    ax.set_title(f"Each parameter's move from Table 2 ({which})", fontsize=8)
+    ax.legend(fontsize=6)
 
 
 def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame | None,
@@ -194,19 +199,5 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
         else:
             ax.set_axis_off()
 
-        ax = axes[5]
-        m = style.read_table(moves)
-        params = list(dict.fromkeys(m["parameter"]))
-        subs = [s for s in style.SUBSTRATE_ORDER if s in set(m["substrate"])]
-        h = 0.8 / max(len(subs), 1)
-        for k, sub in enumerate(subs):
-            mine = m[m["substrate"] == sub].set_index("parameter")
-            yy = np.arange(len(params)) + (k - (len(subs) - 1) / 2) * h
-            ax.barh(yy, [mine["log2_ratio"].get(p, np.nan) for p in params], height=h,
-                    color=SUB_COLOURS.get(sub, "0.5"), label=sub)
-        ax.axvline(0, color="k", lw=0.8)
-        ax.set_yticks(range(len(params)), params)
-        ax.set_xlabel("log2(calibrated / Table 2): 0 = Table 2, +-1 = doubled / halved")
-        ax.set_title("Each parameter's move from Table 2 (the chosen trial)", fontsize=8)
-        ax.legend(fontsize=6)
+        moves_panel(axes[5], moves, "the chosen trial")
         return style.save_figure(fig, out_png, out_pdf)
