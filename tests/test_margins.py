@@ -189,3 +189,19 @@ def test_held_loss_ranks_the_count_first():
     worst_feasible = mg.held_loss({"a": -10.0, "b": float("nan")}, True)[0]
     assert mg.held_loss({"a": 1.0, "b": 1.0}, False, violation=0.1)[0] > worst_feasible
     assert mg.held_loss({"a": 1.0}, False, 0.1)[0] < mg.held_loss({"a": 1.0}, False, 5.0)[0]
+
+
+def test_sanity_bounds_give_few_seeds_the_benefit_of_the_doubt():
+    rows = [{"substrate": s, "n_fingers": f, "off_sheet_pct": 0.5, "psi6": 0.02, "facet": 0.02,
+             "normalised_area": 2.0} for s, fs in (("21kPa", [0, 1, 1]), ("33kPa", [3, 3, 3]))
+            for f in fs]
+    limits = {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.1, "max_facet": 0.06,
+              "area_range": [1.3, 3.5]}
+    df = pd.DataFrame(rows)
+    plain = mg.sanity_constraints(df, limits)
+    assert plain["fingers"] == pytest.approx(1 - 2 / 3)              # mean 0.67 < 1: infeasible
+    # one-sided bound at 0.05: 2/3 + t(0.95, 2) sd / sqrt(3) = 0.667 + 2.92 x 0.577 / 1.732
+    lenient = mg.sanity_constraints(df, limits, alpha=0.05)
+    assert lenient["fingers"] == pytest.approx(1 - (2 / 3 + 2.919986 * np.std([0, 1, 1], ddof=1) / math.sqrt(3)), abs=1e-5)
+    assert lenient["fingers"] < 0 < plain["fingers"]
+    assert lenient["off_sheet"] == plain["off_sheet"]                # no spread: no slack

@@ -315,7 +315,7 @@ def trial_tasks(config: Mapping, values: Mapping[str, Mapping],
 
 
 def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
-                 values: Mapping[str, Mapping]) -> dict:
+                 values: Mapping[str, Mapping], on_means: bool = False) -> dict:
     """What a trial scores from its scenes' summary tables and its parameter values: margins,
     loss terms, claims_loss, constraints (feasible where every value <= 0), distance, and the
     objective value(s) `objective`."""
@@ -334,7 +334,10 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
                                    float(loss.get("cap", 1.0)))
     subs_scene = next((n for n, sc in block["scenes"].items() if len(substrates_of(sc)) > 1),
                       next(iter(block["scenes"])))
-    cons = mg.sanity_constraints(tables[subs_scene], block["constraints"])
+    # objective held: a sanity limit is broken where a one-sided test says so (the search's few
+    # seeds), or where the means break it (on_means: the race's last level)
+    cons = mg.sanity_constraints(tables[subs_scene], block["constraints"],
+                                 alpha if held_objective and not on_means else None)
     cons["stable"] = float(sum(int((t.get("status", pd.Series(dtype=str)) != "ok").sum())
                                for t in tables.values()))
     base = {(p, s): v for s in values for p, v in

@@ -240,7 +240,7 @@ def held_loss(bounds: Mapping[str, float], feasible: bool, violation: float = 0.
     return float(loss), int(held), tie
 
 
-def sanity_constraints(subs: pd.DataFrame, limits: Mapping) -> dict:
+def sanity_constraints(subs: pd.DataFrame, limits: Mapping, alpha: float | None = None) -> dict:
     """The sanity checks as constraint values, feasible where <= 0, from the per-substrate means
     of the substrates table (as `measure.claims.sanity` reads them):
 
@@ -248,25 +248,39 @@ def sanity_constraints(subs: pd.DataFrame, limits: Mapping) -> dict:
     max_off_sheet_pct; psi6, facet: the largest mean - its limit; area: how far the mean
     normalised area of the substrate farthest out lies outside area_range (negative inside).
     A missing column or NaN mean gives +inf (infeasible).
-    """
-    means = subs.groupby(subs["substrate"].astype(str)).mean(numeric_only=True)
 
-    def col(name):
+    With `alpha`, each substrate's mean is first moved by t(1 - alpha, n - 1) sd / sqrt(n) towards
+    its limit: a limit counts as broken only where a one-sided test at alpha says the substrate's
+    mean breaks it (the search's few seeds give the benefit of the doubt; the race's last level
+    judges on the means themselves).
+    """
+    key = subs["substrate"].astype(str)
+    means = subs.groupby(key).mean(numeric_only=True)
+    if alpha is not None:
+        from scipy.stats import t as student
+
+        n = subs.groupby(key).size()
+        se = subs.groupby(key).std(numeric_only=True, ddof=1).div(np.sqrt(n), axis=0)
+        slack = se.mul(student.ppf(1.0 - float(alpha), np.maximum(n - 1, 1)), axis=0).fillna(0.0)
+    else:
+        slack = means * 0.0
+
+    def col(name, towards):
         if name not in means:
             return np.array([np.nan])
-        return means[name].to_numpy(float)
+        return (means[name] + towards * slack[name]).to_numpy(float)
 
     def worst(v, fn):
         return float(fn(v)) if len(v) and np.all(np.isfinite(v)) else math.inf
 
     lo, hi = (float(v) for v in limits["area_range"])
-    area = col("normalised_area")
+    area_lo, area_hi = col("normalised_area", +1), col("normalised_area", -1)
     return {
-        "fingers": worst(col("n_fingers"), lambda v: float(limits["min_fingers"]) - v.min()),
-        "off_sheet": worst(col("off_sheet_pct"), lambda v: v.max() - float(limits["max_off_sheet_pct"])),
-        "psi6": worst(col("psi6"), lambda v: v.max() - float(limits["max_psi6"])),
-        "facet": worst(col("facet"), lambda v: v.max() - float(limits["max_facet"])),
-        "area": worst(area, lambda v: max(lo - v.min(), v.max() - hi)),
+        "fingers": worst(col("n_fingers", +1), lambda v: float(limits["min_fingers"]) - v.min()),
+        "off_sheet": worst(col("off_sheet_pct", -1), lambda v: v.max() - float(limits["max_off_sheet_pct"])),
+        "psi6": worst(col("psi6", -1), lambda v: v.max() - float(limits["max_psi6"])),
+        "facet": worst(col("facet", -1), lambda v: v.max() - float(limits["max_facet"])),
+        "area": worst(area_lo, lambda v: max(lo - v.min(), float(np.max(area_hi)) - hi)),
     }
 
 

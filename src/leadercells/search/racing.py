@@ -184,7 +184,7 @@ def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
                 stored.update({(trial, int(r["seed"]), r["key"]): r for r in fresh})
             runs = pd.DataFrame([stored[(trial, t.seed, k)] for t, k in zip(tasks, keys)])
             tables = {name: runs[runs["scene"] == name].reset_index(drop=True) for name in scenes}
-            res = trial_result(config, tables, values)
+            res = trial_result(config, tables, values, on_means=level == len(plan) - 1)
             rows.append(_row(trial, level, seeds, res, bool(by_trial.loc[trial].get("table2", False))))
             print(f"race level {level} ({n_seeds} seeds), trial {trial}: loss {res['loss']:.4g} "
                   f"(held {res['held']}), {'feasible' if res['feasible'] else 'infeasible'}",
