@@ -121,3 +121,10 @@ def test_race_blocks_are_checked(config):
         cfg["calibration"]["race"] = race
         with pytest.raises(ConfigError, match=match):
             cal.validate_calibration(cfg)
+
+
+def test_a_stages_start_trial_is_not_a_second_candidate():
+    table = search_table().assign(start=[True, False, False])
+    again = table.iloc[[1]].assign(trial=3, start=True, table2=False)    # a later stage's start
+    both = pd.concat([table, again], ignore_index=True)
+    assert racing.candidates(both, 2) == [1, 2, 0]                     # trial 3 re-runs trial 1

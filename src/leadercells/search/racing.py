@@ -95,9 +95,13 @@ def journal_path(config: Mapping) -> str:
 
 
 def candidates(table: pd.DataFrame, keep: int) -> list[int]:
-    """The `keep` best complete trials of a search or race table (by `RANK`), and Table 2's trial
-    (the `table2` flag) wherever it ranks."""
+    """The `keep` best complete trials of a search or race table (by `RANK`; not the later stages'
+    start trials, re-runs of an earlier point), and Table 2's trial (the `table2` flag) wherever
+    it ranks."""
     done = table[table["state"] == "COMPLETE"] if "state" in table else table
+    if "start" in done and "table2" in done:
+        # a later stage's first trial re-runs the best trial so far: the same point, not a candidate
+        done = done[~(done["start"].astype(bool) & ~done["table2"].astype(bool))]
     ranked = done.sort_values(RANK)
     out = [int(t) for t in ranked["trial"].head(int(keep))]
     t2 = done.loc[done["table2"].astype(bool), "trial"] if "table2" in done else []
