@@ -172,3 +172,27 @@ def test_side_by_side_claims_pair_each_claim_with_its_calibrated_verdicts(tmp_pa
     assert "claims-calibrated" not in R.sections(tmp_path / "res")
     both = R.sections(tmp_path / "res", tmp_path / "cal")["claims-calibrated"]
     assert "| 1 | no | no | yes | partly |" in both
+
+
+def test_heldout_block_pairs_verdicts_and_reads_similar_parts_as_equivalence():
+    rob = pd.DataFrame({"claim": [1, 2], "verdict": ["not reproduced", "partly"], "share": [0.8, 0.5],
+                        "verdict_strict": ["not reproduced", "partly"], "share_strict": [1.0, 0.5],
+                        "n_seeds": 24, "seeds": "1000-1023", "commit": "abc"})
+    cal = rob.assign(verdict=["partly", "partly"], share=[0.9, 0.4], commit="def").iloc[::-1]
+    rng = np.random.default_rng(0)
+    noise = rng.normal(0, 1, 24)
+
+    def subs(shift):
+        return pd.DataFrame([{"substrate": s, "seed": i, "leader_pct_border": v + (shift if s == "21kPa" else 0)}
+                             for s in ("9.4kPa", "21kPa", "33kPa") for i, v in enumerate(noise)])
+    margins = {"claim1_top": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
+               "claim1_similar": {"kind": "similar", "scene": "substrates", "value": "leader_pct_border",
+                                  "pair": ["9.4kPa", "33kPa"]}}
+    md = R.heldout_markdown(rob, cal, {"substrates": subs(0.0)}, {"substrates": subs(3.0)}, margins)
+    lines = md.splitlines()
+    assert lines[2] == "| 1 | no (80 %) | no (100 %) | partly (90 %) | no (100 %) |"    # matched by claim
+    # identical 9.4 and 33 kPa runs: d = 0, the equivalence bound 1 - t(0.95, 46) sqrt(2/24) > 0
+    sim = next(l for l in lines if l.startswith("| claim1_similar"))
+    assert "+0.52 held" in sim and sim.count("held") == 2
+    top = next(l for l in lines if l.startswith("| claim1_top"))
+    assert "not held" in top.split("|")[4] and " held" in top.split("|")[6]

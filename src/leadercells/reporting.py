@@ -242,9 +242,10 @@ def claims_side_by_side_markdown(default: pd.DataFrame, calibrated: pd.DataFrame
 
 
 def moves_markdown(moved: pd.DataFrame) -> str:
-    """results/calibration/moves.csv: every calibrated parameter, its Table 2 value and its move."""
+    """results/calibration/moves.csv: every calibrated parameter that moved, its Table 2 value and
+    its move."""
     lines = ["| parameter | substrate | Table 2 | calibrated | x |", "|---|---|---|---|---|"]
-    for _, m in moved.sort_values(["parameter", "substrate"]).iterrows():
+    for _, m in moved[moved["log2_ratio"] != 0].sort_values(["parameter", "substrate"]).iterrows():
         lines.append(f"| {m['parameter']} | {m['substrate']} | {m['table2']:.4g} | "
                      f"{m['calibrated']:.4g} | {2.0 ** m['log2_ratio']:.2f} |")
     return "\n".join(lines)
