@@ -10,7 +10,7 @@ from leadercells.experiments import (
     stats_block,
     variant_experiment,
 )
-from leadercells.robustness import robustness_experiments
+from leadercells.robustness import CLAIM_EXPERIMENTS, robustness_experiment, robustness_experiments
 from leadercells.variants import SANITY_DEFAULTS
 from leadercells.search.calibration import fingerprint as calibration_fingerprint
 from leadercells.search.calibration import scene_substrates as calibration_substrates
@@ -29,3 +29,43 @@ REFERENCE = "config/reference.yaml"
 wildcard_constraints:
     experiment="|".join(re.escape(e) for e in ALL_EXPERIMENTS),
     name=r"[^/]+",
+
+
+# The robustness studies' inputs (workflow/rules/robustness.smk): {study} is robustness (Table
+# 2's values) or robustness_<overlay> (robustness.overlays).
+ROBUSTNESS_EVENTS = {
+    "onsets": "results/{study}/events/leader_onsets.csv",
+    "divisions": "results/{study}/events/divisions.csv",
+    "samples": "results/{study}/events/samples.csv.gz",
+    "per_run": "results/{study}/events/per_run.csv",
+    "regions": "results/{study}/events/order_regions.csv",
+    "maps": "results/{study}/events/maps.nc",
+    "table": "results/{study}/events/events.csv",
+}
+
+
+def robustness_roles(study):
+    """role -> the study's experiment, for the claims' experiments the config has."""
+    return {
+        role: robustness_experiment(exp, study)
+        for role, exp in CLAIM_EXPERIMENTS.items()
+        if robustness_experiment(exp, study) in ALL_EXPERIMENTS
+    }
+
+
+def robustness_inputs(wc):
+    roles = robustness_roles(wc.study)
+    out = {role: f"results/{exp}/summary.csv" for role, exp in roles.items()}
+    if "substrates" in roles:
+        out.update(
+            onsets=ROBUSTNESS_EVENTS["onsets"].format(study=wc.study),
+            per_run=ROBUSTNESS_EVENTS["per_run"].format(study=wc.study),
+            regions=ROBUSTNESS_EVENTS["regions"].format(study=wc.study),
+            seeding=f"results/{wc.study}/seeding.csv",
+            reference=REFERENCE,
+        )
+    return out
+
+
+def robustness_substrate_runs(wc):
+    return experiment_runs(config, robustness_experiment(CLAIM_EXPERIMENTS["substrates"], wc.study))

@@ -4,58 +4,13 @@
 # the events of its substrate runs by the events rule's own script; every claim on all its seeds
 # and on every six-seed set. Not part of the default run: `snakemake --cores 2 robustness`.
 from leadercells.measure.events import event_config
-from leadercells.robustness import (
-    CLAIM_EXPERIMENTS,
-    robustness_experiment,
-    robustness_settings,
-    robustness_studies,
-    study_notes,
-)
+from leadercells.robustness import robustness_settings, robustness_studies, study_notes
 
 ROBUSTNESS = robustness_settings(config)
 # robustness (Table 2's values) and robustness_<overlay> (robustness.overlays): the same rules,
-# {study} the folder under results/
+# {study} the folder under results/ (robustness_roles, robustness_inputs: common.smk)
 ROBUSTNESS_STUDIES = robustness_studies(config)
-ROBUSTNESS_SUBSTRATES = robustness_experiment(CLAIM_EXPERIMENTS["substrates"])
-
-
-def robustness_roles(study):
-    """role -> the study's experiment, for the claims' experiments the config has."""
-    return {
-        role: robustness_experiment(exp, study)
-        for role, exp in CLAIM_EXPERIMENTS.items()
-        if robustness_experiment(exp, study) in ALL_EXPERIMENTS
-    }
-
-
 ROBUSTNESS_ROLES = robustness_roles("robustness")
-ROBUSTNESS_EVENTS = {
-    "onsets": "results/{study}/events/leader_onsets.csv",
-    "divisions": "results/{study}/events/divisions.csv",
-    "samples": "results/{study}/events/samples.csv.gz",
-    "per_run": "results/{study}/events/per_run.csv",
-    "regions": "results/{study}/events/order_regions.csv",
-    "maps": "results/{study}/events/maps.nc",
-    "table": "results/{study}/events/events.csv",
-}
-
-
-def robustness_inputs(wc):
-    roles = robustness_roles(wc.study)
-    out = {role: f"results/{exp}/summary.csv" for role, exp in roles.items()}
-    if "substrates" in roles:
-        out.update(
-            onsets=ROBUSTNESS_EVENTS["onsets"].format(study=wc.study),
-            per_run=ROBUSTNESS_EVENTS["per_run"].format(study=wc.study),
-            regions=ROBUSTNESS_EVENTS["regions"].format(study=wc.study),
-            seeding=f"results/{wc.study}/seeding.csv",
-            reference=REFERENCE,
-        )
-    return out
-
-
-def robustness_substrate_runs(wc):
-    return experiment_runs(config, robustness_experiment(CLAIM_EXPERIMENTS["substrates"], wc.study))
 
 
 if ROBUSTNESS_STUDIES:
