@@ -1,6 +1,10 @@
 """The one atomic writer (leadercells.io.atomic): every output whole or not at all."""
 
 import os
+import signal
+import subprocess
+import sys
+import time
 
 import pandas as pd
 import pytest
@@ -47,3 +51,27 @@ def test_write_csv_and_atomic_write(tmp_path):
     with pytest.raises(ValueError):
         io.atomic_write(tmp_path / "v.txt", lambda tmp: int("not a number"))
     assert listing(tmp_path) == ["t.csv", "u.txt"]
+
+
+def test_sigterm_during_a_write_leaves_no_file_and_no_temporary(tmp_path):
+    """SLURM's scancel and time limit send SIGTERM (SIGKILL only KillWait seconds later): the
+    writer stops with status 143 and removes its temporary file; the old output stays whole."""
+    out = tmp_path / "run.nc"
+    out.write_text("old")
+    ready = tmp_path / "ready"
+    code = (f"from leadercells import io\nimport time, pathlib\n"
+            f"with io.atomic({str(out)!r}) as tmp:\n"
+            f"    open(tmp, 'w').write('half')\n"
+            f"    pathlib.Path({str(ready)!r}).touch()\n"
+            f"    time.sleep(60)\n")
+    proc = subprocess.Popen([sys.executable, "-c", code])
+    for _ in range(600):
+        if ready.exists() or proc.poll() is not None:
+            break
+        time.sleep(0.05)
+    assert ready.exists(), "the writer never started"
+    assert [p.name for p in tmp_path.glob(".run.*.tmp.nc")]       # the temporary is there
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=30) == 128 + signal.SIGTERM
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ready", "run.nc"]
+    assert out.read_text() == "old"

@@ -6,6 +6,8 @@ from __future__ import annotations
 import contextlib
 import os
 import secrets
+import signal
+import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -38,12 +40,38 @@ def temp_path(path: str | os.PathLike) -> str:
     return os.path.join(head, f".{stem}.{secrets.token_hex(4)}.tmp{suffix}")
 
 
+class Terminated(SystemExit):
+    """SIGTERM arrived during an atomic write (a batch scheduler's scancel or time limit)."""
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated(128 + signum)
+
+
+@contextlib.contextmanager
+def _sigterm_raises() -> Iterator[None]:
+    """While the block runs, SIGTERM raises `Terminated` (exit status 143) instead of ending the
+    process on the spot, so that `atomic` removes its temporary files: SLURM sends SIGTERM at
+    scancel and at a job's time limit, SIGKILL only KillWait seconds later. Only where Python's
+    default action stands (main thread, no handler of the caller's own)."""
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+        yield
+        return
+    signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 @contextlib.contextmanager
 def atomic(*paths: str | os.PathLike) -> Iterator:
     """The one writer of outputs, whole or not at all: yield temporary names for `paths` (one
     name, or a list for several), then rename each onto its path if the block succeeds; on an
     error, or if the block left a path unwritten (FileNotFoundError naming it), remove the
-    temporary files and write nothing. Folders are created.
+    temporary files and write nothing; a SIGTERM during the block is such an error
+    (`_sigterm_raises`). Folders are created.
 
         with atomic("a.png", "a.pdf") as (png, pdf):
             fig.savefig(png); fig.savefig(pdf)
@@ -53,18 +81,19 @@ def atomic(*paths: str | os.PathLike) -> Iterator:
     temps = [temp_path(p) for p in paths]
     for p in paths:
         os.makedirs(os.path.dirname(os.path.abspath(p)), exist_ok=True)
-    try:
-        yield temps[0] if len(temps) == 1 else temps
-        for tmp, final in zip(temps, paths):
-            if not os.path.exists(tmp):
-                raise FileNotFoundError(f"{os.fspath(final)}: the writer finished without "
-                                        f"writing it")
-        for tmp, final in zip(temps, paths):
-            os.replace(tmp, final)
-    finally:
-        for tmp in temps:
-            with contextlib.suppress(FileNotFoundError):
-                os.remove(tmp)
+    with _sigterm_raises():
+        try:
+            yield temps[0] if len(temps) == 1 else temps
+            for tmp, final in zip(temps, paths):
+                if not os.path.exists(tmp):
+                    raise FileNotFoundError(f"{os.fspath(final)}: the writer finished without "
+                                            f"writing it")
+            for tmp, final in zip(temps, paths):
+                os.replace(tmp, final)
+        finally:
+            for tmp in temps:
+                with contextlib.suppress(FileNotFoundError):
+                    os.remove(tmp)
 
 
 def atomic_write(path: str | os.PathLike, write: Callable[[str], object]) -> Path:
