@@ -198,10 +198,12 @@ def test_a_job_cancelled_midway_is_rerun_with_twice_the_runtime(cluster, local_r
 
 
 def calibration_config(trials: int, workers: int) -> dict:
-    """The tiny calibration (tests/data/tiny_search.yaml: 7 conditions x 2 seeds, 2 h runs per
-    trial), `trials` trials on `workers` workers of one thread."""
+    """The tiny calibration (tests/data/tiny_search.yaml: 7 conditions x 2 seeds per trial), its
+    runs 6 h long (about 7 s per trial on one core; a worker then outlives a 1-minute time limit),
+    `trials` trials on `workers` workers of one thread."""
     cfg = tiny_search_config()
-    cfg["calibration"].update(trials=trials, workers=workers, threads=1, startup_trials=2)
+    cfg["calibration"].update(hours=6.0, trials=trials, workers=workers, threads=1,
+                              startup_trials=2)
     return cfg
 
 
@@ -219,7 +221,7 @@ def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(c
     """Two workers, two SLURM jobs, one optuna journal; worker 1 cancelled during a trial. Every
     trial complete once (numbers and parameters distinct, the cancelled trial FAIL, no trial
     lost), the study at its target."""
-    work = workdir(tmp_path, calibration_config(trials=6, workers=2))
+    work = workdir(tmp_path, calibration_config(trials=12, workers=2))
     target = "results/calibration/trials.csv"
     proc = through_slurm(work, target, popen=True)
     try:
@@ -227,7 +229,7 @@ def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(c
         journal = work / "results" / "calibration" / "study.journal"
         w1 = work / "results" / "logs" / "calibration" / "worker1.log"
         for _ in range(600):                      # worker 1 has finished a trial, runs the next
-            if w1.exists() and "trial" in w1.read_text():
+            if w1.exists() and "calibration worker 1: " in w1.read_text():
                 break
             time.sleep(0.5)
         time.sleep(3.0)
@@ -246,25 +248,24 @@ def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(c
     assert t["trial"].is_unique
     assert list(t["state"]).count("FAIL") == 1          # the trial worker 1 was killed in
     assert set(t["state"]) == {"COMPLETE", "FAIL"}      # none left RUNNING
-    assert len(done) == 6                              # the study's target, none run twice
+    assert len(done) == 12                             # the study's target, none run twice
     assert not done.duplicated(subset=[c for c in t.columns if c.startswith("x_")]).any()
-    # each worker's final line counts what it did: together every complete trial
-    counts = [int(re.match(r"worker \d: (\d+) trials", (work / "results" / "calibration" / "workers"
-                                                        / f"worker{w}.txt").read_text()).group(1))
-              for w in (0, 1)]
-    assert min(counts) >= 1
+    assert set(done["worker"]) == {0, 1}               # both workers ran trials into it
+    cancelled = states[victim]
+    again = [s for j, s in states.items() if j != victim and s["comment"] == cancelled["comment"]]
+    assert [s["limit_min"] for s in again] == [2 * cancelled["limit_min"]]     # the retry
 
 
 def test_a_worker_killed_at_its_time_limit_resumes_with_the_same_trials(cluster, tmp_path):
     """One worker with a 1-minute time limit: SLURM ends it (TIMEOUT, SIGTERM) mid-study, the
     retry (10 min) resumes the journal; the complete trials are those of a local run straight
     through (same parameters, same losses), the interrupted trial FAIL."""
-    cfg = calibration_config(trials=8, workers=1)
+    cfg = calibration_config(trials=20, workers=1)
     straight = workdir(tmp_path / "local", cfg)
     result = snakemake(straight, "--cores", "1", "results/calibration/trials.csv", timeout=1800)
     assert result.returncode == 0, (result.stdout + result.stderr)[-4000:]
     a = trials_of(straight)
-    assert list(a["state"]) == ["COMPLETE"] * 8
+    assert list(a["state"]) == ["COMPLETE"] * 20
 
     work = workdir(tmp_path / "slurm", cfg)
     result = through_slurm(work, "results/calibration/trials.csv", "--set-resources",
