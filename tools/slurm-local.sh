@@ -6,16 +6,17 @@
 #   tools/slurm-local.sh start    install what is missing (Debian packages), write the config,
 #                                 start the daemons, wait until sinfo shows the node idle
 #   tools/slurm-local.sh status   the daemons and sinfo
-#   tools/slurm-local.sh env      the line to eval so that sbatch/squeue find the cluster:
-#                                 eval "$(tools/slurm-local.sh env)"
 #   tools/slurm-local.sh stop     stop the daemons (no daemon left), keep the directory
 #   tools/slurm-local.sh purge    stop, then remove the directory
 #
 # Every file it writes lives under one directory, $LEADERCELLS_SLURM_DIR (default
 # /tmp/leadercells-slurm): slurm.conf, the munge key and socket, the daemons' state, spool,
-# logs and pid files, and the job completion log (jobcomp.txt). Nothing under /etc is written
-# (the Debian packages' own installation aside). Ports: $LEADERCELLS_SLURM_PORT (slurmctld,
-# default 6817) and the next one (slurmd).
+# logs and pid files, and the job completion log (jobcomp.txt). The one file outside it is the
+# symlink /etc/slurm/slurm.conf -> $DIR/slurm.conf, made at start and removed at stop: SLURM's
+# commands find their config there, and SLURM_CONF cannot stand in for it, because Snakemake's
+# job step executor clears every SLURM_* variable but the job's identity before its nested srun.
+# A /etc/slurm/slurm.conf of another cluster is never replaced (start refuses). Ports:
+# $LEADERCELLS_SLURM_PORT (slurmctld, default 6817) and the next one (slurmd).
 #
 # The container this project runs in has no systemd and no writable cgroups: the config uses
 # proctrack/linuxproc and task/none. Without slurmdbd, sacct has nothing to read: Snakemake's
@@ -26,6 +27,7 @@ set -euo pipefail
 DIR=${LEADERCELLS_SLURM_DIR:-/tmp/leadercells-slurm}
 PORT=${LEADERCELLS_SLURM_PORT:-6817}
 CONF=$DIR/slurm.conf
+SYSCONF=/etc/slurm/slurm.conf
 SOCKET=$DIR/munge/munge.socket.2
 NODE=$(hostname -s)
 
@@ -119,6 +121,21 @@ PartitionName=local Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 }
 
+link_config() {  # /etc/slurm/slurm.conf -> $CONF, unless another cluster's config is there
+    if [ -e "$SYSCONF" ] || [ -L "$SYSCONF" ]; then
+        [ "$(readlink "$SYSCONF" 2>/dev/null)" = "$CONF" ] && return 0
+        die "$SYSCONF exists and is not this script's link to $CONF: this machine has a SLURM \
+config of its own; not replacing it"
+    fi
+    mkdir -p "$(dirname "$SYSCONF")"
+    ln -s "$CONF" "$SYSCONF"
+}
+
+unlink_config() {
+    [ -L "$SYSCONF" ] && [ "$(readlink "$SYSCONF")" = "$CONF" ] && rm -f "$SYSCONF"
+    return 0
+}
+
 running() {  # pid file -> is the daemon alive
     [ -s "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null
 }
@@ -129,18 +146,17 @@ start() {
         log "already running (tools/slurm-local.sh stop first to restart)"
     else
         write_config
+        link_config
         if ! running "$DIR/run/munged.pid"; then
             munged --force --key-file="$DIR/munge/munge.key" --socket="$SOCKET" \
                 --pid-file="$DIR/run/munged.pid" --log-file="$DIR/log/munged.log" \
                 --seed-file="$DIR/munge/munged.seed"
         fi
-        export SLURM_CONF=$CONF
         # -i: ignore state saved by an earlier cluster in this directory (no stale jobs)
         slurmctld -i -f "$CONF"
         slurmd -f "$CONF" -N "$NODE"
     fi
-    export SLURM_CONF=$CONF
-    local i state=""
+    local i state=""""
     for i in $(seq 60); do
         state=$(sinfo -h -n "$NODE" -o '%T' 2>/dev/null || true)
         [ "$state" = idle ] && break
@@ -151,7 +167,7 @@ start() {
         die "node $NODE not idle after 60 s (state '${state:-none}'); logs above, in $DIR/log"
     }
     sinfo >&2
-    log "up; for sbatch/squeue/snakemake: export SLURM_CONF=$CONF"
+    log "up: sbatch, squeue, scancel and sinfo use $CONF (linked from $SYSCONF)"
 }
 
 stop_daemon() {  # name pidfile
@@ -171,11 +187,12 @@ stop_daemon() {  # name pidfile
 stop() {
     if [ -s "$CONF" ] && running "$DIR/run/slurmctld.pid"; then
         # jobs still queued or running would be orphaned by slurmd's exit
-        SLURM_CONF=$CONF scancel --full --quiet --user="$(id -un)" 2>/dev/null || true
+        scancel --full --quiet --user="$(id -un)" 2>/dev/null || true
     fi
     stop_daemon slurmd "$DIR/run/slurmd.pid"
     stop_daemon slurmctld "$DIR/run/slurmctld.pid"
     stop_daemon munged "$DIR/run/munged.pid"
+    unlink_config
     log "stopped (files kept in $DIR)"
 }
 
@@ -188,7 +205,7 @@ status() {
             printf '%-10s stopped\n' "$d"; rc=1
         fi
     done
-    [ "$rc" -eq 0 ] && SLURM_CONF=$CONF sinfo
+    [ "$rc" -eq 0 ] && sinfo
     return "$rc"
 }
 
@@ -196,7 +213,6 @@ case "${1:-}" in
     start) start ;;
     stop) stop ;;
     status) status ;;
-    env) printf 'export SLURM_CONF=%q\n' "$CONF" ;;
     purge) stop; rm -rf "$DIR"; log "removed $DIR" ;;
-    *) printf 'usage: %s start|stop|status|env|purge\n' "$0" >&2; exit 2 ;;
+    *) printf 'usage: %s start|stop|status|purge\n' "$0" >&2; exit 2 ;;
 esac
