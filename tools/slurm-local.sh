@@ -56,7 +56,7 @@ install_packages() {
     return 0
 }
 
-# this machine's cores and memory, as slurmd sees them (slurmd -C), the memory less 5% for the OS
+# this machine's cores (nproc) and memory (MemTotal, less 5% for the OS and the daemons)
 node_line() {
     local cpus mem
     cpus=$(nproc)
@@ -152,11 +152,11 @@ start() {
                 --pid-file="$DIR/run/munged.pid" --log-file="$DIR/log/munged.log" \
                 --seed-file="$DIR/munge/munged.seed"
         fi
-        # -i: ignore state saved by an earlier cluster in this directory (no stale jobs)
+        # -i: a state file of an earlier start in this directory that cannot be read is ignored
         slurmctld -i -f "$CONF"
         slurmd -f "$CONF" -N "$NODE"
     fi
-    local i state=""""
+    local i state=""
     for i in $(seq 60); do
         state=$(sinfo -h -n "$NODE" -o '%T' 2>/dev/null || true)
         [ "$state" = idle ] && break
