@@ -192,7 +192,10 @@ def test_a_job_cancelled_midway_is_rerun_with_twice_the_runtime(cluster, local_r
     assert len(again) == 1 and states[again[0]]["state"] == "COMPLETED"
     assert states[again[0]]["limit_min"] == 20                       # attempt 2
     assert sorted(s["state"] for s in states.values()) == ["CANCELLED"] + ["COMPLETED"] * 4
-    for p in [p for p in compared_files(local_run) if str(p).startswith("results/substrates/")]:
+    mine = [p for p in compared_files(local_run) if str(p).startswith("results/substrates/")
+            and p.name != "stats.csv"]                # the target: runs and summary, no stats
+    assert len(mine) == 6 + 1
+    for p in mine:
         assert (work / p).read_bytes() == (local_run / p).read_bytes(), p
     assert not no_temporaries(work)
 
