@@ -55,8 +55,8 @@ def squeue_times(ids) -> dict[str, dict]:
     for line in out.splitlines():
         jid, state, sub, start, end, comment = line.split("|")
         jobs[jid] = dict(state=state, comment=comment,
-                         **{k: dt.datetime.fromisoformat(v) for k, v in
-                            (("submit", sub), ("start", start), ("end", end))})
+                         **{k: None if v in ("N/A", "NONE", "Unknown") else dt.datetime.fromisoformat(v)
+                            for k, v in (("submit", sub), ("start", start), ("end", end))})
     return jobs
 
 
