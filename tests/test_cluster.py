@@ -16,7 +16,6 @@ workflow/profiles/slurm-local, the one-node cluster's: status by squeue, no acco
 
 from __future__ import annotations
 
-import copy
 import importlib.util
 import os
 import re
@@ -28,7 +27,6 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-import yaml
 
 from test_search_workflow import tiny_search_config
 from test_workflow import ROOT, planned_jobs, snakemake, tiny_config, workdir
@@ -108,6 +106,27 @@ def running_job(comment_part: str, timeout=300) -> str:
     raise AssertionError(f"no running SLURM job of {comment_part} within {timeout} s")
 
 
+def cancel_midway(proc: subprocess.Popen, comment_part: str, ready, settle: float,
+                  timeout=1800) -> tuple[str, str]:
+    """scancel the first running job of `comment_part` once ready(job id) holds (at most 300 s)
+    and `settle` seconds more, then wait for Snakemake (`proc`) to end, which must succeed.
+    Returns (the cancelled job's id, Snakemake's output)."""
+    try:
+        victim = running_job(comment_part)
+        for _ in range(600):
+            if ready(victim):
+                break
+            time.sleep(0.5)
+        time.sleep(settle)
+        subprocess.run(["scancel", victim], check=True)
+        out, _ = proc.communicate(timeout=timeout)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, out[-5000:]
+    return victim, out
+
+
 def no_temporaries(work: Path) -> list[Path]:
     return [p for p in (work / "results").rglob(".*tmp*")]
 
@@ -169,22 +188,14 @@ def test_a_job_cancelled_midway_is_rerun_with_twice_the_runtime(cluster, local_r
     left and submits it again (the profile's retries: 1, runtime 10 * attempt: 20 min)."""
     work = workdir(tmp_path, workflow_config())
     target = "results/substrates/summary.csv"
-    proc = through_slurm(work, target, popen=True)
-    try:
-        victim = running_job("rule_simulate_0_1_wildcards_substrates_")
+    logs = work / "results" / "logs" / "simulate" / "substrates"
+
+    def simulating(victim):                       # the job's script has started (its log)
         point = re.search(r"substrates_(\S+)$", slurm_jobs([victim])[victim]["comment"]).group(1)
-        sim_log = work / "results" / "logs" / "simulate" / "substrates" / f"{point}.log"
-        for _ in range(120):                      # the job's script has started simulating
-            if sim_log.exists():
-                break
-            time.sleep(0.5)
-        time.sleep(1.0)
-        subprocess.run(["scancel", victim], check=True)
-        out, _ = proc.communicate(timeout=1200)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 0, out[-5000:]
+        return (logs / f"{point}.log").exists()
+
+    victim, out = cancel_midway(through_slurm(work, target, popen=True),
+                                "rule_simulate_0_1_wildcards_substrates_", simulating, settle=1.0)
     ids = submitted(out)
     states = slurm_jobs(ids)
     assert states[victim]["state"] == "CANCELLED" and states[victim]["limit_min"] == 10
@@ -226,22 +237,14 @@ def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(c
     lost), the study at its target."""
     work = workdir(tmp_path, calibration_config(trials=12, workers=2))
     target = "results/calibration/trials.csv"
-    proc = through_slurm(work, target, popen=True)
-    try:
-        victim = running_job("rule_calibration_worker_wildcards_1")
-        journal = work / "results" / "calibration" / "study.journal"
-        w1 = work / "results" / "logs" / "calibration" / "worker1.log"
-        for _ in range(600):                      # worker 1 has finished a trial, runs the next
-            if w1.exists() and "calibration worker 1: " in w1.read_text():
-                break
-            time.sleep(0.5)
-        time.sleep(3.0)
-        subprocess.run(["scancel", victim], check=True)
-        out, _ = proc.communicate(timeout=1800)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 0, out[-5000:]
+    journal = work / "results" / "calibration" / "study.journal"
+    w1 = work / "results" / "logs" / "calibration" / "worker1.log"
+
+    def in_second_trial(victim):                  # worker 1 has finished a trial, runs the next
+        return w1.exists() and "calibration worker 1: " in w1.read_text()
+
+    victim, out = cancel_midway(through_slurm(work, target, popen=True),
+                                "rule_calibration_worker_wildcards_1", in_second_trial, settle=3.0)
     assert journal.exists()
     states = slurm_jobs(submitted(out))
     assert sorted(s["state"] for s in states.values()) == ["CANCELLED"] + ["COMPLETED"] * 3
