@@ -333,7 +333,7 @@ def test_slurm_profile_plans_the_default_run_with_each_rules_resources(tmp_path)
     """`snakemake -n --workflow-profile workflow/profiles/slurm` (docs/workflow.md, "Cluster")."""
     import importlib.util
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
-        pytest.skip("snakemake-executor-plugin-slurm is not installed (pip install -e '.[slurm]')")
+        pytest.skip("snakemake-executor-plugin-slurm is not installed (pip install -e '.[test]')")
     profile = ROOT / "workflow" / "profiles" / "slurm"
     result = snakemake(workdir(tmp_path), "-n", "--workflow-profile", str(profile))
     out = result.stdout + result.stderr
