@@ -6,7 +6,7 @@ scancel and a worker killed at its time limit rerun by Snakemake, nothing half-w
 Marked `cluster`: deselected by the default `pytest` (pyproject.toml addopts), run with
 
     tools/slurm-local.sh start          # or on a login node of a real cluster
-    pytest -m cluster -n 0              # about 15 min on 2 cores
+    pytest -m cluster -n 0              # 25 min on 2 cores shared with other work
     tools/slurm-local.sh stop
 
 and skipped with a one-line reason where no cluster answers sbatch. On a site with accounting,
