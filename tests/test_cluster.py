@@ -79,6 +79,13 @@ def submitted(log: str) -> dict[str, str]:
     return dict(re.findall(r"submitted with SLURM jobid (\d+) \(log: \S*/slurm_logs/rule_(\w+)/", log))
 
 
+def limit_minutes(limit: str) -> float:
+    """squeue's time limit ([D-][H:]M:S, e.g. 10:00, 1:00:00, 1-00:00:00) in minutes."""
+    days, _, rest = limit.rpartition("-")
+    h, m, s = ([0, 0] + [int(v) for v in rest.split(":")])[-3:]
+    return 1440 * int(days or 0) + 60 * h + m + s / 60
+
+
 def slurm_jobs(ids) -> dict[str, dict]:
     """squeue's record of jobs `ids` (MinJobAge keeps finished ones): state, time limit (min)."""
     out = subprocess.run(["squeue", "--states=all", "-h", "-o", "%i|%T|%l|%k", "-j",
@@ -86,8 +93,7 @@ def slurm_jobs(ids) -> dict[str, dict]:
     jobs = {}
     for line in out.splitlines():
         jid, state, limit, comment = line.split("|")
-        h, m, s = ([0, 0] + [int(v) for v in re.split(r"[:-]", limit)])[-3:]
-        jobs[jid] = {"state": state, "limit_min": 60 * h + m + s / 60, "comment": comment}
+        jobs[jid] = {"state": state, "limit_min": limit_minutes(limit), "comment": comment}
     return jobs
 
 
