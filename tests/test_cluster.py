@@ -222,8 +222,10 @@ def calibration_config(trials: int, workers: int) -> dict:
     runs 6 h long (about 7 s per trial on one core; a worker then outlives a 1-minute time limit),
     `trials` trials on `workers` workers of one thread."""
     cfg = tiny_search_config()
+    for key in ("stages", "race"):       # one study (TPE with constant liar for two workers)
+        cfg["calibration"].pop(key, None)
     cfg["calibration"].update(hours=6.0, trials=trials, workers=workers, threads=1,
-                              startup_trials=2)
+                              startup_trials=2, sampler="tpe")
     return cfg
 
 
@@ -239,8 +241,8 @@ def trial_columns(t: pd.DataFrame) -> list[str]:
 
 def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(cluster, tmp_path):
     """Two workers, two SLURM jobs, one optuna journal; worker 1 cancelled during a trial. Every
-    trial complete once (numbers and parameters distinct, the cancelled trial FAIL, no trial
-    lost), the study at its target."""
+    trial complete once (numbers and parameters distinct, the cancelled trial re-run as the same
+    trial by worker 1's retry, no trial lost), the study at its target."""
     work = workdir(tmp_path, calibration_config(trials=12, workers=2))
     target = "results/calibration/trials.csv"
     journal = work / "results" / "calibration" / "study.journal"
@@ -258,8 +260,7 @@ def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(c
     t = trials_of(work)
     done = t[t["state"] == "COMPLETE"]
     assert t["trial"].is_unique
-    assert list(t["state"]).count("FAIL") == 1          # the trial worker 1 was killed in
-    assert set(t["state"]) == {"COMPLETE", "FAIL"}      # none left RUNNING
+    assert set(t["state"]) == {"COMPLETE"}              # the killed trial re-run, none left RUNNING
     assert len(done) == 12                             # the study's target, none run twice
     assert not done.duplicated(subset=[c for c in t.columns if c.startswith("x_")]).any()
     assert set(done["worker"]) == {0, 1}               # both workers ran trials into it
@@ -271,7 +272,7 @@ def test_two_calibration_workers_share_one_journal_and_a_cancelled_one_resumes(c
 def test_a_worker_killed_at_its_time_limit_resumes_with_the_same_trials(cluster, tmp_path):
     """One worker with a 1-minute time limit: SLURM ends it (TIMEOUT, SIGTERM) mid-study, the
     retry (10 min) resumes the journal; the complete trials are those of a local run straight
-    through (same parameters, same losses), the interrupted trial FAIL."""
+    through (same parameters, same losses), the interrupted trial re-run as the same trial."""
     cfg = calibration_config(trials=20, workers=1)
     straight = workdir(tmp_path / "local", cfg)
     result = snakemake(straight, "--cores", "1", "results/calibration/trials.csv", timeout=1800)
@@ -289,7 +290,7 @@ def test_a_worker_killed_at_its_time_limit_resumes_with_the_same_trials(cluster,
     assert sorted((s["state"], s["limit_min"]) for s in workers.values()) == \
         [("COMPLETED", 10), ("TIMEOUT", 1)], workers
     b = trials_of(work)
-    assert list(b["state"]).count("FAIL") <= 1 and "RUNNING" not in set(b["state"])
+    assert set(b["state"]) == {"COMPLETE"}
     b = b[b["state"] == "COMPLETE"].reset_index(drop=True)
     cols = trial_columns(a)
     pd.testing.assert_frame_equal(a.loc[:, cols], b.loc[:, cols], check_dtype=False)
