@@ -57,23 +57,29 @@ def map_quantities(maps: dict, axis: np.ndarray, cfg: dict) -> dict:
 
 
 def follower_density_behind(xy, density_rel, follower, centre, e_v, width: float,
-                            depth: float) -> float:
+                            depth: float):
     """Mean relative density of the followers in the strip directly behind a cell.
 
     ``xy`` (M, 2) um, ``density_rel`` (M,), ``follower`` (M,) bool of the frame's cells; the cell
     at ``centre`` (2,) um with outward unit direction ``e_v`` (2,). The strip runs along the inward
     normal: -depth <= v < 0 and |u| <= width / 2 (u across e_v). NaN if it holds no follower with
-    a density."""
-    e_v = np.asarray(e_v, float)
-    if not np.isfinite(e_v).all() or not np.isfinite(centre).all():
-        return float("nan")
-    d = np.asarray(xy, float) - np.asarray(centre, float)
-    v = d @ e_v
-    u = d @ np.array([e_v[1], -e_v[0]])
-    rho = np.asarray(density_rel, float)
-    inside = np.asarray(follower, bool) & (v < 0) & (v >= -depth) & (np.abs(u) <= 0.5 * width) \
-        & np.isfinite(rho)
-    return float(rho[inside].mean()) if inside.any() else float("nan")
+    a density (or the centre or direction is not finite). Returns a float; with ``centre`` and
+    ``e_v`` (R, 2), the R cells at once, (R,)."""
+    centre, e_v = np.asarray(centre, float), np.asarray(e_v, float)
+    one = centre.ndim == 1
+    centre, e_v = centre.reshape(-1, 2), e_v.reshape(-1, 2)
+    d = np.asarray(xy, float).reshape(-1, 2)[None, :, :] - centre[:, None, :]    # (R, M, 2)
+    v = d[..., 0] * e_v[:, None, 0] + d[..., 1] * e_v[:, None, 1]
+    u = d[..., 0] * e_v[:, None, 1] - d[..., 1] * e_v[:, None, 0]
+    rho = np.asarray(density_rel, float).ravel()
+    with np.errstate(invalid="ignore"):
+        inside = (np.asarray(follower, bool) & np.isfinite(rho))[None, :] & (v < 0) \
+            & (v >= -depth) & (np.abs(u) <= 0.5 * width)
+    n = inside.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(n > 0, np.where(inside, rho[None, :], 0.0).sum(axis=1) / n, np.nan)
+    out[~(np.isfinite(centre).all(axis=1) & np.isfinite(e_v).all(axis=1))] = np.nan
+    return float(out[0]) if one else out
 
 
 def local_divergence(mid, vel, centre, radius: float) -> float:
