@@ -75,10 +75,8 @@ def follower_density_behind(xy, density_rel, follower, centre, e_v, width: float
     with np.errstate(invalid="ignore"):
         inside = (np.asarray(follower, bool) & np.isfinite(rho))[None, :] & (v < 0) \
             & (v >= -depth) & (np.abs(u) <= 0.5 * width)
-    n = inside.sum(axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out = np.where(n > 0, np.where(inside, rho[None, :], 0.0).sum(axis=1) / n, np.nan)
-    out[~(np.isfinite(centre).all(axis=1) & np.isfinite(e_v).all(axis=1))] = np.nan
+    inside &= (np.isfinite(centre).all(axis=1) & np.isfinite(e_v).all(axis=1))[:, None]
+    out = np.array([rho[row].mean() if row.any() else np.nan for row in inside])   # as one cell
     return float(out[0]) if one else out
 
 
