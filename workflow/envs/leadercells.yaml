@@ -22,6 +22,7 @@ dependencies:
   - imageio-ffmpeg >=0.4.9
   - optuna >=5.0
   - salib >=1.5
+  - scikit-learn >=1.3
   - pip
   - pip:
       - -e ../..
