@@ -101,13 +101,23 @@ def future_any(flags: np.ndarray, frames: int) -> np.ndarray:
     return out
 
 
-def onset_labels(run: RunArrays, horizons_min, min_duration: float) -> dict:
+def next_frame(flags: np.ndarray) -> np.ndarray:
+    """(T, N) int: the first frame j > k at which ``flags`` (T, N) holds, -1 if none."""
+    flags = np.asarray(flags, dtype=bool)
+    out = np.full(flags.shape, -1, dtype=np.int64)
+    for k in range(flags.shape[0] - 2, -1, -1):
+        out[k] = np.where(flags[k + 1], k + 1, out[k + 1])
+    return out
+
+
+def onset_labels(run: RunArrays, horizons_min, min_duration: float) -> tuple[dict, np.ndarray]:
     """Label arrays (T, N) float per horizon (minutes): 1 if the cell or a daughter born since
     starts a leader stretch (``stretch_starts``) within (k, k + horizon], 0 if not, NaN if the
-    horizon runs past the record."""
+    horizon runs past the record; and (T, N) the frame of that next start (-1 if none)."""
     starts = lineage_any(stretch_starts(run.leader, run.spacing, min_duration), run.parent,
                          run.birth_time)
-    return {h: future_any(starts, int(round(h / 60.0 / run.spacing))) for h in horizons_min}
+    return ({h: future_any(starts, int(round(h / 60.0 / run.spacing))) for h in horizons_min},
+            next_frame(starts))
 
 
 # ---- features on plain arrays ----------------------------------------------------------------
@@ -203,7 +213,8 @@ def disc_field_means(stack: np.ndarray, origin, grid: float, centres: np.ndarray
 
 def run_precursors(run: RunArrays, params: Params, cfg: dict) -> pd.DataFrame:
     """Every sample of one run (module docstring): the ``ID_COLUMNS``, a label column per horizon
-    (``label_column``), ``leader_now`` (always 0: leaders are left out) and every ``FEATURES``
+    (``label_column``), ``next_onset_frame`` (the frame of the cell's, or a daughter's, next
+    leader onset, -1 if none: a label's bookkeeping, never a feature) and every ``FEATURES``
     column. ``params``: the run's model parameters (Eq 6's Fmax, Hmax, F0). ``cfg`` keys:
     ``horizons_min`` (min), ``history`` (h), ``radius`` (um), ``map_grid`` (um), ``piv_interval``
     (h), ``piv_grid`` (um), ``behind_width``, ``behind_depth`` (um), ``leader_min_duration`` (h),
@@ -267,7 +278,7 @@ def run_precursors(run: RunArrays, params: Params, cfg: dict) -> pd.DataFrame:
              "divergence_100um": per_frame["divergence_100um"],
              "follower_density_behind": behind,
              "follower_density_change": behind - earlier(behind, lag_h, alive, run.parent)}
-    labels = onset_labels(run, cfg["horizons_min"], cfg["leader_min_duration"])
+    labels, next_onset = onset_labels(run, cfg["horizons_min"], cfg["leader_min_duration"])
     sample = on_loop & ~run.leader
     sample[:max(lag_h, lag_v)] = False
     k, c = np.nonzero(sample)
@@ -275,10 +286,11 @@ def run_precursors(run: RunArrays, params: Params, cfg: dict) -> pd.DataFrame:
     table = {"run": run.name, "substrate": run.substrate, "seed": run.seed,
              "cell": run.ids[c], "frame": k, "time": run.times[k]}
     table.update({label_column(h): labels[h][k, c] for h in cfg["horizons_min"]})
+    table["next_onset_frame"] = next_onset[k, c]
     table.update({name: feats[name][k, c] for name in FEATURES if name in feats})
     table["random"] = rng.random(k.size)
     return pd.DataFrame(table, columns=ID_COLUMNS + [label_column(h) for h in cfg["horizons_min"]]
-                        + list(FEATURES))
+                        + ["next_onset_frame"] + list(FEATURES))
 
 
 def precursors_file(path, name: str, cfg: dict) -> pd.DataFrame:
