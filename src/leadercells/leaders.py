@@ -15,9 +15,10 @@ training. The models:
 * ``hgb:border``, ``hgb:all``: gradient-boosted trees (sklearn
   ``HistGradientBoostingClassifier``, missing values native), which can see interactions.
 
-Each model's out-of-fold scores give its ROC AUC and average precision with percentile bootstrap
-intervals over runs (``measure.prediction``); the followers' added value is AUC(all) - AUC(border)
-with its paired interval, per model class. The coefficients are those of the logistic regressions
+Each model's out-of-fold scores give its ROC AUC (over the pairs of a positive and a negative
+of the same fold: ``measure.prediction.score_summary`` says why) and average precision, with
+percentile bootstrap intervals over runs (``measure.prediction``); the followers' added value is
+AUC(all) - AUC(border) with its paired interval, per model class. The coefficients are those of the logistic regressions
 fitted on every run of a substrate, with cluster-robust (by run) intervals.
 """
 
@@ -136,8 +137,8 @@ def fit_logit(X: np.ndarray, y: np.ndarray, groups=None):
         warnings.simplefilter("ignore")       # separation and convergence: the scores still rank
         model = sm.Logit(y, sm.add_constant(X, has_constant="add"))
         kw = {"cov_type": "cluster", "cov_kwds": {"groups": groups}} if groups is not None else {}
-        try:
-            return model.fit(disp=0, maxiter=100, **kw)
+        try:       # Newton converges in < 10 steps; 35 also ends a separated (planted) rule
+            return model.fit(method="newton", disp=0, maxiter=35, **kw)
         except np.linalg.LinAlgError:
             return model.fit(method="bfgs", disp=0, maxiter=200, **kw)
 
@@ -155,18 +156,23 @@ def predict(kind: str, Xtr, ytr, Xte, boosting: dict, seed: int) -> np.ndarray:
     if kind == "hgb":
         from sklearn.ensemble import HistGradientBoostingClassifier
 
-        m = HistGradientBoostingClassifier(early_stopping=False, random_state=seed, **boosting)
-        m.fit(Xtr, ytr)
-        return m.predict_proba(Xte)[:, 1]
+        from threadpoolctl import threadpool_limits
+
+        # one OpenMP thread: on a shared 2-core machine two threads per fit ran 15x slower
+        with threadpool_limits(1):
+            m = HistGradientBoostingClassifier(early_stopping=False, random_state=seed,
+                                               **boosting)
+            m.fit(Xtr, ytr)
+            return m.predict_proba(Xte)[:, 1]
     raise ValueError(f"unknown model kind {kind!r}")
 
 
 def out_of_fold(table: pd.DataFrame, label: str, models: Mapping, folds: int,
-                boosting: dict, seed: int) -> tuple[dict, np.ndarray, int]:
+                boosting: dict, seed: int) -> tuple[dict, np.ndarray, np.ndarray]:
     """Out-of-fold scores (S,) of every model of ``models`` (name -> (kind, features)) on the
     samples of ``table`` (labels in column ``label``, runs in ``run``): GroupKFold by run with
     min(``folds``, runs) folds, so every score comes from a model that never saw the sample's run.
-    Returns ``(scores by model, run index (S,), n_folds)``."""
+    Returns ``(scores by model, run index (S,), fold (R,) of each run)``."""
     from sklearn.model_selection import GroupKFold
 
     runs, run_idx = np.unique(table["run"].to_numpy(), return_inverse=True)
@@ -175,14 +181,16 @@ def out_of_fold(table: pd.DataFrame, label: str, models: Mapping, folds: int,
         raise ValueError(f"grouped cross-validation needs >= 2 runs, got {runs.size}")
     y = table[label].to_numpy(float)
     scores = {name: np.full(len(table), np.nan) for name in models}
-    for train, test in GroupKFold(n_splits=k).split(table, y, groups=run_idx):
+    fold = np.full(runs.size, -1)
+    for i, (train, test) in enumerate(GroupKFold(n_splits=k).split(table, y, groups=run_idx)):
+        fold[np.unique(run_idx[test])] = i
         for name, (kind, feats) in models.items():
             X = table[list(feats)].to_numpy(float)
             if y[train].min() == y[train].max():      # a fold without an onset: the base rate
                 scores[name][test] = y[train].mean()
                 continue
             scores[name][test] = predict(kind, X[train], y[train], X[test], boosting, seed)
-    return scores, run_idx, k
+    return scores, run_idx, fold
 
 
 def reliability(score, label, bins: int) -> pd.DataFrame:
@@ -225,16 +233,17 @@ def study_cell(table: pd.DataFrame, substrate: str, horizon: float, s: dict) -> 
     reliability tables (``SCORE_COLUMNS`` ...)."""
     label = label_column(horizon)
     t = table[(table["substrate"] == substrate) & table[label].notna()].reset_index(drop=True)
-    scores, run_idx, k = out_of_fold(t, label, MODELS, s["folds"], s["boosting"], s["seed"])
+    scores, run_idx, fold = out_of_fold(t, label, MODELS, s["folds"], s["boosting"], s["seed"])
     R = int(run_idx.max() + 1)
     y = t[label].to_numpy(float)
     rng = np.random.default_rng(np.random.SeedSequence(s["seed"], spawn_key=(7, int(horizon))))
     weights = run_weights(R, s["bootstrap"], rng)
     base = {"substrate": substrate, "horizon_min": horizon, "n_samples": len(t),
-            "n_positive": int(y.sum()), "n_onsets": n_onsets(t, label), "n_runs": R, "n_folds": k}
+            "n_positive": int(y.sum()), "n_onsets": n_onsets(t, label), "n_runs": R, "n_folds": int(fold.max() + 1)}
     summaries, rows = {}, []
     for name, (kind, feats) in MODELS.items():
-        summaries[name] = score_summary(scores[name], y, run_idx, R, weights, s["confidence"])
+        summaries[name] = score_summary(scores[name], y, run_idx, R, weights, s["confidence"],
+                                        fold)
         rows.append({"model": name, "kind": kind, "features": " ".join(feats), **base,
                      **{c: summaries[name][c] for c in ("auc", "auc_low", "auc_high", "ap",
                                                        "ap_low", "ap_high", "prevalence", "brier")}})
@@ -258,11 +267,7 @@ def study_cell(table: pd.DataFrame, substrate: str, horizon: float, s: dict) -> 
 
 
 def _cell_job(job):
-    table, substrate, horizon, s = job
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(1):              # one thread per worker process: 2 cores, 2 workers
-        return study_cell(table, substrate, horizon, s)
+    return study_cell(*job)
 
 
 def run_study(table: pd.DataFrame, settings: dict, processes: int = 1) -> dict:

@@ -36,39 +36,50 @@ def pair_counts(score, label, group, n_groups: int):
     return U, np.array([p.size for p in pos], float), np.array([n.size for n in neg], float)
 
 
-def pooled_auc(U, P, N, weights=None) -> np.ndarray:
+def pooled_auc(U, P, N, weights=None, same=None) -> np.ndarray:
     """ROC AUC of the pooled samples of the groups weighted by ``weights`` ((R,) or (B, R)
-    multiplicities; None: each group once), from ``pair_counts``. NaN without a positive or a
-    negative."""
+    multiplicities; None: each group once), from ``pair_counts``, over the pairs of groups that
+    ``same`` (R, R) bool allows (None: every pair). NaN without a positive or a negative."""
     w = np.ones(len(P)) if weights is None else np.asarray(weights, float)
     w2 = np.atleast_2d(w)
-    num = np.einsum("br,rs,bs->b", w2, U, w2)
+    M = np.ones(U.shape) if same is None else np.asarray(same, float)
+    num = np.einsum("br,rs,bs->b", w2, U * M, w2)
+    den = np.einsum("br,rs,bs->b", w2, np.outer(P, N) * M, w2)
     with np.errstate(invalid="ignore", divide="ignore"):
-        out = num / ((w2 @ P) * (w2 @ N))
+        out = num / den
     return out if w.ndim == 2 else out[0]
 
 
-def weighted_ap(score, label, group, weights, chunk: int = 64) -> np.ndarray:
+def weighted_ap(score, label, group, weights, n_groups: int | None = None,
+                chunk: int = 256) -> np.ndarray:
     """Average precision (sum over thresholds of the recall step times the precision, as
     ``sklearn.metrics.average_precision_score``) of the pooled samples for each row of
-    ``weights`` (B, R) group multiplicities. ``score`` (S,), ``label`` (S,), ``group`` (S,).
-    Returns (B,); NaN for a resample without a positive."""
-    score, label = np.asarray(score, float), np.asarray(label, float)
+    ``weights`` (B, R) group multiplicities. ``score`` (S,), ``label`` (S,), ``group`` (S,) int
+    in [0, R). Returns (B,); NaN for a resample without a positive. The cumulative positives and
+    negatives of each group at each distinct threshold are counted once; a resample is then a
+    product with its weights."""
+    score, label = np.asarray(score, float), np.asarray(label).astype(bool)
     group = np.asarray(group, np.int64)
+    weights = np.atleast_2d(np.asarray(weights, float))
+    R = weights.shape[1] if n_groups is None else int(n_groups)
     order = np.argsort(-score, kind="stable")
     s, y, g = score[order], label[order], group[order]
     ends = np.r_[np.flatnonzero(np.diff(s) != 0), s.size - 1]      # last sample of each tie
-    weights = np.atleast_2d(np.asarray(weights, float))
+    cpos = np.zeros((s.size, R))
+    cneg = np.zeros((s.size, R))
+    cpos[np.arange(s.size), g] = y
+    cneg[np.arange(s.size), g] = ~y
+    cpos = np.cumsum(cpos, axis=0)[ends]                           # (K, R)
+    cneg = np.cumsum(cneg, axis=0)[ends]
     out = np.empty(weights.shape[0])
     for a in range(0, weights.shape[0], chunk):
-        w = weights[a:a + chunk][:, g]                              # (b, S)
-        tp = np.cumsum(w * y, axis=1)[:, ends]
-        fp = np.cumsum(w * (1.0 - y), axis=1)[:, ends]
+        w = weights[a:a + chunk].T                                  # (R, b)
+        tp, fp = cpos @ w, cneg @ w                                 # (K, b)
         with np.errstate(invalid="ignore", divide="ignore"):
             precision = tp / (tp + fp)
-            recall = tp / tp[:, -1:]
-        step = np.diff(np.concatenate([np.zeros((w.shape[0], 1)), recall], axis=1), axis=1)
-        out[a:a + chunk] = np.where(tp[:, -1] > 0, np.nansum(step * precision, axis=1), np.nan)
+            recall = tp / tp[-1:]
+        step = np.diff(np.vstack([np.zeros((1, w.shape[1])), recall]), axis=0)
+        out[a:a + chunk] = np.where(tp[-1] > 0, np.nansum(step * precision, axis=0), np.nan)
     return out
 
 
@@ -82,33 +93,43 @@ def interval(values, confidence: float) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
-def score_summary(score, label, group, n_groups: int, weights, confidence: float) -> dict:
+def score_summary(score, label, group, n_groups: int, weights, confidence: float,
+                  fold=None) -> dict:
     """AUC and average precision of ``score`` on the pooled samples, each with its percentile
     bootstrap interval over the resamples of groups ``weights`` (B, R): keys ``auc``, ``auc_low``,
     ``auc_high``, ``ap``, ``ap_low``, ``ap_high``, ``prevalence`` (the AP of a score that knows
     nothing), ``brier`` (mean squared error of ``score`` read as a probability; NaN if it is not
-    one), ``U``, ``P``, ``N`` (``pair_counts``, for paired differences)."""
+    one), and ``U``, ``P``, ``N``, ``same`` (``pair_counts`` and the pairs compared, for paired
+    differences).
+
+    ``fold`` (R,): the cross-validation fold of each group. Then the AUC compares only a positive
+    and a negative of the same fold, scored by the same model: pooled across folds, each fold's
+    scores carry its own model's offset (its intercept follows the onset rate of its training
+    runs, which is high when the test runs' is low), and that offset alone drags a score that
+    knows nothing below 0.5."""
     U, P, N = pair_counts(score, label, group, n_groups)
+    same = None if fold is None else np.equal.outer(np.asarray(fold), np.asarray(fold))
     ones = np.ones((1, n_groups))
-    auc = float(pooled_auc(U, P, N))
+    auc = float(pooled_auc(U, P, N, same=same))
     ap = float(weighted_ap(score, label, group, ones)[0])
-    auc_lo, auc_hi = interval(pooled_auc(U, P, N, weights), confidence)
+    auc_lo, auc_hi = interval(pooled_auc(U, P, N, weights, same), confidence)
     ap_lo, ap_hi = interval(weighted_ap(score, label, group, weights), confidence)
     s = np.asarray(score, float)
     brier = float(np.mean((s - np.asarray(label, float)) ** 2)) if ((s >= 0) & (s <= 1)).all() \
         else float("nan")
     return {"auc": auc, "auc_low": auc_lo, "auc_high": auc_hi, "ap": ap, "ap_low": ap_lo,
             "ap_high": ap_hi, "prevalence": float(P.sum() / (P.sum() + N.sum())), "brier": brier,
-            "U": U, "P": P, "N": N}
+            "U": U, "P": P, "N": N, "same": same}
 
 
 def paired_difference(a: dict, b: dict, weights, confidence: float) -> dict:
     """AUC(a) - AUC(b) of two scores of the same samples (``score_summary`` results), with the
     percentile interval over the same resamples of runs (a paired bootstrap)."""
-    d = pooled_auc(a["U"], a["P"], a["N"], weights) - pooled_auc(b["U"], b["P"], b["N"], weights)
-    lo, hi = interval(d, confidence)
-    return {"difference": float(pooled_auc(a["U"], a["P"], a["N"])
-                                - pooled_auc(b["U"], b["P"], b["N"])), "low": lo, "high": hi}
+    def auc(x, w=None):
+        return pooled_auc(x["U"], x["P"], x["N"], w, x["same"])
+
+    lo, hi = interval(auc(a, weights) - auc(b, weights), confidence)
+    return {"difference": float(auc(a) - auc(b)), "low": lo, "high": hi}
 
 
 __all__ = ["interval", "paired_difference", "pair_counts", "pooled_auc", "run_weights",

@@ -1,0 +1,112 @@
+"""The leader prediction study (leadercells.leaders, measure.prediction): the metrics against
+sklearn, a planted rule recovered, shuffled labels scored at chance, the config checked."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from sklearn.metrics import average_precision_score, roc_auc_score
+
+from leadercells.leaders import DEFAULTS, MODELS, leader_settings, study_cell
+from leadercells.measure.precursors import FEATURES, label_column
+from leadercells.measure.prediction import (pair_counts, pooled_auc, run_weights, score_summary,
+                                            weighted_ap)
+from leadercells.params import ConfigError
+
+SETTINGS = {**DEFAULTS, "horizons_min": [120.0], "bootstrap": 400,
+            "boosting": {**DEFAULTS["boosting"], "max_iter": 30}}
+
+
+def test_pooled_auc_and_weighted_ap_equal_sklearn_with_run_multiplicities():
+    rng = np.random.default_rng(0)
+    S = 3000
+    g = rng.integers(0, 5, S)
+    y = (rng.random(S) < 0.1).astype(int)
+    s = np.round(rng.normal(y * 0.8 + 0.1 * g, 1.0), 1)        # ties on purpose
+    U, P, N = pair_counts(s, y, g, 5)
+    assert pooled_auc(U, P, N) == pytest.approx(roc_auc_score(y, s), abs=1e-12)
+    w = run_weights(5, 4, rng)
+    for wb, auc, ap in zip(w, pooled_auc(U, P, N, w), weighted_ap(s, y, g, w)):
+        assert auc == pytest.approx(roc_auc_score(y, s, sample_weight=wb[g]), abs=1e-12)
+        assert ap == pytest.approx(average_precision_score(y, s, sample_weight=wb[g]), abs=1e-12)
+    same = np.eye(5, dtype=bool)                                 # within-group pairs only
+    within = [roc_auc_score(y[g == r], s[g == r]) for r in range(5)]
+    assert pooled_auc(U, P, N, same=same) == pytest.approx(np.average(within, weights=P * N))
+
+
+def _table(n_runs=8, per_run=600, seed=1, planted=True):
+    """Samples of ``n_runs`` runs: every feature noise, and the label planted by a curvature rule
+    (an onset follows wherever H < -0.03) or, if not ``planted``, drawn at the same rate."""
+    rng = np.random.default_rng(seed)
+    n = n_runs * per_run
+    t = pd.DataFrame({f: rng.normal(0, 1, n) for f in FEATURES})
+    t["H"] = rng.normal(0, 0.02, n)
+    t["random"] = rng.random(n)
+    t["run"] = np.repeat([f"r{i}" for i in range(n_runs)], per_run)
+    t["substrate"], t["cell"] = "21kPa", np.arange(n)
+    t["next_onset_frame"] = 1
+    lab = (t["H"] < -0.03) if planted else (rng.random(n) < 0.07)
+    t[label_column(120)] = lab.astype(float)
+    return t
+
+
+def _auc(out, model):
+    row = out["scores"].set_index("model").loc[model]
+    return row["auc"], row["auc_low"], row["auc_high"]
+
+
+def test_a_planted_curvature_rule_is_recovered_and_a_random_feature_is_not():
+    out = study_cell(_table(), "21kPa", 120.0, SETTINGS)
+    auc, lo, hi = _auc(out, "single:H")
+    assert auc > 0.99 and lo > 0.98
+    for model in ("logit:border", "logit:all", "hgb:all"):
+        assert _auc(out, model)[0] > 0.98
+    auc, lo, hi = _auc(out, "single:random")
+    assert lo <= 0.5 <= hi and abs(auc - 0.5) < 0.05
+    assert set(out["scores"]["model"]) == set(MODELS)
+    coef = out["coefficients"].query("model == 'logit:border'").set_index("feature")
+    assert coef.loc["H", "coef"] < 0 and coef.loc["H", "high"] < 0     # lower H, more onsets
+    rel = out["reliability"]
+    assert (np.diff(rel["observed"]) >= -0.05).all()                  # rising with the prediction
+
+
+def test_labels_shuffled_within_each_run_score_at_chance():
+    t = _table()
+    rng = np.random.default_rng(3)
+    lab = label_column(120)
+    t[lab] = t.groupby("run")[lab].transform(lambda v: rng.permutation(v.to_numpy()))
+    out = study_cell(t, "21kPa", 120.0, SETTINGS)
+    for model in ("single:H", "single:random", "logit:border", "logit:all", "hgb:all"):
+        auc, lo, hi = _auc(out, model)
+        assert lo <= 0.5 <= hi, model
+        assert abs(auc - 0.5) < 0.05, model
+    added = out["added"].set_index("kind")
+    for kind in ("logit", "hgb"):
+        assert added.loc[kind, "added_low"] <= 0 <= added.loc[kind, "added_high"]
+
+
+def test_an_uninformative_score_is_at_chance_even_when_folds_differ_in_their_onset_rate():
+    # each fold's model predicts its training base rate: pooled across folds that ranks the
+    # low-rate test runs above the high-rate ones, an AUC below 0.5; within folds it is 0.5
+    rng = np.random.default_rng(2)
+    g = np.repeat(np.arange(6), 2000)
+    rate = np.array([0.02, 0.04, 0.06, 0.08, 0.10, 0.12])
+    y = (rng.random(g.size) < rate[g]).astype(int)
+    score = np.array([np.mean(rate[np.arange(6) != r]) for r in range(6)])[g]
+    w = run_weights(6, 200, rng)
+    pooled = score_summary(score, y, g, 6, w, 0.95)
+    within = score_summary(score, y, g, 6, w, 0.95, fold=np.arange(6))
+    assert pooled["auc"] < 0.4
+    assert within["auc"] == pytest.approx(0.5)
+
+
+def test_leader_settings_fill_defaults_and_name_a_bad_key():
+    s = leader_settings({})
+    assert s["horizons_min"] == [30.0, 60.0, 120.0] and s["folds"] == 6
+    with pytest.raises(ConfigError, match=r"leaders\.folds"):
+        leader_settings({"leaders": {"folds": 1}})
+    with pytest.raises(ConfigError, match=r"leaders\.horizon: unknown key"):
+        leader_settings({"leaders": {"horizon": [30]}})
+    with pytest.raises(ConfigError, match=r"leaders\.boosting\.max_iter"):
+        leader_settings({"leaders": {"boosting": {"max_iter": 0}}})
+    with pytest.raises(ConfigError, match=r"leaders\.horizons_min"):
+        leader_settings({"leaders": {"horizons_min": [30, -5]}})
