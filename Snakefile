@@ -59,6 +59,7 @@ include: "workflow/rules/reproduction.smk"
 include: "workflow/rules/robustness.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/calibration.smk"
+include: "workflow/rules/leaders.smk"
 
 
 rule all:

@@ -170,6 +170,23 @@ robustness:
   grid_levels: 3               # sweep levels kept: the ends and the middle (Fmax 1600, 2000, 2500; Fcable 100, 500, 900)
   processes: 2                 # worker processes of the set evaluations
 
+# The leader prediction study (docs/events.md, "What makes a leader"; `snakemake --cores 2 leaders`,
+# and `leaders_robustness` on the robustness study's substrate runs; not part of the default run):
+# every border cell at every frame a sample, its label whether it becomes a leader within each
+# horizon, models scored on held-out runs. The onset rule, the strip behind a cell and the map grid
+# are analysis.events' (leader_min_duration, behind_width, behind_depth, map_grid).
+leaders:
+  horizons_min: [30, 60, 120]  # min
+  history: 1.0                 # h back: the curvature an hour earlier, the change of the density behind
+  radius: 100.0                # um, the followers' disc (Fig 6)
+  folds: 6                     # GroupKFold by run (6 runs per substrate: leave one run out)
+  bootstrap: 1000              # resamples of whole runs for the intervals
+  confidence: 0.95
+  seed: 0                      # of the bootstrap, the random feature and the boosted trees
+  processes: 2
+  reliability_bins: 10
+  boosting: {max_iter: 100, learning_rate: 0.1, max_leaf_nodes: 15, min_samples_leaf: 50}
+
 # Named parameter sets (leadercells.parameter_sets): alternative Table 2 columns, for every
 # substrate or per substrate, standing where the substrate block's values stand. parent: the ref
 # 12 column of Table 2, the model this paper's model extends (docs/reproduction.md).

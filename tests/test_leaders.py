@@ -110,3 +110,21 @@ def test_leader_settings_fill_defaults_and_name_a_bad_key():
         leader_settings({"leaders": {"boosting": {"max_iter": 0}}})
     with pytest.raises(ConfigError, match=r"leaders\.horizons_min"):
         leader_settings({"leaders": {"horizons_min": [30, -5]}})
+
+
+def test_shipped_leaders_block_schema_and_readme_agree():
+    from pathlib import Path
+
+    import yaml
+
+    from leadercells.leaders import LEADER_KEYS
+
+    root = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    schema = yaml.safe_load((root / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    assert set(schema["properties"]["leaders"]["properties"]) == set(LEADER_KEYS)
+    s = leader_settings(config)
+    assert {k: s[k] for k in LEADER_KEYS} == {**DEFAULTS, "horizons_min": [30.0, 60.0, 120.0]}
+    readme = (root / "config" / "README.md").read_text()
+    part = readme[readme.index("## `leaders:`"):]
+    assert all(f"| `{k}` |" in part for k in LEADER_KEYS)

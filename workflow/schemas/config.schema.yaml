@@ -152,6 +152,30 @@ properties:
       grid_levels: {type: integer, minimum: 2, description: "levels kept of each sweep's grid, evenly spaced by index, the ends included (3: the ends and the middle)"}
       processes: {type: integer, minimum: 1, description: "worker processes of the set evaluations (the rule's threads)"}
 
+  leaders:
+    description: "The leader prediction study (docs/events.md, What makes a leader; leadercells.leaders): which border cells become leaders, from what precedes them, scored on held-out runs. Not part of the default run: snakemake --cores 2 leaders (and leaders_robustness)."
+    type: object
+    additionalProperties: false
+    properties:
+      horizons_min: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, description: "min: a sample's label is whether it becomes a leader within each"}
+      history: {type: number, exclusiveMinimum: 0, description: "h back for the curvature earlier and the change of the followers' density"}
+      radius: {type: number, exclusiveMinimum: 0, description: "um, the disc of the followers' order and divergence (Fig 6's 100 um)"}
+      folds: {type: integer, minimum: 2, description: "GroupKFold folds by run (at most the runs of a substrate)"}
+      bootstrap: {type: integer, minimum: 10, description: "resamples of whole runs for the intervals"}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "level of the percentile intervals"}
+      seed: {type: integer, minimum: 0, description: "of the bootstrap, the random feature and the boosted trees"}
+      processes: {type: integer, minimum: 1, description: "worker processes (the rules' threads)"}
+      reliability_bins: {type: integer, minimum: 2, description: "equal-count bins of the reliability curve"}
+      boosting:
+        type: object
+        additionalProperties: false
+        description: "HistGradientBoostingClassifier settings"
+        properties:
+          max_iter: {type: integer, minimum: 1}
+          learning_rate: {type: number, exclusiveMinimum: 0}
+          max_leaf_nodes: {type: integer, minimum: 2}
+          min_samples_leaf: {type: integer, minimum: 1}
+
   seed_ranges:
     description: "Inclusive seed ranges (leadercells.seeds): verdicts are made on the verdict ranges, searches draw from search; checked disjoint before any job."
     type: object

@@ -1,0 +1,109 @@
+# The leader prediction study (leadercells.leaders; docs/events.md, "What makes a leader"): every
+# border cell at every recorded frame of the substrates experiment's runs, its precursors and
+# whether it becomes a leader within each horizon; models scored on held-out runs. Not part of the
+# default run: `snakemake --cores 2 leaders` (default runs), `snakemake --cores 2
+# leaders_robustness` (the robustness study's held-out substrate runs, seeds 1000-1023).
+from leadercells.leaders import leader_settings, precursor_settings
+from leadercells.robustness import CLAIM_EXPERIMENTS, robustness_experiment
+
+LEADERS_SETS = {}  # folder under results/ -> the experiment whose runs it reads
+if "substrates" in EXPERIMENTS:
+    LEADERS_SETS["leaders"] = "substrates"
+if robustness_experiment(CLAIM_EXPERIMENTS["substrates"]) in ALL_EXPERIMENTS:
+    LEADERS_SETS["leaders_robustness"] = robustness_experiment(CLAIM_EXPERIMENTS["substrates"])
+if LEADERS_SETS:
+    try:  # a bad leaders: block stops here, before any job, naming the key
+        LEADER_SETTINGS = leader_settings(config)
+        LEADER_PRECURSORS = precursor_settings(config)
+    except (leadercells.ConfigError, ValueError) as err:
+        raise WorkflowError(f"config: {err}") from None
+
+
+if LEADERS_SETS:
+
+    rule leader_features:
+        """The precursors and onset labels of every border cell at every frame of every run
+        (measure.precursors), computed once per run."""
+        input:
+            runs=lambda wc: [run.path for run in experiment_runs(config, LEADERS_SETS[wc.folder])],
+        output:
+            features="results/{folder}/features.csv.gz",
+        wildcard_constraints:
+            folder="|".join(LEADERS_SETS),
+        params:
+            precursors=LEADER_PRECURSORS,
+            names=lambda wc: [run.name for run in experiment_runs(config, LEADERS_SETS[wc.folder])],
+        threads: LEADER_SETTINGS["processes"]
+        log:
+            "results/logs/{folder}/features.log",
+        benchmark:
+            "results/benchmarks/{folder}/features.tsv"
+        conda:
+            "../envs/leadercells.yaml"
+        script:
+            "../scripts/leader_features.py"
+
+    rule leader_study:
+        """Every model on every substrate and horizon, scored on held-out runs (leaders.run_study):
+        AUC and AP with intervals, the followers' added value, the coefficients, the reliability
+        of the best model."""
+        input:
+            features="results/{folder}/features.csv.gz",
+        output:
+            scores="results/{folder}/scores.csv",
+            added="results/{folder}/added_value.csv",
+            coefficients="results/{folder}/coefficients.csv",
+            reliability="results/{folder}/reliability.csv",
+        wildcard_constraints:
+            folder="|".join(LEADERS_SETS),
+        params:
+            settings=LEADER_SETTINGS,
+        threads: LEADER_SETTINGS["processes"]
+        log:
+            "results/logs/{folder}/study.log",
+        benchmark:
+            "results/benchmarks/{folder}/study.tsv"
+        conda:
+            "../envs/leadercells.yaml"
+        script:
+            "../scripts/leader_study.py"
+
+    rule leader_figure:
+        """AUC per feature and model per substrate at the longest horizon, the followers' added
+        value, the reliability curve (figures.leaders)."""
+        input:
+            scores="results/{folder}/scores.csv",
+            added="results/{folder}/added_value.csv",
+            reliability="results/{folder}/reliability.csv",
+        output:
+            figure=report("results/figures/{folder}.png", caption="../report/leaders.rst",
+                          category="Figures"),
+        wildcard_constraints:
+            folder="|".join(LEADERS_SETS),
+        params:
+            horizon=max(LEADER_SETTINGS["horizons_min"]),
+            title=lambda wc: f"{LEADERS_SETS[wc.folder]} runs",
+        log:
+            "results/logs/{folder}/figure.log",
+        conda:
+            "../envs/leadercells.yaml"
+        script:
+            "../scripts/leader_figure.py"
+
+
+if "leaders" in LEADERS_SETS:
+
+    rule leaders:
+        """Named target: the leader prediction study on the substrates experiment's runs."""
+        input:
+            "results/figures/leaders.png",
+            "results/leaders/coefficients.csv",
+
+
+if "leaders_robustness" in LEADERS_SETS:
+
+    rule leaders_robustness:
+        """Named target: the same study on the robustness study's held-out substrate runs."""
+        input:
+            "results/figures/leaders_robustness.png",
+            "results/leaders_robustness/coefficients.csv",
