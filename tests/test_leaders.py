@@ -54,7 +54,7 @@ def _auc(out, model):
     return row["auc"], row["auc_low"], row["auc_high"]
 
 
-def test_a_planted_curvature_rule_is_recovered_and_a_random_feature_is_not():
+def test_a_planted_curvature_rule_is_recovered_and_a_random_feature_is_not(tmp_path):
     out = study_cell(_table(), "21kPa", 120.0, SETTINGS)
     auc, lo, hi = _auc(out, "single:H")
     assert auc > 0.99 and lo > 0.98
@@ -67,6 +67,11 @@ def test_a_planted_curvature_rule_is_recovered_and_a_random_feature_is_not():
     assert coef.loc["H", "coef"] < 0 and coef.loc["H", "high"] < 0     # lower H, more onsets
     rel = out["reliability"]
     assert (np.diff(rel["observed"]) >= -0.05).all()                  # rising with the prediction
+    from leadercells.figures.leaders import leaders_figure
+
+    png = tmp_path / "leaders.png"
+    leaders_figure(out["scores"], out["added"], rel, str(png), title="planted")
+    assert png.stat().st_size > 10_000
 
 
 def test_labels_shuffled_within_each_run_score_at_chance():

@@ -49,7 +49,7 @@ def leaders_figure(scores, added, reliability, out_png: str, horizon: float = 12
     models = [m for m in MODELS if m in set(sc["model"])]
     y = np.arange(len(models))[::-1]
     with style():
-        fig = new_figure((4.0 * len(subs), 9.5))
+        fig = new_figure((max(4.0 * len(subs), 8.0), 9.5))
         grid = fig.add_gridspec(2, len(subs), height_ratios=[2.6, 1.0])
         for j, sub in enumerate(subs):
             ax = fig.add_subplot(grid[0, j])
@@ -61,7 +61,7 @@ def leaders_figure(scores, added, reliability, out_png: str, horizon: float = 12
             ax.set_yticks(y, [LABELS.get(m.split(":", 1)[1] if m.startswith("single:") else m, m)
                               for m in models] if j == 0 else [])
             ax.set_xlim(0.3, 1.0)
-            ax.set_xlabel(f"ROC AUC, held-out runs (onset within {horizon:g} min)")
+            ax.set_xlabel(f"ROC AUC on held-out runs\n(onset within {horizon:g} min)")
             first = s.iloc[0]
             ax.set_title(f"{sub}: {int(first['n_runs'])} runs, {int(first['n_samples'])} samples,\n"
                          f"{int(first['n_onsets'])} onsets ({100 * first['prevalence']:.1f} % "
