@@ -210,7 +210,7 @@ def resolve_overrides(base: Params, overrides: Mapping[str, Any], where: str = "
 # --- config files --------------------------------------------------------------------------------
 
 TOP_KEYS = ("model", "substrates", "analysis", "experiments", "numerics", "variants", "videos",
-            "seed_ranges", "parameter_sets", "sensitivity", "calibration", "robustness")
+            "seed_ranges", "parameter_sets", "sensitivity", "calibration", "robustness", "leaders")
 #: The packaged defaults (model, substrates and analysis blocks), read through importlib.resources
 #: so that `leadercells simulate` works from any directory. config/config.yaml repeats these blocks
 #: for the workflow; tests/test_params.py asserts that they are equal.
