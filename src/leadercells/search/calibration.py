@@ -1,6 +1,9 @@
-"""The calibration: a seeded optuna study over the parameters the paper says it tuned, minimising
-the claims margins' loss with the sanity checks as constraints and a penalty on the distance from
-Table 2 (docs/reproduction.md, "Calibration"; the config's `calibration:` block, config/README.md).
+"""The calibration: seeded optuna studies over the parameters the paper says it tuned, stage by
+stage (`stages:`, the paper's order: counts, velocities, border forces, cohesion, then jointly;
+CMA-ES from Table 2 by default), ranking trials by the claim margins they hold (`objective:
+held`) with the sanity checks as constraints; the race (`leadercells.search.racing`) then re-runs
+the best on new seeds before one is chosen (docs/reproduction.md, "The calibration"; the config's
+`calibration:` block, config/README.md).
 
 A trial is a point x of the `parameters:` space (`leadercells.search.space`; factor dimensions
 are ln of the factor on Table 2). It runs every `scenes:` condition (the three substrates, the
@@ -8,15 +11,18 @@ ends of the Fmax and Fcable sweeps) on the same `seeds` for every trial (common 
 every trial sees the same seeding and noise streams; a sweep's levels keep their own streams,
 `experiments.run_stream`), with the calibrated values standing where Table 2's stand: the scene's
 `set:`/`grid:` and the block's `set:` (dt, integrator) win over them. From the runs' summary
-tables (`trial_result`): each margin of `loss.margins` (`margins.margin`), the claims loss
-(`margins.claims_loss`), the constraints (`margins.sanity_constraints`, plus `stable`: the number
-of runs that went numerically unstable), and the log distance from Table 2 over every moved value
-(`margins.log_distance`).
+tables (`trial_result`): each margin of `loss.margins` (`margins.margin`; with `loss.alpha` its
+one-sided lower bound too), the claims held and the held loss (`margins.held_loss`), the claims
+loss (`margins.claims_loss`), the constraints (`margins.sanity_constraints`, plus `stable`: the
+number of runs that went numerically unstable), and the log distance from Table 2 over every
+moved value (`margins.log_distance`).
 
-objective `weighted`: one value, claims loss + distance_weight x distance; `front`: two, (claims
-loss, distance), whose Pareto front says how far the parameters must move for how much of the
-claims. The first trial is Table 2 itself (worker 0 runs it: every factor 1). Either way the best trial (`best_trial`) is the feasible complete trial with the smallest
-claims loss + distance_weight x distance.
+objective `held`: one value, claims held first, then summed bounds, feasible first; `weighted`:
+claims loss + distance_weight x distance; `front`: two, (claims loss, distance), whose Pareto
+front says how far the parameters must move for how much of the claims. Each stage's first trial
+is its start: Table 2 itself in the first stage (worker 0 runs it: every factor 1), the best trial
+so far in the others. Without a race the best trial (`best_trial`) is the feasible complete trial
+with the smallest loss; with one, the race's winner.
 
 Persistence and resume: trials live in an optuna storage (`storage:`, a journal file under
 results/ by default, or a database URL), so a killed worker loses only the trial it was running.
