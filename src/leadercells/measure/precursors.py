@@ -320,14 +320,6 @@ def _job(job):
 def precursors_files(paths: list, names: list, cfg: dict, processes: int = 1) -> pd.DataFrame:
     """Every sample of every run file, in the order of ``paths`` (the same for any
     ``processes``): one table."""
-    if len(paths) != len(names):
-        raise ValueError(f"{len(paths)} run files but {len(names)} names")
-    jobs = [(str(p), n, cfg) for p, n in zip(paths, names)]
-    if processes > 1 and len(jobs) > 1:
-        import multiprocessing as mp
+    from .events.files import map_run_files
 
-        with mp.get_context("fork").Pool(min(processes, len(jobs))) as pool:
-            parts = pool.map(_job, jobs, chunksize=1)
-    else:
-        parts = [_job(j) for j in jobs]
-    return pd.concat(parts, ignore_index=True)
+    return pd.concat(map_run_files(_job, paths, names, cfg, processes), ignore_index=True)
