@@ -10,15 +10,15 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 import leadercells
-from leadercells.experiments import expand_experiments
-from leadercells.numerics import validate_numerics
-from leadercells.parameter_sets import validate_parameter_sets
-from leadercells.robustness import validate_robustness
-from leadercells.search.calibration import validate_calibration
-from leadercells.search.sensitivity import validate_sensitivity
-from leadercells.seeds import validate_seed_ranges
-from leadercells.validation import validate_experiments
-from leadercells.variants import validate_variants
+from leadercells.planning.experiments import expand_experiments
+from leadercells.studies.numerics import validate_numerics
+from leadercells.config.parameter_sets import validate_parameter_sets
+from leadercells.studies.robustness.study import validate_robustness
+from leadercells.studies.calibration.study import validate_calibration
+from leadercells.studies.sensitivity import validate_sensitivity
+from leadercells.planning.seeds import validate_seed_ranges
+from leadercells.planning.validation import validate_experiments
+from leadercells.studies.variants import validate_variants
 
 min_version("9.0")
 
@@ -27,11 +27,11 @@ configfile: "config/config.yaml"
 
 
 # Structure and types first, by the schema alone (stops on an unknown experiment key before any
-# job), then what only the package knows (leadercells.validation): parameter names
-# (leadercells.params.MODEL_KEYS), per-substrate types, substrates, hours, file-name levels.
+# job), then what only the package knows (leadercells.planning.validation): parameter names
+# (leadercells.config.params.MODEL_KEYS), per-substrate types, substrates, hours, file-name levels.
 validate(config, "workflow/schemas/config.schema.yaml")
 try:
-    validate_seed_ranges(config)  # verdict seeds held out from every search (leadercells.seeds)
+    validate_seed_ranges(config)  # verdict seeds held out from every search (leadercells.planning.seeds)
     validate_parameter_sets(config)
     validate_experiments(config)
     validate_variants(config)  # the variant study (snakemake --cores 2 variants)

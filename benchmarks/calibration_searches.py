@@ -25,7 +25,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from leadercells.search import calibration as cal
+from leadercells.studies.calibration import study as cal
 
 
 def plan_config(config: dict, plan: str, trials: int, out: Path) -> dict:

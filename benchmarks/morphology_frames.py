@@ -28,7 +28,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import leadercells as lc  # noqa: E402
-from leadercells.experiments import snapshot_times  # noqa: E402
+from leadercells.planning.experiments import snapshot_times  # noqa: E402
 from leadercells.measure.morphology import MORPHOLOGY, morphology_of_run  # noqa: E402
 from leadercells.measure.observables import frame  # noqa: E402
 

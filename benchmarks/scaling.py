@@ -25,7 +25,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 import leadercells as lc  # noqa: E402
-from leadercells.numerics.cost import step_cost  # noqa: E402
+from leadercells.studies.numerics.cost import step_cost  # noqa: E402
 
 CONFIG = lc.load_config(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                      "config", "config.yaml"))

@@ -6,7 +6,7 @@ Each size is a Table 1 disc of the 33 kPa substrate scaled to N cells at the sam
 repeat runs `steps` steps of the real loop (default settings of config/config.yaml) from a fresh
 seeding; the loop's own per-part clocks (attrs cost_<part>_s) give ms per step. Printed: the
 median over repeats of each part and of the total, on one core (set OMP/BLAS threads to 1).
-The measurement is leadercells.numerics.cost (the workflow's rule numerics_step_cost calls it too).
+The measurement is leadercells.studies.numerics.cost (the workflow's rule numerics_step_cost calls it too).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
 import leadercells as lc  # noqa: E402
-from leadercells.numerics.cost import step_cost_report  # noqa: E402
+from leadercells.studies.numerics.cost import step_cost_report  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

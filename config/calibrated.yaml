@@ -1,4 +1,4 @@
-# The calibrated parameter set (leadercells.search.calibration; docs/reproduction.md).
+# The calibrated parameter set (leadercells.studies.calibration.study; docs/reproduction.md).
 # Trial 59 of study 'calibration': the best of the race's last level (3 candidates on 24 new seeds 10003-10026, ranked by claims held, then summed margins).
 # search: 5 of 10 claim margins held, loss 5.141, log distance 1.43 on seeds 10000-10002 (search range).
 # race: 6 held, loss 15.31 on seeds 10003-10026; held by Table 2 and given up: claim5_flat.

@@ -148,7 +148,7 @@ variants:
     area_range: [1.3, 3.5]     # A(16 h)/A(0) on every substrate
     alpha: 0.05
 
-# Seeds (leadercells.seeds): inclusive ranges. Verdicts (the claims table reads the experiments:
+# Seeds (leadercells.planning.seeds): inclusive ranges. Verdicts (the claims table reads the experiments:
 # blocks above, seeds 0 .. seeds-1; the robustness study below draws from verdict.robustness) are
 # made on seeds that no search uses: the variant study, the sensitivity screen and the calibration
 # draw theirs from `search`, and the ranges must not overlap (checked before any job).
@@ -189,7 +189,7 @@ leaders:
   reliability_bins: 10
   boosting: {max_iter: 100, learning_rate: 0.1, max_leaf_nodes: 15, min_samples_leaf: 50}
 
-# Named parameter sets (leadercells.parameter_sets): alternative Table 2 columns, for every
+# Named parameter sets (leadercells.config.parameter_sets): alternative Table 2 columns, for every
 # substrate or per substrate, standing where the substrate block's values stand. parent: the ref
 # 12 column of Table 2, the model this paper's model extends (docs/reproduction.md).
 parameter_sets:
@@ -352,7 +352,7 @@ numerics:
     power: 0.8
     effect_sd: 1.0             # the difference, in run-to-run sd, every test must be able to see
   order_fit: {min_ratio: 4, max_dt: 1/24}    # dt range of the observed-order fits (x smallest dt, h)
-  step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # leadercells.numerics.cost (benchmarks/step_cost.py)
+  step_cost: {sizes: [400, 1000, 3000], repeats: 3, steps: 30}   # leadercells.studies.numerics.cost (benchmarks/step_cost.py)
 
 # The supplementary videos (results/videos/<name>.mp4), each one run of the substrates experiment
 # (seed: default its first seed); quantity: a field of leadercells.measure.fields.field_frame.

@@ -8,7 +8,7 @@
 # "experiment (paper)"; while a panel has none, it says "no experimental values transcribed
 # (config/reference.yaml)" and prints the paper's qualitative claim instead.
 #
-# Read with yaml.safe_load and validated by leadercells.figures.reference.load_reference: every leaf
+# Read with yaml.safe_load and validated by leadercells.measure.reference.load_reference: every leaf
 # is a number or null (n_cells a whole number; sd and Table 1 values >= 0); unknown keys are errors.
 # Units: um, h.
 

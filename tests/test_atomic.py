@@ -1,4 +1,4 @@
-"""The one atomic writer (leadercells.io.atomic): every output whole or not at all."""
+"""The one atomic writer (leadercells.core.io.atomic): every output whole or not at all."""
 
 import os
 import signal
@@ -9,7 +9,7 @@ import time
 import pandas as pd
 import pytest
 
-from leadercells import io
+from leadercells.core import io
 
 
 def listing(folder):
@@ -59,7 +59,7 @@ def test_sigterm_during_a_write_leaves_no_file_and_no_temporary(tmp_path):
     out = tmp_path / "run.nc"
     out.write_text("old")
     ready = tmp_path / "ready"
-    code = (f"from leadercells import io\nimport time, pathlib\n"
+    code = (f"from leadercells.core import io\nimport time, pathlib\n"
             f"with io.atomic({str(out)!r}) as tmp:\n"
             f"    open(tmp, 'w').write('half')\n"
             f"    pathlib.Path({str(ready)!r}).touch()\n"

@@ -1,4 +1,4 @@
-"""The calibration study (leadercells.search.calibration) on cheap objectives: the optimiser finds
+"""The calibration study (leadercells.studies.calibration.study) on cheap objectives: the optimiser finds
 a known constrained optimum, a study killed midway and resumed ends as one run straight through,
 a stored study of another config is refused, a bad block is refused with the key named, and the
 best trial becomes a config overlay the default pipeline accepts."""
@@ -12,10 +12,10 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.experiments import experiment_runs
-from leadercells.validation import validate_experiments
-from leadercells.params import resolve_params
-from leadercells.search import calibration as cal
+from leadercells.planning.experiments import experiment_runs
+from leadercells.planning.validation import validate_experiments
+from leadercells.config.params import resolve_params
+from leadercells.studies.calibration import study as cal
 
 from conftest import CONFIG
 
@@ -252,8 +252,8 @@ def test_the_shipped_calibrated_overlay_is_a_valid_config_of_calibrated_values()
     import jsonschema
 
     from test_workflow import _merge
-    from leadercells.seeds import validate_seed_ranges
-    from leadercells.validation import validate_experiments as validate_all
+    from leadercells.planning.seeds import validate_seed_ranges
+    from leadercells.planning.validation import validate_experiments as validate_all
 
     base = yaml.safe_load(CONFIG.read_text())
     overlay = yaml.safe_load((CONFIG.parent / "calibrated.yaml").read_text())
@@ -276,7 +276,7 @@ def test_the_shipped_calibrated_overlay_is_a_valid_config_of_calibrated_values()
 
 
 def test_conflicts_count_the_trials_that_hold_both_claims():
-    from leadercells.search.conflicts import conflicts
+    from leadercells.studies.calibration.conflicts import conflicts
 
     t = pd.DataFrame({"trial": [0, 1, 2], "state": "COMPLETE", "loss": [3.0, 1.0, 2.0],
                       "margin_claim1_top": [0.5, 0.5, -1], "margin_claim1_similar": [0.1, -0.1, 1],

@@ -4,9 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from leadercells.measure import claims as C
-from leadercells.measure import stats
-from leadercells.variant_scores import sanity, variant_scores
+from leadercells.claims import verdicts as C
+from leadercells import stats
+from leadercells.claims.variant_scores import sanity, variant_scores
 
 SUBS = C.SUBSTRATES
 
@@ -137,7 +137,7 @@ def test_no_verdict_from_nothing():
 
 @pytest.mark.parametrize("block", [None, "seed"])
 def test_claims_and_stats_csv_agree_on_every_shared_p_value(block):
-    """The claims read the rows of measure.stats: every p of evidence.csv taken from a test that
+    """The claims read the rows of leadercells.stats: every p of evidence.csv taken from a test that
     stats.csv also holds is the same number, for independent runs and for common random numbers
     (blocked by seed)."""
     subs = substrates_table({"leader_pct_border": {"9.4kPa": 4.0, "21kPa": 9.0, "33kPa": 5.0},

@@ -2,7 +2,7 @@
 
 import pytest
 
-from leadercells.config_checks import check_keys, describe
+from leadercells.config.checks import check_keys, describe
 from leadercells.errors import ConfigError
 
 

@@ -508,7 +508,7 @@ def test_matched_controls_share_the_events_curvature_radius_and_density():
 
 
 def test_each_run_and_the_bootstrap_draw_from_their_own_streams():
-    from leadercells.measure.stats import bootstrap_rng
+    from leadercells.stats import bootstrap_rng
 
     first = {("boot", s): tuple(bootstrap_rng(0, s).integers(0, 2**32, 4)) for s in ("9.4kPa", "r0")}
     for name in ("r0", "r1", "9.4kPa"):

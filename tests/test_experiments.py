@@ -1,4 +1,4 @@
-"""leadercells.experiments: fanning experiment blocks out into runs, and rejecting bad blocks."""
+"""leadercells.planning.experiments: fanning experiment blocks out into runs, and rejecting bad blocks."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from leadercells import ConfigError, load_config, resolve_params
-from leadercells.experiments import (
+from leadercells.planning.experiments import (
     expand_experiments,
     experiment_runs,
     find_run,
@@ -25,7 +25,7 @@ from leadercells.experiments import (
     snapshot_times,
     stats_block,
 )
-from leadercells.validation import validate_experiments  # noqa: E402
+from leadercells.planning.validation import validate_experiments  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -252,7 +252,7 @@ def test_no_experiments(config):
 # --- the config's documentation and schema keep up with the parameters -------------------------
 
 def test_schema_and_readme_cover_every_parameter():
-    from leadercells.params import MODEL_KEYS, SUBSTRATE_KEYS
+    from leadercells.config.params import MODEL_KEYS, SUBSTRATE_KEYS
 
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     defs = schema["$defs"]
@@ -351,8 +351,10 @@ def test_bad_morphology_analysis_key_is_named(config):
 
 def test_scheme_names_are_written_once():
     """The schema, the parameter choices, the numerics study and the figures' colours all list
-    the integrators of leadercells.integrators.SCHEMES."""
-    from leadercells import integrators, numerics, params
+    the integrators of leadercells.core.integrators.SCHEMES."""
+    from leadercells.config import params
+    from leadercells.core import integrators
+    from leadercells.studies import numerics
     from leadercells.figures import numerics as fig
 
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())

@@ -21,7 +21,7 @@ from PIL import Image
 
 from leadercells.figures import boxplot, fig1, fig2, fig3, fig4
 from leadercells.measure import TABLE1_COLUMNS, neighbour_stats, table1
-from leadercells.figures.reference import (ReferenceValueError, default_reference,
+from leadercells.measure.reference import (ReferenceValueError, default_reference,
                                            load_reference, validate_reference)
 
 from conftest import hex_disc
@@ -53,7 +53,7 @@ def make_summary(experiment, group, levels, n_seeds=3, seed=0):
 
 
 def make_stats(summary, group, nan_anova_for=()):
-    """A stats table in the measure.stats layout (values need not be right, only well formed)."""
+    """A stats table in the leadercells.stats layout (values need not be right, only well formed)."""
     levels = list(dict.fromkeys(summary[group]))
     pairs = list(itertools.combinations(levels, 2))
     rows = []

@@ -6,8 +6,8 @@ dv/dt = -c v + R(x, v), dx/dt = v (integrators.py). Units: um, h.
 import numpy as np
 import pytest
 
-from leadercells import integrators
-from leadercells.numerics.stability import stability_bound
+from leadercells.core import integrators
+from leadercells.studies.numerics.stability import stability_bound
 
 C = np.array([0.0, 1e-9, 0.7, 21.3, 121.3])      # 1/h: no friction, tiny, slow, alpha, alpha + 2 beta
 X0 = np.array([[0.0, 0.0], [1.0, -2.0], [3.0, 4.0], [-5.0, 0.5], [10.0, 10.0]])    # um

@@ -1,4 +1,4 @@
-"""The leader prediction study (leadercells.leaders, measure.prediction): the metrics against
+"""The leader prediction study (leadercells.studies.leaders.study, studies.leaders.prediction): the metrics against
 sklearn, a planted rule recovered, shuffled labels scored at chance, the config checked."""
 
 import numpy as np
@@ -6,11 +6,11 @@ import pandas as pd
 import pytest
 from sklearn.metrics import average_precision_score, roc_auc_score
 
-from leadercells.leaders import DEFAULTS, MODELS, leader_settings, study_cell
-from leadercells.measure.precursors import FEATURES, label_column
-from leadercells.measure.prediction import (pair_counts, pooled_auc, run_weights, score_summary,
+from leadercells.studies.leaders.study import DEFAULTS, MODELS, leader_settings, study_cell
+from leadercells.studies.leaders.precursors import FEATURES, label_column
+from leadercells.studies.leaders.prediction import (pair_counts, pooled_auc, run_weights, score_summary,
                                             weighted_ap)
-from leadercells.params import ConfigError
+from leadercells.config.params import ConfigError
 
 SETTINGS = {**DEFAULTS, "horizons_min": [120.0], "bootstrap": 400,
             "boosting": {**DEFAULTS["boosting"], "max_iter": 30}}
@@ -122,7 +122,7 @@ def test_shipped_leaders_block_schema_and_readme_agree():
 
     import yaml
 
-    from leadercells.leaders import LEADER_KEYS
+    from leadercells.studies.leaders.study import LEADER_KEYS
 
     root = Path(__file__).resolve().parents[1]
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())

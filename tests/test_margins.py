@@ -1,4 +1,4 @@
-"""The claims margins, constraints and distance of leadercells.search.margins on hand-built
+"""The claims margins, constraints and distance of leadercells.claims.margins on hand-built
 summary tables, against values computed by hand."""
 
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from leadercells.search import margins as mg
+from leadercells.claims import margins as mg
 
 
 def subs_table(values: dict, column="leader_pct_border") -> pd.DataFrame:

@@ -1,4 +1,4 @@
-"""The numerics study (leadercells.numerics): its pure functions on hand-built inputs, the plan
+"""The numerics study (leadercells.studies.numerics): its pure functions on hand-built inputs, the plan
 from a config block, and one small real check that the pathwise error falls with dt."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 import leadercells as lc
-from leadercells import numerics as nm
+from leadercells.studies import numerics as nm
 from leadercells.model.noise import coarse_noise
 
 from conftest import CONFIG
@@ -133,7 +133,7 @@ def test_velocity_operator_is_the_simulators_split_and_has_the_known_modes():
 
 
 def test_step_cost_scales_the_disc_and_reports_every_part_of_the_loop():
-    from leadercells.numerics.cost import scaled, step_cost_report
+    from leadercells.studies.numerics.cost import scaled, step_cost_report
     p = lc.resolve_params(CONFIG, "33kPa")
     assert scaled(p.n_cells, "33kPa", CONFIG)["diameter"] == pytest.approx(p.diameter)
     assert scaled(4 * p.n_cells, "33kPa", CONFIG, dt=0.01) == {

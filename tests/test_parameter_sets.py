@@ -1,4 +1,4 @@
-"""Named parameter sets (leadercells.parameter_sets) and the parent model as a variant choice."""
+"""Named parameter sets (leadercells.config.parameter_sets) and the parent model as a variant choice."""
 
 import copy
 
@@ -6,10 +6,11 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.experiments import experiment_runs, variant_experiment
-from leadercells.parameter_sets import parameter_set, validate_parameter_sets
-from leadercells.params import resolve_params
-from leadercells.variants import validate_variants
+from leadercells.planning.experiments import experiment_runs
+from leadercells.studies.variants import variant_experiment
+from leadercells.config.parameter_sets import parameter_set, validate_parameter_sets
+from leadercells.config.params import resolve_params
+from leadercells.studies.variants import validate_variants
 
 from conftest import CONFIG
 

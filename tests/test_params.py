@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 import leadercells as lc
-from leadercells.params import default_config, load_config, parse_number, parse_set
+from leadercells.config.params import default_config, load_config, parse_number, parse_set
 
 from conftest import CONFIG
 

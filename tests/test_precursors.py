@@ -1,4 +1,4 @@
-"""The leader precursors (measure.precursors): known answers on hand-built arrays and sheets, and
+"""The leader precursors (studies.leaders.precursors): known answers on hand-built arrays and sheets, and
 that no feature of a sample reads a frame after the sample's."""
 
 import numpy as np
@@ -7,11 +7,11 @@ import pytest
 
 import leadercells as lc
 from leadercells.measure.events import leader_onsets, run_arrays
-from leadercells.measure.precursors import (FEATURES, ancestor_columns, backward_velocity,
+from leadercells.studies.leaders.precursors import (FEATURES, ancestor_columns, backward_velocity,
                                             disc_field_means, earlier, future_any, label_column,
                                             lineage_any, loop_spacing, normal_angle,
                                             run_precursors, stretch_starts, time_on_border)
-from leadercells.params import Params
+from leadercells.config.params import Params
 
 CFG = {"horizons_min": [30, 60, 120], "history": 1.0, "radius": 100.0, "map_grid": 10.0,
        "piv_interval": 1 / 6, "piv_grid": 16.0, "behind_width": 40.0, "behind_depth": 80.0,

@@ -1,4 +1,4 @@
-"""The race (leadercells.search.racing) on a planted problem: a candidate that leads the search
+"""The race (leadercells.studies.calibration.racing) on a planted problem: a candidate that leads the search
 on three lucky seeds and one that truly holds more claims; only the race's new seeds tell them
 apart. Also: the claims a winner gives up against Table 2 are named, the race resumes from its
 journal without re-running a run, and its seeds are new seeds of the search range."""
@@ -11,8 +11,8 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.search import calibration as cal
-from leadercells.search import racing
+from leadercells.studies.calibration import study as cal
+from leadercells.studies.calibration import racing
 
 from conftest import CONFIG
 

@@ -1,6 +1,6 @@
 """The simulator's step equals the plain vectorised reference step byte for byte.
 
-The reference (leadercells.numerics.reference) finds the neighbours and the border the obvious
+The reference (leadercells.studies.numerics.reference) finds the neighbours and the border the obvious
 way: a fresh k-d tree of the pairs within r_cut every step, one sort for the nearest cell per
 sector, np.unique for the symmetric union, the full triangulation for the border. The
 simulator's search takes every shortcut (the Verlet list kept through divisions, the k-d
@@ -14,8 +14,8 @@ import pytest
 import leadercells as lc
 from leadercells.model.noise import rng_streams
 from leadercells.model.seeding import seed_monolayer
-from leadercells.numerics.reference import plain_neighbours, reference_step
-from leadercells.step import Caches, StepNoise, step
+from leadercells.studies.numerics.reference import plain_neighbours, reference_step
+from leadercells.core.step import Caches, StepNoise, step
 from leadercells.model.neighbours import neighbour_search, sector_frame_vectors
 
 

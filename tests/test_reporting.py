@@ -84,7 +84,7 @@ def test_matched_controls_table_reads_events_csv():
 
 
 def _robustness_rows():
-    from leadercells.measure.robustness import ROBUSTNESS_COLUMNS
+    from leadercells.studies.robustness.analysis import ROBUSTNESS_COLUMNS
 
     rows = []
     for claim, (v, share, vs, ss, settled, need) in {

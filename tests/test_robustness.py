@@ -11,14 +11,14 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.experiments import experiment_runs, stats_block
-from leadercells.measure import claims as C
-from leadercells.measure import robustness as R
-from leadercells.measure import stats
+from leadercells.planning.experiments import experiment_runs, stats_block
+from leadercells.claims import verdicts as C
+from leadercells.studies.robustness import analysis as R
+from leadercells import stats
 from leadercells.measure.seeding_stats import seeding_runs, table1, table1_from_seeding
-from leadercells.robustness import (grid_subset, robustness_blocks, robustness_experiments,
+from leadercells.studies.robustness.study import (grid_subset, robustness_blocks, robustness_experiments,
                                     study_notes, validate_robustness)
-from leadercells.seeds import study_seeds, validate_seed_ranges
+from leadercells.planning.seeds import study_seeds, validate_seed_ranges
 
 from conftest import CONFIG
 
@@ -313,7 +313,7 @@ def test_a_config_without_the_claims_experiments_has_an_empty_study(config):
 
 
 def test_an_overlay_study_runs_the_same_copies_with_the_overlays_values(tmp_path, monkeypatch):
-    from leadercells.robustness import robustness_studies
+    from leadercells.studies.robustness.study import robustness_studies
 
     _yaml = yaml
     cfg = _yaml.safe_load(CONFIG.read_text())

@@ -1,4 +1,4 @@
-"""Runs evaluated in process (leadercells.search.evaluate): a row is a function of its task alone,
+"""Runs evaluated in process (leadercells.studies.search.evaluate): a row is a function of its task alone,
 whether run here or in a pool, and equals what the workflow's run file and summary give."""
 
 import copy
@@ -8,8 +8,9 @@ import pytest
 import yaml
 
 import leadercells as lc
-from leadercells.experiments import snapshot_times
-from leadercells.search.evaluate import Task, measure_summary, run_task, run_tasks
+from leadercells.planning.experiments import snapshot_times
+from leadercells.measure.summary import measure_summary
+from leadercells.studies.search.evaluate import Task, run_task, run_tasks
 
 from conftest import CONFIG
 

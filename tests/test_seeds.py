@@ -1,4 +1,4 @@
-"""Held-out seeds (leadercells.seeds): the verdict and search ranges, refused overlaps, and the
+"""Held-out seeds (leadercells.planning.seeds): the verdict and search ranges, refused overlaps, and the
 seeds each study draws."""
 
 import copy
@@ -7,10 +7,11 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.experiments import experiment_runs, variant_experiment
-from leadercells.seeds import (block_seeds, check_held_out, search_range, study_seeds,
+from leadercells.planning.experiments import experiment_runs
+from leadercells.studies.variants import variant_experiment
+from leadercells.planning.seeds import (block_seeds, check_held_out, search_range, study_seeds,
                                validate_seed_ranges, verdict_ranges)
-from leadercells.variants import validate_variants
+from leadercells.studies.variants import validate_variants
 
 from conftest import CONFIG
 

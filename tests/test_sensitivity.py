@@ -1,4 +1,4 @@
-"""The Morris screen (leadercells.search.sensitivity): it ranks the parameters of cheap analytic
+"""The Morris screen (leadercells.studies.sensitivity): it ranks the parameters of cheap analytic
 functions correctly, the design -> chunks -> indices wiring is exact, and a bad block is refused
 with the key named."""
 
@@ -11,8 +11,9 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.search import evaluate, sensitivity
-from leadercells.search.space import dimensions
+from leadercells.studies import sensitivity
+from leadercells.studies.search import evaluate
+from leadercells.studies.search.space import dimensions
 
 from conftest import CONFIG
 

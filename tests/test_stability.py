@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import leadercells as lc
-from leadercells.numerics import stiffest_rate
-from leadercells.state import State
+from leadercells.studies.numerics import stiffest_rate
+from leadercells.model.state import State
 
 from conftest import CONFIG, hex_patch, quiet_overrides, state_at
 

@@ -1,4 +1,4 @@
-"""Tests of leadercells.measure.stats: ANOVA F and p by hand, Bonferroni, degenerate inputs."""
+"""Tests of leadercells.stats: ANOVA F and p by hand, Bonferroni, degenerate inputs."""
 
 import itertools
 import math
@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
-from leadercells.measure.stats import COLUMNS, anova_bonferroni, stats_table
+from leadercells.stats import COLUMNS, anova_bonferroni, stats_table
 
 GROUPS = {"9.4kPa": [3.0, 4.5, 5.0, 4.0, 3.5, 4.2],
           "21kPa": [6.0, 7.5, 6.8, 7.1, 5.9, 6.6],
@@ -135,7 +135,7 @@ def test_stats_table_concatenates_measurements():
 
 # --- blocked by seed (common random numbers) and the smallest detectable differences -------------
 
-from leadercells.measure import stats as st  # noqa: E402
+from leadercells import stats as st  # noqa: E402
 
 SEED_EFFECT = np.array([0.0, 3.0, -2.0, 5.0, 1.0, -4.0])          # shared by every level
 

@@ -8,8 +8,8 @@ import numpy as np
 import leadercells as lc
 from leadercells.model.noise import rng_streams
 from leadercells.model.seeding import seed_monolayer
-from leadercells.params import resolve_params
-from leadercells.step import Caches, StepNoise, step
+from leadercells.config.params import resolve_params
+from leadercells.core.step import Caches, StepNoise, step
 
 from conftest import CONFIG
 

@@ -1,4 +1,4 @@
-"""The time-step check (leadercells.numerics.timestep): its verdicts on hand-built ensembles whose
+"""The time-step check (leadercells.studies.numerics.timestep): its verdicts on hand-built ensembles whose
 answer is known, and its config checks."""
 
 import copy
@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 import leadercells as lc
-from leadercells.numerics.timestep import (OBSERVABLES, REFERENCE, cheapest_passing,
+from leadercells.studies.numerics.timestep import (OBSERVABLES, REFERENCE, cheapest_passing,
                                            timestep_plan, timestep_verdicts)
 
 from conftest import CONFIG
@@ -74,7 +74,7 @@ def test_bad_blocks_are_refused_with_the_key_named(change, key):
 
 
 def test_the_shipped_block_plans_independent_streams_per_setting():
-    from leadercells.numerics.timestep import setting_stream
+    from leadercells.studies.numerics.timestep import setting_stream
     plan = timestep_plan(lc.load_config(CONFIG))
     assert plan is not None and REFERENCE in plan.settings
     assert len({setting_stream(s) for s in plan.settings}) == len(plan.settings)

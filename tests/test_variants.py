@@ -5,8 +5,9 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
-from leadercells.experiments import experiment_runs, find_run, run_meta, variant_experiment
-from leadercells.variants import validate_variants, variant_experiments
+from leadercells.planning.experiments import experiment_runs, find_run, run_meta
+from leadercells.studies.variants import variant_experiment
+from leadercells.studies.variants import validate_variants, variant_experiments
 
 from conftest import CONFIG
 

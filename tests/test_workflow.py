@@ -23,7 +23,7 @@ if not callable(getattr(leadercells, "simulate", None)):
     pytest.skip("leadercells.simulate (the simulator API of docs/api.md) is not there yet",
                 allow_module_level=True)
 
-from leadercells.experiments import expand_experiments, meta_columns  # noqa: E402
+from leadercells.planning.experiments import expand_experiments, meta_columns  # noqa: E402
 from leadercells.measure.morphology import MORPHOLOGY, TESTED  # noqa: E402
 from leadercells.measure.observables import MEASUREMENTS  # noqa: E402
 
@@ -186,7 +186,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
     assert len(runs) == 6 + 4 + 4
     for run in runs:
         path = work / run.path
-        ds = leadercells.io.read_dataset(path)
+        ds = leadercells.core.io.read_dataset(path)
         assert {"x", "y", "vx", "vy", "border", "leader"} <= set(ds.data_vars), run.name
         assert ds.attrs["substrate"] == run.substrate and int(ds.attrs["seed"]) == run.seed
         assert int(ds.attrs["stream"]) == run.stream          # each grid point its own streams
@@ -271,8 +271,8 @@ def test_tiny_workflow_end_to_end(tmp_path):
     assert len(regions) == 6 and regions["n_frames"].min() >= 1
 
     # the claims: both readings, every claim, the CRN sweep (fcable) read with its blocked stats
-    from leadercells.measure.claims import CLAIM_COLUMNS, EVIDENCE_COLUMNS
-    from leadercells.measure.robustness import SIX_SEED_COLUMNS
+    from leadercells.claims.verdicts import CLAIM_COLUMNS, EVIDENCE_COLUMNS
+    from leadercells.studies.robustness.analysis import SIX_SEED_COLUMNS
     claims = pd.read_csv(work / "results" / "reproduction" / "claims.csv")
     evidence = pd.read_csv(work / "results" / "reproduction" / "evidence.csv", keep_default_na=False,
                            na_values=[""])
@@ -305,7 +305,7 @@ def test_truncated_run_file_fails_the_summary_with_one_line_naming_it(tmp_path):
     work = workdir(tmp_path, cfg)
     (run,) = expand_experiments(cfg)
     ds = leadercells.simulate(run.substrate, run.seed, hours=0.1, config=cfg, record=[0.0, 0.1])
-    path = leadercells.io.write_dataset(ds, work / run.path)
+    path = leadercells.core.io.write_dataset(ds, work / run.path)
     whole = path.read_bytes()
     path.write_bytes(whole[: len(whole) // 2])
     result = snakemake(work, "--cores", "1", "results/tiny/summary.csv")

@@ -8,11 +8,12 @@
 measurements with `leadercells.measure`.
 """
 
-__version__ = "0.1.0"
-
-from .errors import ConfigError, NumericalInstability, RunFileError  # noqa: E402
-from .params import Params, load_config, parse_set, resolve_params  # noqa: E402
-from .simulate import simulate  # noqa: E402
+from leadercells.version import __version__
+from leadercells.errors import ConfigError, NumericalInstability, RunFileError  # noqa: E402
+from leadercells.config.params import Params, load_config, parse_set, resolve_params  # noqa: E402
+from leadercells.core.simulate import simulate  # noqa: E402
+# the studies' derived experiment blocks, registered with planning (leadercells.blocks)
+from leadercells import blocks  # noqa: E402,F401
 
 __all__ = ["ConfigError", "NumericalInstability", "Params", "RunFileError", "io", "load_config",
            "parse_set", "resolve_params", "simulate", "__version__"]
@@ -23,7 +24,7 @@ def __getattr__(name):
     if name == "io":
         import importlib
 
-        return importlib.import_module(".io", __name__)
+        return importlib.import_module(".core.io", __name__)
     raise AttributeError(f"module 'leadercells' has no attribute {name!r}")
 
 

@@ -8,7 +8,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .params import ConfigError, load_config, parse_number, parse_set, resolve_params
+from leadercells.config.params import ConfigError, load_config, parse_number, parse_set, resolve_params
 
 EPILOG = """\
 Every run file carries, as its attribute `command`, the one command line that reproduces it
@@ -16,7 +16,7 @@ byte for byte (add --out); the command prints it too. A run of a workflow experi
 made by experiment, grid point and seed (--experiment, --point, --seed; --substrate if the
 experiment has several), which reads the experiment from --config (default: config/config.yaml
 of the current directory) and finds the run's random stream itself: the CRC-32 of its grid point
-written key=level,... (leadercells.experiments.run_stream), or 0 under common_random_numbers.
+written key=level,... (leadercells.planning.experiments.run_stream), or 0 under common_random_numbers.
 """
 
 
@@ -64,7 +64,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _record(text: str, cfg: dict, hours: float):
-    from .experiments import snapshot_times
+    from leadercells.planning.experiments import snapshot_times
 
     if text == "full":
         return "full"
@@ -75,9 +75,8 @@ def _record(text: str, cfg: dict, hours: float):
 
 def _experiment_call(args) -> dict:
     """simulate() arguments of the run of --experiment at --point and --seed."""
-    from .command import experiment_run
-    from .experiments import record_frames
-    from .validation import validate_experiments
+    from leadercells.planning.experiments import experiment_run, record_frames
+    from leadercells.planning.validation import validate_experiments
 
     given = [f for f, v in (("--hours", args.hours), ("--record", args.record),
                             ("--stream", args.stream), ("--set", args.overrides)) if v]
@@ -109,9 +108,9 @@ def _plain_call(args) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from . import io
-    from .command import run_file
-    from .simulate import NumericalInstability, simulate
+    from leadercells.core import io
+    from leadercells.core.command import run_file
+    from leadercells.core.simulate import NumericalInstability, simulate
 
     try:
         if args.seed < 0:

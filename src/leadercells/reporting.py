@@ -77,7 +77,7 @@ SIX_SEEDS_NOTE = "Six seeds give it:"
 
 def claims_markdown(table: pd.DataFrame) -> str:
     """The claims table (results/reproduction/claims.csv): both readings, short. With the shares
-    of the last robustness run (``measure.robustness.six_seed_columns``), a column of how often six
+    of the last robustness run (``studies.robustness.analysis.six_seed_columns``), a column of how often six
     seeds give each verdict (as worded / strict) and a line naming that run."""
     six = "six_seeds" in table and table["six_seeds"].notna().any()
     head = "| claim | as worded | p | strict | p | unmatched controls |"
@@ -264,7 +264,7 @@ def heldout_margins(tables: Mapping[str, pd.DataFrame], margins: Mapping[str, Ma
     """The calibration's claim margins (config `calibration.loss.margins`, scene -> table) on a
     study's tables: part, estimate (pooled sd) and its one-sided 1 - alpha bound (the similar and
     flat parts: equivalence within +-tolerance sd, TOST), held where the bound > 0."""
-    from .search.margins import margin
+    from leadercells.claims.margins import margin
 
     rows = []
     for name, spec in margins.items():

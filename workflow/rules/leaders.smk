@@ -1,10 +1,10 @@
-# The leader prediction study (leadercells.leaders; docs/events.md, "What makes a leader"): every
+# The leader prediction study (leadercells.studies.leaders.study; docs/events.md, "What makes a leader"): every
 # border cell at every recorded frame of the substrates experiment's runs, its precursors and
 # whether it becomes a leader within each horizon; models scored on held-out runs. Not part of the
 # default run: `snakemake --cores 2 leaders` (default runs), `snakemake --cores 2
 # leaders_robustness` (the robustness study's held-out substrate runs, seeds 1000-1023).
-from leadercells.leaders import leader_settings, precursor_settings
-from leadercells.robustness import CLAIM_EXPERIMENTS, robustness_experiment
+from leadercells.studies.leaders.study import leader_settings, precursor_settings
+from leadercells.studies.robustness.study import CLAIM_EXPERIMENTS, robustness_experiment
 
 LEADERS_SETS = {}  # folder under results/ -> the experiment whose runs it reads
 if "substrates" in EXPERIMENTS:
@@ -23,7 +23,7 @@ if LEADERS_SETS:
 
     rule leader_features:
         """The precursors and onset labels of every border cell at every frame of every run
-        (measure.precursors), computed once per run."""
+        (studies.leaders.precursors), computed once per run."""
         input:
             runs=lambda wc: [run.path for run in experiment_runs(config, LEADERS_SETS[wc.folder])],
         output:

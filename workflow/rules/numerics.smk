@@ -1,11 +1,11 @@
 # The numerics study (docs/numerics.md), declared by the config's `numerics:` block and planned by
-# leadercells.numerics.study_plan: pathwise groups (one job per substrate x seed: every scheme x dt
+# leadercells.studies.numerics.study_plan: pathwise groups (one job per substrate x seed: every scheme x dt
 # of the ladder and every shortcut variant on one shared noise path), statistical jobs (one per
 # setting x group of seeds), the step-cost benchmark, then the tables and the two figures.
 import re
 
-from leadercells.numerics import job_fingerprint, study_plan
-from leadercells.numerics.timestep import timestep_plan
+from leadercells.studies.numerics import job_fingerprint, study_plan
+from leadercells.studies.numerics.timestep import timestep_plan
 
 NUMERICS = "numerics" in config
 NUMERICS_PLAN = study_plan(config) if NUMERICS else None
@@ -164,7 +164,7 @@ rule numerics_stability:
         "../scripts/numerics_figure.py"
 
 
-# The time-step check (leadercells.numerics.timestep, docs/numerics.md "Time step per experiment"):
+# The time-step check (leadercells.studies.numerics.timestep, docs/numerics.md "Time step per experiment"):
 # not part of the default run: snakemake --cores 2 timestep.
 TIMESTEP = timestep_plan(config) if NUMERICS else None
 TIMESTEP_JOBS = (

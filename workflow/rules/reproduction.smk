@@ -1,8 +1,8 @@
 # The claims table (docs/reproduction.md): the paper's claims 1-11, each read as worded and by the
 # project's stricter tests on the default pipeline's tables. Generated, never typed. Always
 # planned: a claim whose experiment is not in the config is "not testable" and says why.
-from leadercells.measure.robustness import last_robustness
-from leadercells.robustness import CLAIM_EXPERIMENTS as CLAIM_ROLES
+from leadercells.studies.robustness.analysis import last_robustness
+from leadercells.studies.robustness.study import CLAIM_EXPERIMENTS as CLAIM_ROLES
 
 # The last robustness run's shares (results/reproduction/robustness.csv, `snakemake --cores 2
 # robustness`), read when the workflow is planned: a parameter of the claims and docs_tables rules,

@@ -1,10 +1,10 @@
-# The robustness study (docs/reproduction.md; leadercells.robustness): the experiments the claims
+# The robustness study (docs/reproduction.md; leadercells.studies.robustness.study): the experiments the claims
 # read, copied from the experiments: blocks as robustness/<experiment> (their simulate and summary
 # jobs are the experiments' own rules), on the held-out seeds of seed_ranges.verdict.robustness;
 # the events of its substrate runs by the events rule's own script; every claim on all its seeds
 # and on every six-seed set. Not part of the default run: `snakemake --cores 2 robustness`.
 from leadercells.measure.events import event_config
-from leadercells.robustness import robustness_settings, robustness_studies, study_notes
+from leadercells.studies.robustness.study import robustness_settings, robustness_studies, study_notes
 
 ROBUSTNESS = robustness_settings(config)
 # robustness (Table 2's values) and robustness_<overlay> (robustness.overlays): the same rules,
@@ -54,7 +54,7 @@ if ROBUSTNESS and ROBUSTNESS_ROLES:
     rule robustness_claims:
         """Every claim on all the study's seeds, and on every set of set_size of them (disjoint and
         resampled): how often a set gives each verdict, whether each verdict is settled and the
-        seeds per condition that would settle it (measure.robustness.run_study)."""
+        seeds per condition that would settle it (studies.robustness.analysis.run_study)."""
         input:
             unpack(robustness_inputs),
         output:

@@ -1,7 +1,7 @@
 # The sensitivity screen (docs/reproduction.md, "Sensitivity"): Morris elementary effects of every
 # 16 h observable on each substrate over the config's sensitivity.ranges. Not part of the default
 # run: `snakemake --cores 2 sensitivity`. The runs are evaluated in process, a chunk of them per
-# job (leadercells.search.sensitivity.run_chunk), never written as run files.
+# job (leadercells.studies.sensitivity.run_chunk), never written as run files.
 SENSITIVITY = config.get("sensitivity") or {}
 SENSITIVITY_CHUNKS = range(int(SENSITIVITY.get("chunks", 1)))
 

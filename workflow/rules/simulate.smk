@@ -3,7 +3,7 @@
 # docs/workflow.md) is paid once per point instead of once per run. A rule's outputs are a fixed
 # list of patterns, so there is one simulate rule per seed tuple (the default experiments share
 # seeds 0-5; a study on other seeds gets its own rule); each is named simulate_<first>_<last>.
-from leadercells.experiments import point_runs, simulate_batches
+from leadercells.planning.experiments import point_runs, simulate_batches
 
 
 def _point_spec(wc):

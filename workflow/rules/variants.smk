@@ -5,7 +5,7 @@
 VARIANTS = variant_names(config)
 VARIANT_SCORE = {**SANITY_DEFAULTS, **(config.get("variants", {}).get("score") or {})}
 VARIANT_SUMMARIES = [f"results/{e}/summary.csv" for e in variant_experiments(config)]
-# the study's first seed (from the search range of seed_ranges:, leadercells.seeds)
+# the study's first seed (from the search range of seed_ranges:, leadercells.planning.seeds)
 VARIANT_FIRST_SEED = study_seeds(config, "variants").start if VARIANTS else None
 
 

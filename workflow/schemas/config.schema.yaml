@@ -3,8 +3,8 @@ title: leadercells workflow configuration
 description: >
   config/config.yaml (documented key by key in config/README.md). Units: um, h. The Snakefile
   checks the config against this schema before planning any job, then asks
-  leadercells.validation.validate_experiments for what a schema cannot see (parameter names
-  against leadercells.params.MODEL_KEYS, parameter types per substrate x grid combination).
+  leadercells.planning.validation.validate_experiments for what a schema cannot see (parameter names
+  against leadercells.config.params.MODEL_KEYS, parameter types per substrate x grid combination).
 type: object
 additionalProperties: false
 required: [substrates, analysis, experiments]
@@ -88,14 +88,14 @@ properties:
           seed: {type: integer, minimum: 0, description: "seed of the controls and the bootstrap"}
 
   experiments:
-    description: "Each block fans out over substrate x grid x seeds (leadercells.experiments)."
+    description: "Each block fans out over substrate x grid x seeds (leadercells.planning.experiments)."
     type: object
     minProperties: 1
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties: {$ref: "#/$defs/experiment"}
 
   variants:
-    description: "The variant study (docs/reproduction.md; leadercells.variants): each choice through each scene. Not part of the default run: snakemake --cores 2 variants."
+    description: "The variant study (docs/reproduction.md; leadercells.studies.variants): each choice through each scene. Not part of the default run: snakemake --cores 2 variants."
     type: object
     additionalProperties: false
     required: [seeds, hours, scenes, choices]
@@ -127,7 +127,7 @@ properties:
           type: [object, "null"]
           additionalProperties: {$ref: "#/$defs/level"}
       score:
-        description: "sanity limits of the scores (leadercells.variants.SANITY_DEFAULTS)"
+        description: "sanity limits of the scores (leadercells.claims.variant_scores.SANITY_DEFAULTS)"
         type: object
         additionalProperties: false
         properties:
@@ -139,7 +139,7 @@ properties:
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
 
   robustness:
-    description: "The robustness study (docs/reproduction.md; leadercells.robustness): the claims' experiments on many held-out seeds, and how often six of them give each verdict. Not part of the default run: snakemake --cores 2 robustness."
+    description: "The robustness study (docs/reproduction.md; leadercells.studies.robustness.study): the claims' experiments on many held-out seeds, and how often six of them give each verdict. Not part of the default run: snakemake --cores 2 robustness."
     type: object
     additionalProperties: false
     required: [seeds]
@@ -158,7 +158,7 @@ properties:
         additionalProperties: {type: string, minLength: 1}
 
   leaders:
-    description: "The leader prediction study (docs/events.md, What makes a leader; leadercells.leaders): which border cells become leaders, from what precedes them, scored on held-out runs. Not part of the default run: snakemake --cores 2 leaders (and leaders_robustness)."
+    description: "The leader prediction study (docs/events.md, What makes a leader; leadercells.studies.leaders.study): which border cells become leaders, from what precedes them, scored on held-out runs. Not part of the default run: snakemake --cores 2 leaders (and leaders_robustness)."
     type: object
     additionalProperties: false
     properties:
@@ -182,7 +182,7 @@ properties:
           min_samples_leaf: {type: integer, minimum: 1}
 
   seed_ranges:
-    description: "Inclusive seed ranges (leadercells.seeds): verdicts are made on the verdict ranges, searches draw from search; checked disjoint before any job."
+    description: "Inclusive seed ranges (leadercells.planning.seeds): verdicts are made on the verdict ranges, searches draw from search; checked disjoint before any job."
     type: object
     additionalProperties: false
     required: [verdict, search]
@@ -196,7 +196,7 @@ properties:
       search: {$ref: "#/$defs/seed_range"}
 
   parameter_sets:
-    description: "Named parameter sets (leadercells.parameter_sets): name -> parameter values for every substrate, and/or substrate -> values."
+    description: "Named parameter sets (leadercells.config.parameter_sets): name -> parameter values for every substrate, and/or substrate -> values."
     type: object
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties:
@@ -208,7 +208,7 @@ properties:
           - {type: object, additionalProperties: {$ref: "#/$defs/level"}}
 
   sensitivity:
-    description: "The sensitivity screen (leadercells.search.sensitivity): Morris elementary effects. Not part of the default run: snakemake --cores 2 sensitivity."
+    description: "The sensitivity screen (leadercells.studies.sensitivity): Morris elementary effects. Not part of the default run: snakemake --cores 2 sensitivity."
     type: object
     additionalProperties: false
     required: [substrates, seeds, hours, trajectories, ranges]
@@ -231,7 +231,7 @@ properties:
         additionalProperties: {$ref: "#/$defs/search_range"}
 
   calibration:
-    description: "The calibration (leadercells.search.calibration): an optuna study. Not part of the default run: snakemake --cores 2 calibrate."
+    description: "The calibration (leadercells.studies.calibration.study): an optuna study. Not part of the default run: snakemake --cores 2 calibrate."
     type: object
     additionalProperties: false
     required: [seeds, hours, trials, scenes, parameters, loss, constraints]
@@ -333,7 +333,7 @@ properties:
           area_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
 
   numerics:
-    description: "The numerics study (docs/numerics.md; leadercells.numerics.study_plan). Time steps in h: numbers or fractions 'a/b'."
+    description: "The numerics study (docs/numerics.md; leadercells.studies.numerics.study_plan). Time steps in h: numbers or fractions 'a/b'."
     type: object
     additionalProperties: false
     required: [pathwise, statistical]
@@ -397,7 +397,7 @@ properties:
                            piv_velocity, n_cells, n_detached, detached_pct, n_border, n_leaders]}
           significance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       timestep:
-        description: "The time-step check (leadercells.numerics.timestep; snakemake --cores 2 timestep): candidates against the reference on every summary observable."
+        description: "The time-step check (leadercells.studies.numerics.timestep; snakemake --cores 2 timestep): candidates against the reference on every summary observable."
         type: object
         additionalProperties: false
         required: [substrates, seeds, candidates]
@@ -524,7 +524,7 @@ $defs:
         type: boolean
         description: "default false: every grid point its own random streams; true: the same seed's runs share them at every level, and the statistics are blocked by seed"
       set:
-        description: Fixed parameter overrides for every run of the block (names from leadercells.params.MODEL_KEYS).
+        description: Fixed parameter overrides for every run of the block (names from leadercells.config.params.MODEL_KEYS).
         type: object
         additionalProperties: {$ref: "#/$defs/level"}
       grid:

@@ -2,9 +2,9 @@
 the race's winner) and moves.csv."""
 import pandas as pd
 
-from leadercells.search.calibration import (best_overlay, best_trial, moves, overlay_text,
+from leadercells.studies.calibration.study import (best_overlay, best_trial, moves, overlay_text,
                                             stage_studies, trials_table, with_race)
-from leadercells.search.conflicts import conflicts
+from leadercells.studies.calibration.conflicts import conflicts
 from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):

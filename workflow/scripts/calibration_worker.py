@@ -1,6 +1,6 @@
 """Rule calibration_worker: one optuna worker, trials into the shared storage until every stage's
-study holds its trials complete (leadercells.search.calibration.run_worker)."""
-from leadercells.search.calibration import run_worker, stage_studies
+study holds its trials complete (leadercells.studies.calibration.study.run_worker)."""
+from leadercells.studies.calibration.study import run_worker, stage_studies
 from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):

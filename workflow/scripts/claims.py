@@ -1,14 +1,14 @@
-"""Rule claims: the paper's claims 1-11 on the default pipeline's tables (measure.claims.evaluate)."""
+"""Rule claims: the paper's claims 1-11 on the default pipeline's tables (claims.verdicts.evaluate)."""
 import pandas as pd
 
-from leadercells.measure.claims import ClaimInputs, evaluate
-from leadercells.measure.robustness import six_seed_columns
-from leadercells.seeds import check_held_out
+from leadercells.claims.verdicts import ClaimInputs, evaluate
+from leadercells.studies.robustness.analysis import six_seed_columns
+from leadercells.planning.seeds import check_held_out
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     t = {k: pd.read_csv(v) for k, v in snakemake.input.items()}
-    # the verdicts only on held-out seeds: none of the search range (leadercells.seeds)
+    # the verdicts only on held-out seeds: none of the search range (leadercells.planning.seeds)
     for k in ("substrates", "fmax", "fcable"):
         if k in t:
             check_held_out(snakemake.config, t[k]["seed"], f"claims ({snakemake.input[k]})")

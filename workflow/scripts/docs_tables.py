@@ -1,5 +1,5 @@
 """Rule docs_tables: the README's and docs' result tables from this run (leadercells.reporting)."""
-from leadercells.io import atomic_write
+from leadercells.core.io import atomic_write
 from leadercells.reporting import tables_markdown
 from wfutil import logged
 

@@ -1,5 +1,5 @@
 """Rule events: leader onsets, divisions and their maps over the substrate runs (docs/events.md)."""
-from leadercells.io import write_dataset
+from leadercells.core.io import write_dataset
 from leadercells.measure.events import analyse_files, event_config
 from wfutil import logged, write_csv
 

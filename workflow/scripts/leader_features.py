@@ -1,5 +1,5 @@
-"""Rule leader_features: the precursors of every border cell at every frame (measure.precursors)."""
-from leadercells.measure.precursors import precursors_files
+"""Rule leader_features: the precursors of every border cell at every frame (studies.leaders.precursors)."""
+from leadercells.studies.leaders.precursors import precursors_files
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

@@ -1,7 +1,7 @@
-"""Rule leader_study: every model scored on held-out runs (leadercells.leaders.run_study)."""
+"""Rule leader_study: every model scored on held-out runs (leadercells.studies.leaders.study.run_study)."""
 import pandas as pd
 
-from leadercells.leaders import run_study
+from leadercells.studies.leaders.study import run_study
 from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):

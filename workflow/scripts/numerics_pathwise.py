@@ -1,7 +1,7 @@
 """Rule numerics_pathwise: every pathwise setting on one (substrate, seed); rows and failure traces."""
 import json
 
-from leadercells.numerics.runners import run_pathwise_group
+from leadercells.studies.numerics.runners import run_pathwise_group
 from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):

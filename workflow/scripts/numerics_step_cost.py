@@ -1,6 +1,6 @@
-"""Rule numerics_step_cost: leadercells.numerics.cost (as benchmarks/step_cost.py) with the
+"""Rule numerics_step_cost: leadercells.studies.numerics.cost (as benchmarks/step_cost.py) with the
 configured sizes, on the workflow's config, into a text file."""
-from leadercells.numerics.cost import step_cost_report
+from leadercells.studies.numerics.cost import step_cost_report
 from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):

@@ -4,7 +4,7 @@ import json
 
 import pandas as pd
 
-from leadercells.numerics import build_tables, study_plan
+from leadercells.studies.numerics import build_tables, study_plan
 from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):

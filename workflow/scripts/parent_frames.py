@@ -1,5 +1,6 @@
 """Rule parent_frames: the parent model's 16 h frames beside the default's."""
-from leadercells.experiments import experiment_runs, variant_experiment
+from leadercells.planning.experiments import experiment_runs
+from leadercells.studies.variants import variant_experiment
 from leadercells.figures.variants import frames
 from wfutil import logged
 

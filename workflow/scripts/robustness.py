@@ -1,14 +1,14 @@
 """Rule robustness_claims: every claim on all the study's seeds and on every set of six of them
-(measure.robustness.run_study), stamped with the checkout's commit."""
+(studies.robustness.analysis.run_study), stamped with the checkout's commit."""
 from pathlib import Path
 
 import pandas as pd
 
-from leadercells.figures.reference import as_reference
-from leadercells.measure.claims import ClaimInputs
-from leadercells.measure.robustness import run_study
-from leadercells.robustness import checkout_commit
-from leadercells.seeds import check_held_out, study_seeds
+from leadercells.measure.reference import as_reference
+from leadercells.claims.verdicts import ClaimInputs
+from leadercells.studies.robustness.analysis import run_study
+from leadercells.studies.robustness.study import checkout_commit
+from leadercells.planning.seeds import check_held_out, study_seeds
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
@@ -18,7 +18,7 @@ with logged(snakemake.log[0]):
     paper = as_reference(files.pop("reference"))["seeding"] if "reference" in files else None
     t = {k: pd.read_csv(v) for k, v in files.items()}
     seeds = list(study_seeds(config, "robustness"))
-    for k in ("substrates", "fmax", "fcable"):   # held-out seeds only (leadercells.seeds)
+    for k in ("substrates", "fmax", "fcable"):   # held-out seeds only (leadercells.planning.seeds)
         if k in t:
             check_held_out(config, t[k]["seed"], f"robustness ({files[k]})")
     boot = p.bootstrap

@@ -1,7 +1,7 @@
 """Rule sensitivity_chunk: one chunk of the screen's runs, simulated and measured in process."""
 import pandas as pd
 
-from leadercells.search.sensitivity import run_chunk
+from leadercells.studies.sensitivity import run_chunk
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

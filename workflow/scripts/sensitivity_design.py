@@ -1,5 +1,5 @@
-"""Rule sensitivity_design: the Morris design of the screen (leadercells.search.sensitivity)."""
-from leadercells.search.sensitivity import design_table
+"""Rule sensitivity_design: the Morris design of the screen (leadercells.studies.sensitivity)."""
+from leadercells.studies.sensitivity import design_table
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

@@ -1,7 +1,7 @@
 """Rule sensitivity_indices: Morris indices per parameter, observable and substrate."""
 import pandas as pd
 
-from leadercells.search.sensitivity import indices
+from leadercells.studies.sensitivity import indices
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

@@ -5,7 +5,7 @@ import pandas as pd
 
 from leadercells.measure.morphology import TESTED
 from leadercells.measure.observables import MEASUREMENTS
-from leadercells.measure.stats import stats_table
+from leadercells.stats import stats_table
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

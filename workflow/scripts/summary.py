@@ -3,8 +3,8 @@
 import pandas as pd
 
 import leadercells as lc
-from leadercells.experiments import experiment_runs, run_meta
-from leadercells.search.evaluate import measure_summary
+from leadercells.planning.experiments import experiment_runs, run_meta
+from leadercells.measure.summary import measure_summary
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

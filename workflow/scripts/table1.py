@@ -1,5 +1,5 @@
 """Rule table1: Table 1 (the model's seeding at 0 h beside the paper's) from the substrate runs."""
-from leadercells.figures.reference import as_reference
+from leadercells.measure.reference import as_reference
 from leadercells.measure import table1
 from wfutil import logged, write_csv
 

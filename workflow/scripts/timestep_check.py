@@ -1,8 +1,8 @@
-"""Rule timestep_check: every candidate against the reference (leadercells.numerics.timestep)."""
+"""Rule timestep_check: every candidate against the reference (leadercells.studies.numerics.timestep)."""
 import pandas as pd
 
 from leadercells.figures.numerics import timestep_figure
-from leadercells.numerics.timestep import cheapest_passing, timestep_plan, timestep_verdicts
+from leadercells.studies.numerics.timestep import cheapest_passing, timestep_plan, timestep_verdicts
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

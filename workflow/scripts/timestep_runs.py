@@ -1,5 +1,5 @@
 """Rule timestep_runs: the runs of one job of the time-step check, measured (one row each)."""
-from leadercells.numerics.timestep import run_timestep_job, timestep_plan
+from leadercells.studies.numerics.timestep import run_timestep_job, timestep_plan
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

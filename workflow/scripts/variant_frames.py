@@ -1,7 +1,8 @@
 """Rule variant_frames: 16 h frames of the best choices (by scores.csv) beside the default."""
 import pandas as pd
 
-from leadercells.experiments import experiment_runs, variant_experiment
+from leadercells.planning.experiments import experiment_runs
+from leadercells.studies.variants import variant_experiment
 from leadercells.figures.variants import frames
 from wfutil import logged
 

@@ -1,9 +1,10 @@
 """Rule variant_scores: claims 1-6 and 11 and the sanity checks, one row per choice."""
 import pandas as pd
 
-from leadercells.experiments import stats_block, variant_experiment
-from leadercells.variant_scores import variant_scores
-from leadercells.variants import scene_names, variant_names
+from leadercells.planning.experiments import stats_block
+from leadercells.studies.variants import variant_experiment
+from leadercells.claims.variant_scores import variant_scores
+from leadercells.studies.variants import scene_names, variant_names
 from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):

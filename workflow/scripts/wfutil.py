@@ -1,5 +1,5 @@
 """Helpers shared by the workflow scripts: a log file for everything a job prints, and the
-package's one atomic writer (`leadercells.io.atomic`, `write_csv`: written under a temporary name
+package's one atomic writer (`leadercells.core.io.atomic`, `write_csv`: written under a temporary name
 in the same folder, renamed into place only once complete, so a killed job never leaves a partial
 file behind)."""
 
@@ -9,8 +9,8 @@ import os
 import sys
 import traceback
 
-from leadercells.io import RunFileError, atomic, write_csv  # noqa: F401 (atomic, write_csv re-exported for the scripts)
-from leadercells.params import ConfigError
+from leadercells.core.io import RunFileError, atomic, write_csv  # noqa: F401 (atomic, write_csv re-exported for the scripts)
+from leadercells.config.params import ConfigError
 
 #: Failures whose message says everything (which file or key, what is wrong): the job reports
 #: them as one line, in its log and on the terminal, without a traceback.

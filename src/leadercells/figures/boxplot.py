@@ -4,7 +4,7 @@
 figure per experiment for every measurement of its summary table.
 
 Inputs are the measurement layer's tables: a summary table (one row per run: experiment,
-substrate, seed, grid keys, and the ``measure_run`` keys) and a stats table (``measure.stats``:
+substrate, seed, grid keys, and the ``measure_run`` keys) and a stats table (``leadercells.stats``:
 columns measurement, test ('anova' | 'pairwise'), group_a, group_b, statistic, df, p,
 p_bonferroni, significant, note).
 """
@@ -17,9 +17,9 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
-from . import style
-from . import reference as refs
-from .reference import EXP_LABEL, NO_VALUES_NOTE
+from leadercells.figures import style
+from leadercells.measure import reference as refs
+from leadercells.measure.reference import EXP_LABEL, NO_VALUES_NOTE
 
 DEFAULT_MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity",
                         "piv_velocity", "n_cells", "detached_pct")
@@ -80,7 +80,7 @@ def anova_text(stats_df: pd.DataFrame | None, measurement: str) -> tuple[str, fl
         note = _text(row.get("note")) or "not computed"
         return f"{name} n/a: {note}", float("nan")
     dof = _format_df(row.get("df"))
-    resid = _num(row.get("df_resid"))  # measure.stats writes the residual df in its own column
+    resid = _num(row.get("df_resid"))  # leadercells.stats writes the residual df in its own column
     if dof and math.isfinite(resid):
         dof = f"{dof}, {resid:g}"
     dof = f"({dof})" if dof else ""

@@ -24,10 +24,10 @@ from scipy.spatial import cKDTree
 
 from leadercells import measure
 
-from . import style
-from . import reference as refs
+from leadercells.figures import style
+from leadercells.measure import reference as refs
 
-def _frame(ds: xr.Dataset, t: float) -> dict:
+def frame_at(ds: xr.Dataset, t: float) -> dict:
     """``measure.frame`` (alive cells of the frame nearest t), plus ``born`` (birth_time > 0)."""
     fr = measure.frame(ds, t)
     if "birth_time" in ds:
@@ -55,7 +55,7 @@ def _focus_cell(fr: dict, r_cut: float) -> tuple[int, np.ndarray] | None:
     return i, nb[i]
 
 
-def _cell_diameter(xy: np.ndarray) -> float:
+def cell_diameter(xy: np.ndarray) -> float:
     """Drawing size of a cell: 0.85 x the median nearest-neighbour distance (um)."""
     if len(xy) < 2:
         return 10.0
@@ -63,13 +63,13 @@ def _cell_diameter(xy: np.ndarray) -> float:
     return 0.85 * float(np.median(d[:, 1]))
 
 
-def _cell_colours(frame: dict) -> np.ndarray:
+def cell_colours(frame: dict) -> np.ndarray:
     col = np.where(frame["born"], style.BORN_COLOR, style.SEEDED_COLOR).astype(object)
     col[frame["leader"]] = style.LEADER_COLOR
     return col
 
 
-def _draw_cells(ax, xy: np.ndarray, size: float, colours, zorder=2, alpha=1.0):
+def draw_cells(ax, xy: np.ndarray, size: float, colours, zorder=2, alpha=1.0):
     """Cells as discs of diameter ``size`` in data units (um)."""
     coll = EllipseCollection(np.full(len(xy), size), np.full(len(xy), size), np.zeros(len(xy)),
                              units="xy", offsets=xy, offset_transform=ax.transData,
@@ -79,10 +79,10 @@ def _draw_cells(ax, xy: np.ndarray, size: float, colours, zorder=2, alpha=1.0):
 
 
 def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_cut: float):
-    frame = _frame(ds, t)
+    frame = frame_at(ds, t)
     xy = frame["xy"]
-    size = _cell_diameter(xy)
-    _draw_cells(ax, xy, size, _cell_colours(frame))
+    size = cell_diameter(xy)
+    draw_cells(ax, xy, size, cell_colours(frame))
     loop = _border_loop(frame)
     if len(loop) >= 3:
         closed = np.vstack([loop, loop[:1]])
@@ -120,9 +120,9 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     i, nb = found
     others = np.ones(len(xy), bool)
     others[np.r_[i, nb]] = False
-    _draw_cells(ax_zoom, xy[others], size, _cell_colours(frame)[others], alpha=0.45)
-    _draw_cells(ax_zoom, xy[nb], size, [style.NEIGHBOUR_COLOR] * len(nb), zorder=4)
-    _draw_cells(ax_zoom, xy[[i]], size, [style.FOCUS_COLOR], zorder=4)
+    draw_cells(ax_zoom, xy[others], size, cell_colours(frame)[others], alpha=0.45)
+    draw_cells(ax_zoom, xy[nb], size, [style.NEIGHBOUR_COLOR] * len(nb), zorder=4)
+    draw_cells(ax_zoom, xy[[i]], size, [style.FOCUS_COLOR], zorder=4)
     c = xy[i]
     for s in range(6):
         a = math.radians(60 * s)

@@ -24,7 +24,7 @@ from matplotlib.lines import Line2D
 
 from leadercells.measure import observables
 
-from . import eventmaps, style
+from leadercells.figures import eventmaps, style
 
 ONSET_COLUMNS = ("run", "substrate", "seed", "cell", "onset_time", "origin", "tortuosity")
 #: origin -> (colour before onset, colour after onset)

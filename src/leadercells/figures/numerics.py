@@ -21,9 +21,9 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from . import style
+from leadercells.figures import style
 
-# one colour and one label per integrator (leadercells.integrators.SCHEME_NAMES; a test checks the keys)
+# one colour and one label per integrator (leadercells.core.integrators.SCHEME_NAMES; a test checks the keys)
 SCHEME_COLORS = {"exponential": "#1f77b4", "euler_maruyama": "#d62728", "heun": "#2ca02c"}
 SCHEME_LABELS = {"exponential": "exponential Euler", "euler_maruyama": "Euler-Maruyama",
                 "heun": "Heun"}

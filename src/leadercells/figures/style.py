@@ -20,7 +20,7 @@ import matplotlib.figure  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from ..io import atomic  # noqa: E402
+from leadercells.core.io import atomic  # noqa: E402
 
 DPI = 200
 
@@ -106,7 +106,7 @@ def new_figure(figsize: tuple[float, float]) -> matplotlib.figure.Figure:
 def save_figure(fig: matplotlib.figure.Figure, out_png: str, out_pdf: str | None = None,
                 dpi: int = DPI) -> list[str]:
     """Write the figure as PNG (at ``dpi``) and optionally PDF, both or neither
-    (``leadercells.io.atomic``). Returns the paths."""
+    (``leadercells.core.io.atomic``). Returns the paths."""
     paths = [os.fspath(out_png)] + ([os.fspath(out_pdf)] if out_pdf is not None else [])
     with atomic(*paths) as temps:
         for tmp, fmt in zip([temps] if len(paths) == 1 else temps, ("png", "pdf")):

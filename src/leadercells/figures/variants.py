@@ -14,10 +14,10 @@ import re
 import numpy as np
 import pandas as pd
 
-from ..io import read_dataset
-from ..measure import observables as measure
-from . import style
-from .fig1 import _cell_colours, _cell_diameter, _draw_cells, _frame
+from leadercells.core.io import read_dataset
+from leadercells.measure import observables as measure
+from leadercells.figures import style
+from leadercells.figures.fig1 import cell_colours, cell_diameter, draw_cells, frame_at
 
 VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0, "not testable": 0.0}
 VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no", "not testable": "n/t"}
@@ -100,9 +100,9 @@ def frames(runs_by_choice: dict[str, dict[str, str]], out_png: str, out_pdf: str
                     ax.set_title(f"{name}, {sub}: no run", fontsize=7)
                     continue
                 ds = read_dataset(path)
-                fr = _frame(ds, t)
+                fr = frame_at(ds, t)
                 xy = fr["xy"]
-                _draw_cells(ax, xy, _cell_diameter(xy), _cell_colours(fr))
+                draw_cells(ax, xy, cell_diameter(xy), cell_colours(fr))
                 loop = measure.border_polygon(xy, fr["border_rank"])
                 if len(loop):
                     closed = np.vstack([loop, loop[:1]])

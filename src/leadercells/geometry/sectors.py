@@ -16,7 +16,7 @@ from scipy.spatial import cKDTree
 N_SECTORS = 6
 _SQRT3 = np.sqrt(3.0)
 # sector of the opposite direction: k -> k + 3 (mod 6)
-_OPPOSITE = np.array([3, 4, 5, 0, 1, 2], dtype=np.int8)
+OPPOSITE = np.array([3, 4, 5, 0, 1, 2], dtype=np.int8)
 
 
 def candidate_pairs(xy: np.ndarray, radius: float) -> np.ndarray:
@@ -125,11 +125,11 @@ def _slots(px, py, a, b, frame_cs, key_ab, key_ba, r2):
     r2 += dy * dy
     if frame_cs is None:
         s_ab = sector_index(dx, dy)
-        s_ba = np.take(_OPPOSITE, s_ab)
+        s_ba = np.take(OPPOSITE, s_ab)
     else:
         c, s = frame_cs
-        s_ab = sector_index(*_rotate(dx, dy, np.take(c, a, mode="clip"), np.take(s, a, mode="clip")))
-        s_ba = np.take(_OPPOSITE, sector_index(*_rotate(dx, dy, np.take(c, b, mode="clip"),
+        s_ab = sector_index(*rotate(dx, dy, np.take(c, a, mode="clip"), np.take(s, a, mode="clip")))
+        s_ba = np.take(OPPOSITE, sector_index(*rotate(dx, dy, np.take(c, b, mode="clip"),
                                                          np.take(s, b, mode="clip"))))
     np.multiply(a, N_SECTORS, out=key_ab)
     key_ab += s_ab
@@ -137,7 +137,7 @@ def _slots(px, py, a, b, frame_cs, key_ab, key_ba, r2):
     key_ba += s_ba
 
 
-def _rotate(dx, dy, c, s):
+def rotate(dx, dy, c, s):
     """Components (u, w) of (dx, dy) in a frame at angle phi (c = cos phi, s = sin phi):
     u = dx c + dy s, w = dy c - dx s. c and s are gathered per pair and overwritten."""
     u = dx * c

@@ -1,5 +1,6 @@
 """Measurements on run files (docs/netcdf.md): 16 h observables, morphology, seeding statistics,
-sweep statistics.
+events, fields, the default summary's measurement and the paper's reference values (``reference``).
+The sweep statistics are ``leadercells.stats``.
 
 Never imports the simulator; reads a Dataset that follows the run-file contract, or plain arrays.
 """
@@ -38,8 +39,6 @@ _EXPORTS = {
     "seeding_sample": "seeding_stats",
     "substrate_order": "seeding_stats",
     "table1": "seeding_stats",
-    "anova_bonferroni": "stats",
-    "stats_table": "stats",
 }
 
 
@@ -58,8 +57,8 @@ def __dir__():
 __all__ = [
     "MORPHOLOGY", "facet_measure", "fingers", "global_psi6", "morphology_of_run",
     "off_sheet_fraction", "DEFAULT_R_CUT", "TABLE1_COLUMNS", "run_params", "runs_by_substrate",
-    "seeding_sample", "substrate_order", "table1", "anova_bonferroni", "band_mask", "border_polygon", "distance_to_polyline", "frame", "frame_index",
+    "seeding_sample", "substrate_order", "table1", "band_mask", "border_polygon", "distance_to_polyline", "frame", "frame_index",
     "frame_times", "leader_percentage", "measure_run", "neighbour_angles", "neighbour_stats",
     "normalised_area", "piv_field", "piv_velocity", "points_in_polygon", "polygon_area",
-    "radial_velocity", "sector_neighbours", "stats_table",
+    "radial_velocity", "sector_neighbours",
 ]

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import geometry
-from ..params import Params
+from leadercells import geometry
+from leadercells.config.params import Params
 
 
 @dataclass

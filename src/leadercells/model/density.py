@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import gaussian_filter, map_coordinates
 
-from ..geometry import candidate_pairs
-from ..params import Params
+from leadercells.geometry import candidate_pairs
+from leadercells.config.params import Params
 
 TRUNCATE = 5.0
 

@@ -7,14 +7,14 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..stats import bootstrap_rng, run_weights
-from .analyse import (EVENTS, GROUPS, MAP_FIELDS, QUANTITY_COLUMNS, REGION_COLUMNS, SAMPLE_COLUMNS,
+from leadercells.stats import bootstrap_rng, run_weights
+from leadercells.measure.events.analyse import (EVENTS, GROUPS, MAP_FIELDS, QUANTITY_COLUMNS, REGION_COLUMNS, SAMPLE_COLUMNS,
                       SELECT_FIELD)
-from .config import lag_axis, map_axis
-from .controls import CONTROL_GROUPS
-from .detect import DIVISION_COLUMNS, ONSET_COLUMNS
-from .frame import sample_maps
-from .quantities import quantities
+from leadercells.measure.events.config import lag_axis, map_axis
+from leadercells.measure.events.controls import CONTROL_GROUPS
+from leadercells.measure.events.detect import DIVISION_COLUMNS, ONSET_COLUMNS
+from leadercells.measure.events.frame import sample_maps
+from leadercells.measure.events.quantities import quantities
 
 #: the columns of results/events/samples.csv
 SAMPLES_CSV_COLUMNS = (["run", "substrate", "seed"]
@@ -70,7 +70,7 @@ def per_run_table(samples: pd.DataFrame) -> pd.DataFrame:
 def event_table(per_run: pd.DataFrame, n_boot: int, seed: int, runs=None) -> pd.DataFrame:
     """Per substrate, event type, lag, quantity and control set (``matched`` or random
     ``control``): the pooled event and control means, their difference and its 95 % interval from
-    ``n_boot`` resamples of whole runs (as ``measure.stats.bootstrap_difference``; one set of
+    ``n_boot`` resamples of whole runs (as ``leadercells.stats.bootstrap_difference``; one set of
     resamples per substrate, from ``stats.bootstrap_rng(seed, substrate)``), the sample counts and
     the percentage of samples below 0 in each group. ``runs``: keep only these run names (None:
     all). Rows: ``EVENT_TABLE_COLUMNS``. Vectorised over the table's (event, lag, quantity)

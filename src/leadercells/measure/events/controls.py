@@ -20,10 +20,10 @@ import zlib
 import numpy as np
 import pandas as pd
 
-from .detect import children, division_windows, lineage_cell
-from .runfile import RunArrays
+from leadercells.measure.events.detect import children, division_windows, lineage_cell
+from leadercells.measure.events.runfile import RunArrays
 
-#: spawn-key tag of the controls' streams (the bootstrap's is ``measure.stats.STREAM_BOOTSTRAP``)
+#: spawn-key tag of the controls' streams (the bootstrap's is ``leadercells.stats.STREAM_BOOTSTRAP``)
 STREAM_CONTROLS = 1
 #: the two control groups beside the events: drawn at random, matched on the confounders
 CONTROL_GROUPS = ("control", "matched")

@@ -1,0 +1,92 @@
+"""The variant study's scores (docs/reproduction.md): each choice's claims 1-6 and 11 (as worded
+and strict, ``claims.verdicts``) and the sanity of its monolayer's look.
+
+``sanity(subs, limits)`` checks the morphology columns of a substrates summary.csv;
+``variant_scores(summaries, choices, table1, limits)`` gives one row per choice. A claim that is
+not testable (no leader on any substrate, say) scores 0, as a claim not reproduced does.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import pandas as pd
+
+from leadercells.claims.verdicts import (NOT_TESTABLE, PARTLY, REPRODUCED, SUBSTRATES, ClaimInputs,
+                                         evaluate)
+#: The sanity limits' defaults of the scores (config variants.score overrides them; `sanity`).
+SANITY_DEFAULTS = {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.10,
+                   "max_facet": 0.06, "area_range": [1.3, 3.5]}
+VARIANT_CLAIMS = (1, 2, 3, 4, 5, 6, 11)
+SANITY_CHECKS = ("sane_fingers", "sane_cohesion", "sane_lattice", "sane_area")
+
+
+def verdict_score(verdicts: Sequence[str]) -> float:
+    """1 per reproduced claim, 0.5 per partly; not reproduced and not testable score 0."""
+    return float(sum(1.0 if v == REPRODUCED else 0.5 if v == PARTLY else 0.0 for v in verdicts))
+
+
+def sanity(subs: pd.DataFrame, limits: Mapping | None = None) -> dict:
+    """Per-substrate means of the morphology columns and whether each sanity check passes.
+
+    fingers: mean n_fingers >= min_fingers on every substrate; cohesion: mean off_sheet_pct <
+    max_off_sheet_pct on every substrate; lattice: mean psi6 <= max_psi6 and mean facet <=
+    max_facet on every substrate; area: every substrate's mean normalised area within area_range.
+    """
+    lim = {**SANITY_DEFAULTS, **(limits or {})}
+    out: dict = {}
+    g = subs.groupby("substrate")
+    means = {c: g[c].mean() for c in ("n_fingers", "off_sheet_pct", "psi6", "facet",
+                                      "normalised_area", "leader_pct_border", "border_spacing")
+             if c in subs}
+    for c, m in means.items():
+        for s in SUBSTRATES:
+            out[f"{c}_{s}"] = float(m.get(s, float("nan")))
+
+    def every(col, fn):
+        return bool(col in means and all(fn(means[col].get(s, float("nan"))) for s in SUBSTRATES))
+
+    lo, hi = lim["area_range"]
+    out["sane_fingers"] = every("n_fingers", lambda v: v >= lim["min_fingers"])
+    out["sane_cohesion"] = every("off_sheet_pct", lambda v: v < lim["max_off_sheet_pct"])
+    out["sane_lattice"] = (every("psi6", lambda v: v <= lim["max_psi6"])
+                           and every("facet", lambda v: v <= lim["max_facet"]))
+    out["sane_area"] = every("normalised_area", lambda v: lo <= v <= hi)
+    out["sane"] = all(out[k] for k in SANITY_CHECKS)
+    return out
+
+
+def variant_scores(summaries: Mapping[str, Mapping[str, pd.DataFrame]], choices: Mapping[str, Mapping],
+                   table1: pd.DataFrame | None = None, limits: Mapping | None = None,
+                   alpha: float = 0.05, blocks: Mapping | None = None) -> pd.DataFrame:
+    """One row per choice: its overrides, each claim's verdict (as worded), strict verdict and p,
+    the sanity checks, the score (of the as-worded verdicts) and the strict score.
+
+    summaries: choice -> {"substrates": df, "fmax": df, "fcable": df} (summary.csv tables);
+    choices: choice -> its overrides (written as `knobs`, key=value; '' for the default); blocks:
+    scene -> stats block (as ``ClaimInputs.blocks``). Rows sorted by sanity (passing first), then
+    score, then the number of sanity checks passed.
+    """
+    rows = []
+    for name, scenes in summaries.items():
+        subs = scenes["substrates"]
+        inp = ClaimInputs(substrates=subs, fmax=scenes.get("fmax"), fcable=scenes.get("fcable"),
+                          table1=table1, blocks=dict(blocks or {}), alpha=alpha)
+        wanted = [c for c in VARIANT_CLAIMS if c != 11 or table1 is not None]
+        table = evaluate(inp, claims=wanted).table
+        row = {"variant": name,
+               "knobs": ", ".join(f"{k}={v}" for k, v in (choices.get(name) or {}).items())}
+        for _, r in table.iterrows():
+            row[f"claim{r['claim']}"] = r["verdict"]
+            row[f"claim{r['claim']}_strict"] = r["verdict_strict"]
+            row[f"claim{r['claim']}_p"] = r["p"]
+        row["score"] = verdict_score(table["verdict"])
+        row["score_strict"] = verdict_score(table["verdict_strict"])
+        row["not_testable"] = int((table["verdict"] == NOT_TESTABLE).sum())
+        san = sanity(subs, limits)
+        row["sanity_passed"] = sum(san[k] for k in SANITY_CHECKS)
+        row.update(san)
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    return out.sort_values(["sane", "score", "sanity_passed"], ascending=False,
+                           kind="stable").reset_index(drop=True)

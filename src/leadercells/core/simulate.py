@@ -1,0 +1,183 @@
+"""The run: the public `simulate` and its input checks, then the loop that sequences the steps
+(`step.step`), the recording (`record.Recorder`) and the guard. Returns an `xarray.Dataset`
+following docs/netcdf.md.
+"""
+
+from __future__ import annotations
+
+import copy
+import sys
+import time as _time
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
+
+import numpy as np
+
+from leadercells.core.command import simulate_command
+from leadercells.errors import ConfigError, NumericalInstability
+from leadercells.core.integrators import check_time_step, stability_bound, stiffest_rate
+from leadercells.config.params import Params, resolve_params
+from leadercells.model.state import State
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+
+def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
+             config: Mapping | str | None = None, overrides: Mapping[str, Any] | None = None,
+             record: str | Sequence[float] = "full", stream: int = 0, progress: bool = False,
+             params: Params | None = None, initial: State | None = None,
+             noise_xi: np.ndarray | None = None) -> xr.Dataset:
+    """Simulate one monolayer and return its Dataset (docs/netcdf.md).
+
+    substrate: a key of the config's `substrates:`; seed, stream: the random streams; hours: the
+    simulated time (h); config: a path or dict (default: the packaged defaults,
+    `params.default_config`); overrides: parameter values that win over the config; record: "full"
+    (frames every record_interval) or "snapshots" is not accepted here - pass the frame times (h)
+    as a list; params: a resolved Params that replaces config/overrides; initial: a State to start
+    from instead of the Table 1 seeding (its t must be 0); noise_xi: (n_steps, N, 2)
+    standard-normal OU increments to use instead of the noise stream (pathwise comparisons across
+    dt, see `model.noise.coarse_noise`; needs a fixed cell count, so no division). Raises
+    ConfigError before any work on bad input, and NumericalInstability if the run goes unstable.
+    The Dataset's attribute ``command`` is the shell command that reproduces it
+    (`leadercells.core.command.simulate_command`; empty with `initial` or `noise_xi`).
+    """
+    p = params if params is not None else resolve_params(config, substrate, overrides)
+    if not isinstance(hours, (int, float)) or isinstance(hours, bool) or not hours > 0:
+        raise ConfigError(f"hours: expected a number > 0, got {hours!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ConfigError(f"seed: expected an integer >= 0, got {seed!r}")
+    n_steps = int(round(hours / p.dt))
+    if abs(n_steps * p.dt - hours) > 1e-6 * max(1.0, hours):
+        raise ConfigError(f"hours: expected a whole multiple of dt = {p.dt:.6g} h, got {hours!r}")
+    every = int(round(p.record_interval / p.dt))
+    if isinstance(record, str):
+        if record != "full":
+            raise ConfigError(f"record: expected 'full' or a list of frame times (h), got {record!r}")
+        frame_steps = set(range(0, n_steps + 1, every))
+    else:
+        times = [float(t) for t in record]
+        bad = [t for t in times if t < 0 or t > hours + 1e-9 or
+               abs(round(t / p.dt) * p.dt - t) > 1e-6]
+        if bad:
+            raise ConfigError(f"record: expected frame times on the dt grid within [0, {hours}] h, "
+                              f"got {bad[0]!r}")
+        frame_steps = {int(round(t / p.dt)) for t in times}
+    if noise_xi is not None and (noise_xi.ndim != 3 or noise_xi.shape[0] < n_steps
+                                 or noise_xi.shape[2] != 2):
+        raise ConfigError(f"noise_xi: expected an array of shape (>= {n_steps}, N, 2), got "
+                          f"{getattr(noise_xi, 'shape', noise_xi)!r}")
+    check_time_step(p)
+    ds = _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps,
+              "full" if isinstance(record, str) else "snapshots", progress, initial, noise_xi)
+    # the one command line that makes this run again (none for a given start or noise path)
+    ds.attrs["command"] = "" if initial is not None or noise_xi is not None else simulate_command(
+        substrate, seed, hours, record, p, stream, config if isinstance(config, str) else None)
+    return ds
+
+
+def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress,
+         initial=None, noise_xi=None):
+    """The loop: step k = 0 .. n_steps - 1, recording the state at t = k dt (from what its step
+    saw) before the guard judges the step; the final state is seen by `refresh` alone."""
+    # the simulator proper (scipy) is imported at the first run, not with this module:
+    # `import leadercells` imports `simulate` and stays light
+    from leadercells.model import border as border_mod
+    from leadercells.model import forces
+    from leadercells.model.noise import rng_streams
+    from leadercells.model.seeding import seed_monolayer
+    from leadercells.core.record import Recorder
+    from leadercells.core.step import Caches, Clock, StepNoise, refresh, step
+
+    rngs = rng_streams(seed, substrate, stream)
+    st = seed_monolayer(p, rngs["seeding"]) if initial is None else copy.deepcopy(initial)
+    st.t = 0.0
+    if p.sector_frame != "random":
+        st.sector_angle = None
+    elif st.sector_angle is None:                        # an initial State without them
+        st.sector_angle = rngs["seeding"].uniform(0.0, 2.0 * np.pi, st.n)
+    spacing = forces.equilibrium_distance(p)
+    allowed = p.max_step_fraction * spacing
+
+    rec = Recorder()
+    rec.seeded(st)
+    caches = Caches()
+    max_disp, clipped, band_fallbacks = 0.0, 0, 0
+    clock = Clock()
+    speed_trace = []
+    t0 = last_print = _time.perf_counter()
+    for k in range(n_steps + 1):
+        clock.start()
+        if k < n_steps:
+            xi = _normals(rngs["noise"], noise_xi, k, st.n)
+            clock.lap("forces")
+            new, caches, diag = step(st, caches, p, StepNoise(xi, rngs["division"]), clock)
+            ctx = diag.context
+        else:
+            caches, ctx = refresh(st, caches, p, neighbours=False, clock=clock)
+        band_fallbacks += ctx.band_fallback
+        t = k * p.dt
+        brd, H = ctx.border, ctx.geometry.H
+        lead = border_mod.leaders(H, p)
+        if k in frame_steps:
+            rec.frame(t, st, ctx.density, brd.loop, H, brd.detached, lead)
+        if k % every == 0:
+            rec.summarise(t, st, brd.loop, lead, brd.detached, max_disp, clipped)
+            max_disp, clipped = 0.0, 0
+        clock.lap("recording")
+        if k == n_steps:
+            break
+        # the guard: NaN fails both comparisons; an infinite v makes x infinite
+        if not (diag.displacement <= allowed and diag.max_speed < np.inf):
+            _raise_instability(p, k, t, diag.displacement, allowed, spacing, new.v, speed_trace)
+        max_disp = max(max_disp, diag.displacement)
+        clipped += diag.n_clipped
+        speed_trace.append((t + p.dt, diag.max_speed))
+        if new.next_id > st.next_id:
+            rec.born(new, st.next_id)
+        st = new
+        if progress and (_time.perf_counter() - last_print > 0.5 or k == n_steps - 1):
+            last_print = _time.perf_counter()
+            rate = (k + 1) / (last_print - t0)
+            sys.stderr.write(f"\r  t = {st.t:6.2f} / {n_steps * p.dt:.2f} h  cells {st.n:5d}  "
+                             f"{rate:7.1f} steps/s")
+            sys.stderr.flush()
+    wall = _time.perf_counter() - t0
+    if progress:
+        sys.stderr.write("\n")
+    ds = rec.to_dataset(st, p, substrate, seed, stream, record_mode, n_steps, wall)
+    ds.attrs.update({f"cost_{k}_s": v for k, v in clock.total.items()})
+    ds.attrs["neighbour_rebuilds"] = caches.neighbour_rebuilds
+    ds.attrs["border_band_fallbacks"] = int(band_fallbacks)
+    return ds
+
+
+def _normals(noise: np.random.Generator, noise_xi, k: int, n: int) -> np.ndarray:
+    """The (n, 2) standard normals of step k: from the noise stream, or row k of noise_xi."""
+    if noise_xi is None:
+        return noise.standard_normal((n, 2))
+    if noise_xi.shape[1] != n:
+        raise ConfigError(f"noise_xi: holds increments for {noise_xi.shape[1]} cells, but {n} "
+                          f"are alive at step {k}; switch division off (T0 large)")
+    return noise_xi[k]
+
+
+def _raise_instability(p, k, t, disp, allowed, spacing, v_new, speed_trace):
+    """The guard's verdict on step k (from t = k dt, h): NumericalInstability with a dt to try."""
+    finite = np.isfinite(v_new)
+    vmax = float(np.nanmax(np.abs(np.where(finite, v_new, np.nan)))) if finite.any() else np.nan
+    bound = stability_bound(p.integrator, stiffest_rate(p))
+    if bound is not None and p.dt > 0.9 * bound:
+        suggest = 0.9 * bound
+        why = (f"dt exceeds the {p.integrator} stability bound 2/(alpha + 2 beta) = {bound:.4g} h")
+    else:
+        suggest = p.dt * 0.5 * (allowed / disp if np.isfinite(disp) and disp > 0 else 1.0)
+        why = "cells move too far per step to resolve the pair force"
+    what = "non-finite positions or velocities" if not np.isfinite(disp) or not finite.all() \
+        else f"largest per-step displacement {disp:.3g} um > {p.max_step_fraction} x spacing " \
+             f"{spacing:.3g} um = {allowed:.3g} um"
+    raise NumericalInstability(
+        f"step {k + 1} (t = {t + p.dt:.4f} h), integrator {p.integrator}, dt = {p.dt:.4g} h: "
+        f"{what} (largest |v| {vmax:.3g} um/h); {why}. Try dt <= {suggest:.3g} h"
+        + ("" if p.integrator == "exponential" else " or integrator: exponential"),
+        step=k + 1, t=t + p.dt, dt=p.dt, max_displacement=float(disp), suggested_dt=suggest,
+        speed_trace=np.array(speed_trace + [(t + p.dt, vmax)], dtype=float).reshape(-1, 2))

@@ -1,0 +1,235 @@
+"""Racing: the calibration's leaders re-run on more seeds before one is chosen.
+
+A search trial is scored on the calibration's few seeds (3), and the best of hundreds of noisy
+3-seed scores is biased upward (the winner's curse). The config's `calibration.race:` block
+({keep: [10, 3], seeds: [12, 24]}) re-runs, at level 0, the `keep[0]` best complete trials of the
+search (smallest search loss, then the shortest log distance, then the earliest) and Table 2 on
+`seeds[0]` seeds; at level r, the `keep[r]` best of level r - 1 on `seeds[r]` seeds. The race's
+seeds are NEW seeds of the search range, the ones right after the search's own
+(`race_seeds`), so a level's estimate is free of the search's selection; each level's seeds
+extend the level before (seeds[r] >= seeds[r - 1]), so a candidate re-runs only the seeds it has
+not run yet. Every trial's scenes run as in the search (`calibration.trial_tasks`, common random
+numbers) and are scored by `calibration.trial_result`. The winner (`race_winner`) is the best at
+the last level; Table 2 always runs beside the candidates, so the claims a winner gives up
+against Table 2 are named (`lost_claims`).
+
+Persistence and resume: each candidate's runs are appended to a journal (JSON lines, one per run,
+`journal_path`) when its level's runs are done; a killed race loses only the candidate it was
+running and, rerun, reads the journal and goes on with the same candidates and seeds.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from leadercells.config.checks import check_keys, describe
+from leadercells.config.params import ConfigError
+from leadercells.planning.seeds import search_range, study_seeds
+
+__all__ = ["candidates", "journal_path", "lost_claims", "race", "race_plan", "race_seeds",
+           "race_winner", "validate_race"]
+
+RACE_KEYS = ("keep", "seeds")
+#: the columns a level's candidates are ranked by, smallest first
+RANK = ["loss", "distance", "trial"]
+
+
+def _block(config: Mapping) -> Mapping | None:
+    return (config.get("calibration") or {}).get("race")
+
+
+def validate_race(config: Mapping) -> None:
+    """Check `calibration.race`; ConfigError naming the key."""
+    block = _block(config)
+    if block is None:
+        return
+    check_keys(block, "calibration.race", RACE_KEYS, RACE_KEYS)
+    lists = {}
+    for key in RACE_KEYS:
+        v = block[key]
+        if not isinstance(v, list) or not v or not all(
+                isinstance(u, int) and not isinstance(u, bool) and u >= 1 for u in v):
+            raise ConfigError(f"calibration.race.{key}: expected a non-empty list of integers "
+                              f">= 1, got {describe(v)}")
+        lists[key] = v
+    keep, seeds = lists["keep"], lists["seeds"]
+    if len(keep) != len(seeds):
+        raise ConfigError(f"calibration.race: keep and seeds need one entry per level, got "
+                          f"{len(keep)} and {len(seeds)}")
+    if any(b > a for a, b in zip(keep, keep[1:])) or any(b < a for a, b in zip(seeds, seeds[1:])):
+        raise ConfigError(f"calibration.race: keep must not grow and seeds must not shrink from "
+                          f"level to level, got keep {keep}, seeds {seeds}")
+    if seeds[0] < 2:
+        raise ConfigError("calibration.race.seeds: a level needs at least 2 seeds (a pooled sd)")
+    last = race_seeds(config, seeds[-1])[-1]
+    lo, hi = search_range(config)
+    if last > hi:
+        raise ConfigError(f"calibration.race.seeds: the race's last seed {last} lies beyond "
+                          f"seed_ranges.search ({lo}-{hi})")
+
+
+def race_plan(config: Mapping) -> list[tuple[int, int]]:
+    """[(keep, seeds)] per level ([] without a race block)."""
+    block = _block(config)
+    return list(zip(block["keep"], block["seeds"])) if block else []
+
+
+def race_seeds(config: Mapping, n: int) -> range:
+    """The race's first `n` seeds: the search range's seeds right after the calibration's own."""
+    return range(study_seeds(config, "calibration").stop,
+                 study_seeds(config, "calibration").stop + int(n))
+
+
+def journal_path(config: Mapping) -> str:
+    """The race's run journal, beside the study's storage."""
+    from leadercells.studies.calibration.study import storage_path
+
+    path = storage_path(config)
+    folder = os.path.dirname(path) if "://" not in path else "results/calibration"
+    return os.path.join(folder or ".", "race.jsonl")
+
+
+def candidates(table: pd.DataFrame, keep: int) -> list[int]:
+    """The `keep` best complete trials of a search or race table (by `RANK`; not the later stages'
+    start trials, re-runs of an earlier point), and Table 2's trial (the `table2` flag) wherever
+    it ranks."""
+    done = table[table["state"] == "COMPLETE"] if "state" in table else table
+    if "start" in done and "table2" in done:
+        # a later stage's first trial re-runs the best trial so far: the same point, not a candidate
+        done = done[~(done["start"].astype(bool) & ~done["table2"].astype(bool))]
+    ranked = done.sort_values(RANK)
+    out = [int(t) for t in ranked["trial"].head(int(keep))]
+    t2 = done.loc[done["table2"].astype(bool), "trial"] if "table2" in done else []
+    for t in t2:
+        if int(t) not in out:
+            out.append(int(t))
+    return out
+
+
+def _read_journal(path: str) -> list[dict]:
+    if not os.path.exists(path):
+        return []
+    rows = []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line:
+                try:
+                    rows.append(json.loads(line))
+                except json.JSONDecodeError:       # a line cut by a kill mid-write
+                    continue
+    return rows
+
+
+def _append(path: str, rows: Sequence[Mapping]) -> None:
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    text = "".join(json.dumps(r, default=float) + "\n" for r in rows)
+    with open(path, "a") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _values_of(row: pd.Series) -> dict:
+    """substrate -> {parameter: value} of a trials-table row."""
+    out: dict = {}
+    for col, v in row.items():
+        if isinstance(col, str) and "@" in col and not col.startswith(
+                ("x_", "margin_", "estimate_", "term_")) and pd.notna(v):
+            p, sub = col.split("@", 1)
+            out.setdefault(sub, {})[p] = float(v)
+    return out
+
+
+def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
+         run: Callable[[Mapping, list], list[dict]] | None = None,
+         journal: str | None = None) -> pd.DataFrame:
+    """Run the race (`race_plan`) over the search's `trials` table; one row per (candidate,
+    level): trial, level, n_seeds, seeds ('a-b'), and `trial_result`'s loss, held, tie,
+    feasible, distance, margin_<name>, estimate_<name>, constraint_<name>.
+
+    run(config, tasks) -> the tasks' summary rows (default: `evaluate.run_tasks` on `processes`
+    processes or `pool`); journal: the run journal (default `journal_path`).
+    """
+    from leadercells.studies.calibration.study import trial_result, trial_tasks
+    from leadercells.studies.search.evaluate import run_tasks
+
+    plan = race_plan(config)
+    if not plan:
+        return pd.DataFrame()
+    journal = journal_path(config) if journal is None else journal
+    if run is None:
+        def run(cfg, tasks):
+            return run_tasks(cfg, tasks, processes, pool=pool)
+    stored = {}
+    for r in _read_journal(journal):
+        stored[(int(r["trial"]), int(r["seed"]), r["key"])] = r
+    scenes = list(config["calibration"]["scenes"])
+    by_trial = trials.set_index("trial")
+    rows = []
+    table = trials
+    for level, (keep, n_seeds) in enumerate(plan):
+        seeds = list(race_seeds(config, n_seeds))
+        for trial in candidates(table, keep):
+            values = _values_of(by_trial.loc[trial])
+            tasks = trial_tasks(config, values, seeds)
+            keys = [_task_key(t) for t in tasks]
+            todo = [(t, k) for t, k in zip(tasks, keys) if (trial, t.seed, k) not in stored]
+            if todo:
+                new = run(config, [t for t, _ in todo])
+                fresh = [{**r, "trial": trial, "key": k} for r, (_, k) in zip(new, todo)]
+                _append(journal, fresh)
+                stored.update({(trial, int(r["seed"]), r["key"]): r for r in fresh})
+            runs = pd.DataFrame([stored[(trial, t.seed, k)] for t, k in zip(tasks, keys)])
+            tables = {name: runs[runs["scene"] == name].reset_index(drop=True) for name in scenes}
+            res = trial_result(config, tables, values, on_means=level == len(plan) - 1)
+            rows.append(_row(trial, level, seeds, res, bool(by_trial.loc[trial].get("table2", False))))
+            print(f"race level {level} ({n_seeds} seeds), trial {trial}: loss {res['loss']:.4g} "
+                  f"(held {res['held']}), {'feasible' if res['feasible'] else 'infeasible'}",
+                  flush=True)
+        table = pd.DataFrame([r for r in rows if r["level"] == level])
+    return pd.DataFrame(rows)
+
+
+def _task_key(task) -> str:
+    """A run's identity within a trial besides its seed: scene, substrate and grid point."""
+    labels = {k: v for k, v in task.labels.items()}
+    return json.dumps({"substrate": task.substrate, **labels}, sort_keys=True, default=str)
+
+
+def _row(trial: int, level: int, seeds: Sequence[int], res: Mapping, table2: bool) -> dict:
+    row = {"trial": trial, "level": level, "n_seeds": len(seeds),
+           "seeds": f"{seeds[0]}-{seeds[-1]}", "table2": table2}
+    for key in ("loss", "held", "tie", "feasible", "distance", "claims_loss"):
+        row[key] = res[key]
+    row.update({f"margin_{k}": float(v) for k, v in res["margins"].items()})
+    row.update({f"estimate_{k}": float(v) for k, v in res["estimates"].items()})
+    row.update({f"constraint_{k}": float(v) for k, v in res["constraints"].items()})
+    return row
+
+
+def race_winner(races: pd.DataFrame) -> pd.Series:
+    """The best candidate of the race's last level (by `RANK`), Table 2 included."""
+    last = races[races["level"] == races["level"].max()]
+    return last.sort_values(RANK).iloc[0]
+
+
+def lost_claims(races: pd.DataFrame, trial: int) -> list[str]:
+    """The margins Table 2 holds (lower bound > 0) and `trial` does not, at the last level that
+    ran both ([] for Table 2 itself or where no level ran both)."""
+    t2 = races[races["table2"].astype(bool)]
+    me = races[races["trial"] == trial]
+    if t2.empty or me.empty or t2["trial"].eq(trial).any():
+        return []
+    shared = sorted(set(t2["level"]) & set(me["level"]))
+    if not shared:
+        return []
+    a = t2[t2["level"] == shared[-1]].iloc[0]
+    b = me[me["level"] == shared[-1]].iloc[0]
+    return [c[len("margin_"):] for c in races if c.startswith("margin_")
+            and a[c] > 0 and not b[c] > 0]
