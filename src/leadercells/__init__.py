@@ -8,12 +8,12 @@
 measurements with `leadercells.measure`.
 """
 
-from leadercells.version import __version__
-from leadercells.errors import ConfigError, NumericalInstability, RunFileError  # noqa: E402
-from leadercells.config.params import Params, load_config, parse_set, resolve_params  # noqa: E402
-from leadercells.core.simulate import simulate  # noqa: E402
+from .version import __version__
+from .errors import ConfigError, NumericalInstability, RunFileError  # noqa: E402
+from .config.params import Params, load_config, parse_set, resolve_params  # noqa: E402
+from .core.simulate import simulate  # noqa: E402
 # the studies' derived experiment blocks, registered with planning (leadercells.blocks)
-from leadercells import blocks  # noqa: E402,F401
+from . import blocks  # noqa: E402,F401
 
 __all__ = ["ConfigError", "NumericalInstability", "Params", "RunFileError", "io", "load_config",
            "parse_set", "resolve_params", "simulate", "__version__"]

@@ -9,9 +9,9 @@ derived experiment by name finds its block.
 
 from __future__ import annotations
 
-from leadercells.planning.experiments import register_blocks
-from leadercells.studies.robustness.study import robustness_blocks
-from leadercells.studies.variants import variant_blocks
+from .planning.experiments import register_blocks
+from .studies.robustness.study import robustness_blocks
+from .studies.variants import variant_blocks
 
 #: The studies' derived blocks, in lookup order (after the config's own `experiments:`).
 STUDY_BLOCKS = (variant_blocks, robustness_blocks)

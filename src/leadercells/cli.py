@@ -8,7 +8,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from leadercells.config.params import ConfigError, load_config, parse_number, parse_set, resolve_params
+from .config.params import ConfigError, load_config, parse_number, parse_set, resolve_params
 
 EPILOG = """\
 Every run file carries, as its attribute `command`, the one command line that reproduces it
@@ -64,7 +64,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _record(text: str, cfg: dict, hours: float):
-    from leadercells.planning.experiments import snapshot_times
+    from .planning.experiments import snapshot_times
 
     if text == "full":
         return "full"
@@ -75,8 +75,8 @@ def _record(text: str, cfg: dict, hours: float):
 
 def _experiment_call(args) -> dict:
     """simulate() arguments of the run of --experiment at --point and --seed."""
-    from leadercells.planning.experiments import experiment_run, record_frames
-    from leadercells.planning.validation import validate_experiments
+    from .planning.experiments import experiment_run, record_frames
+    from .planning.validation import validate_experiments
 
     given = [f for f, v in (("--hours", args.hours), ("--record", args.record),
                             ("--stream", args.stream), ("--set", args.overrides)) if v]
@@ -108,9 +108,9 @@ def _plain_call(args) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from leadercells.core import io
-    from leadercells.core.command import run_file
-    from leadercells.core.simulate import NumericalInstability, simulate
+    from .core import io
+    from .core.command import run_file
+    from .core.simulate import NumericalInstability, simulate
 
     try:
         if args.seed < 0:

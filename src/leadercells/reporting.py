@@ -264,7 +264,7 @@ def heldout_margins(tables: Mapping[str, pd.DataFrame], margins: Mapping[str, Ma
     """The calibration's claim margins (config `calibration.loss.margins`, scene -> table) on a
     study's tables: part, estimate (pooled sd) and its one-sided 1 - alpha bound (the similar and
     flat parts: equivalence within +-tolerance sd, TOST), held where the bound > 0."""
-    from leadercells.claims.margins import margin
+    from .claims.margins import margin
 
     rows = []
     for name, spec in margins.items():

@@ -12,7 +12,7 @@ from typing import Mapping, Sequence
 
 import pandas as pd
 
-from leadercells.claims.verdicts import (NOT_TESTABLE, PARTLY, REPRODUCED, SUBSTRATES, ClaimInputs,
+from .verdicts import (NOT_TESTABLE, PARTLY, REPRODUCED, SUBSTRATES, ClaimInputs,
                                          evaluate)
 #: The sanity limits' defaults of the scores (config variants.score overrides them; `sanity`).
 SANITY_DEFAULTS = {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.10,

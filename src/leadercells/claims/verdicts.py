@@ -30,8 +30,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from leadercells import stats
-from leadercells.measure.events.aggregate import event_table
+from .. import stats
+from ..measure.events.aggregate import event_table
 
 REPRODUCED, PARTLY, NOT, NOT_TESTABLE = "reproduced", "partly", "not reproduced", "not testable"
 WORDED, STRICT, UNMATCHED = "as worded", "strict", "unmatched"

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping, Sequence
 
-from leadercells.errors import ConfigError
+from ..errors import ConfigError
 
 
 def describe(v: Any) -> str:

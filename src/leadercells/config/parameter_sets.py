@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from leadercells.config.checks import describe
-from leadercells.config.params import MODEL_KEYS, ConfigError, coerce
+from .checks import describe
+from .params import MODEL_KEYS, ConfigError, coerce
 
 __all__ = ["parameter_set", "validate_parameter_sets"]
 

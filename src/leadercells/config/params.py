@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 import yaml
 
-from leadercells.errors import ConfigError  # noqa: F401 (re-exported: leadercells.config.params.ConfigError)
+from ..errors import ConfigError  # noqa: F401 (re-exported: leadercells.config.params.ConfigError)
 
 
 # --- numbers as a user types them --------------------------------------------------------------

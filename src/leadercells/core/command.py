@@ -18,7 +18,7 @@ from __future__ import annotations
 import shlex
 from typing import Any, Sequence
 
-from leadercells.config.params import MODEL_KEYS, Params, default_config, format_level, resolve_params
+from ..config.params import MODEL_KEYS, Params, default_config, format_level, resolve_params
 
 #: attributes that measure the machine, not the run (not written to run files)
 MACHINE_ATTRS = ("wall_time_s", "steps_per_s")

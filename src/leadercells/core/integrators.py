@@ -16,7 +16,7 @@ from typing import Callable
 
 import numpy as np
 
-from leadercells.config.params import SCHEME_NAMES
+from ..config.params import SCHEME_NAMES
 
 RestFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 

@@ -14,9 +14,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from leadercells.version import __version__
-from leadercells.config.params import Params
-from leadercells.model.state import State
+from ..version import __version__
+from ..config.params import Params
+from ..model.state import State
 
 if TYPE_CHECKING:
     import xarray as xr

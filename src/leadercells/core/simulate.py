@@ -12,11 +12,11 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from leadercells.core.command import simulate_command
-from leadercells.errors import ConfigError, NumericalInstability
-from leadercells.core.integrators import check_time_step, stability_bound, stiffest_rate
-from leadercells.config.params import Params, resolve_params
-from leadercells.model.state import State
+from .command import simulate_command
+from ..errors import ConfigError, NumericalInstability
+from .integrators import check_time_step, stability_bound, stiffest_rate
+from ..config.params import Params, resolve_params
+from ..model.state import State
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -81,12 +81,12 @@ def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record
     saw) before the guard judges the step; the final state is seen by `refresh` alone."""
     # the simulator proper (scipy) is imported at the first run, not with this module:
     # `import leadercells` imports `simulate` and stays light
-    from leadercells.model import border as border_mod
-    from leadercells.model import forces
-    from leadercells.model.noise import rng_streams
-    from leadercells.model.seeding import seed_monolayer
-    from leadercells.core.record import Recorder
-    from leadercells.core.step import Caches, Clock, StepNoise, refresh, step
+    from ..model import border as border_mod
+    from ..model import forces
+    from ..model.noise import rng_streams
+    from ..model.seeding import seed_monolayer
+    from .record import Recorder
+    from .step import Caches, Clock, StepNoise, refresh, step
 
     rngs = rng_streams(seed, substrate, stream)
     st = seed_monolayer(p, rngs["seeding"]) if initial is None else copy.deepcopy(initial)

@@ -30,16 +30,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leadercells.core import integrators
-from leadercells.model import border as border_mod
-from leadercells.model import forces
-from leadercells.model.density import local_density
-from leadercells.model.division import divide, dividing_cells
-from leadercells.model.neighbours import (NeighbourList, Neighbourhood, extend_for_division,
+from . import integrators
+from ..model import border as border_mod
+from ..model import forces
+from ..model.density import local_density
+from ..model.division import divide, dividing_cells
+from ..model.neighbours import (NeighbourList, Neighbourhood, extend_for_division,
                                neighbour_search, sector_frame_vectors)
-from leadercells.model.noise import ou_update
-from leadercells.config.params import Params
-from leadercells.model.state import State
+from ..model.noise import ou_update
+from ..config.params import Params
+from ..model.state import State
 
 
 class Clock:

@@ -17,9 +17,9 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
-from leadercells.figures import style
-from leadercells.measure import reference as refs
-from leadercells.measure.reference import EXP_LABEL, NO_VALUES_NOTE
+from . import style
+from ..measure import reference as refs
+from ..measure.reference import EXP_LABEL, NO_VALUES_NOTE
 
 DEFAULT_MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity",
                         "piv_velocity", "n_cells", "detached_pct")

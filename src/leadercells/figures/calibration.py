@@ -12,7 +12,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from leadercells.figures import style
+from . import style
 
 SUB_COLOURS = {"9.4kPa": "#1b9e77", "21kPa": "#d95f02", "33kPa": "#7570b3"}
 

@@ -28,7 +28,7 @@ import xarray as xr
 from matplotlib.colors import Normalize
 from matplotlib.patches import Circle
 
-from leadercells.figures import style
+from . import style
 
 MAP_DIMS = ("event", "substrate", "lag", "group", "v", "u")
 COUNT_DIMS = ("event", "substrate", "lag", "group")

@@ -22,10 +22,10 @@ from matplotlib.lines import Line2D
 from scipy import stats as sps
 from scipy.spatial import cKDTree
 
-from leadercells import measure
+from .. import measure
 
-from leadercells.figures import style
-from leadercells.measure import reference as refs
+from . import style
+from ..measure import reference as refs
 
 def frame_at(ds: xr.Dataset, t: float) -> dict:
     """``measure.frame`` (alive cells of the frame nearest t), plus ``born`` (birth_time > 0)."""

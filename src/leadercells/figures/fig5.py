@@ -22,9 +22,9 @@ import pandas as pd
 import xarray as xr
 from matplotlib.lines import Line2D
 
-from leadercells.measure import observables
+from ..measure import observables
 
-from leadercells.figures import eventmaps, style
+from . import eventmaps, style
 
 ONSET_COLUMNS = ("run", "substrate", "seed", "cell", "onset_time", "origin", "tortuosity")
 #: origin -> (colour before onset, colour after onset)

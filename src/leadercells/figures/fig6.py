@@ -6,7 +6,7 @@ the map averaged over all onsets of the substrate, and the average over the cont
 
 from __future__ import annotations
 
-from leadercells.figures import eventmaps
+from . import eventmaps
 
 SPEC = eventmaps.MapSpec(
     event="onset", quantity="order", lags=(-120.0, -60.0, -30.0, -15.0),

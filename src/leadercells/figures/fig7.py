@@ -6,7 +6,7 @@ matched on the model's density (docs/events.md).
 
 from __future__ import annotations
 
-from leadercells.figures import eventmaps
+from . import eventmaps
 
 SPEC = eventmaps.MapSpec(
     event="division", quantity="divergence", lags=(-60.0, -30.0, -15.0, 5.0),

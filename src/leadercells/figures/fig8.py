@@ -6,7 +6,7 @@ the average over the control border cells (matched on curvature and distance fro
 
 from __future__ import annotations
 
-from leadercells.figures import eventmaps
+from . import eventmaps
 
 SPEC = eventmaps.MapSpec(
     event="onset", quantity="density_rel", lags=(-120.0, -60.0, -30.0, -15.0),

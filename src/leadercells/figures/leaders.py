@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from leadercells.studies.leaders.study import MODELS
-from leadercells.studies.leaders.precursors import BORDER_FEATURES, CONTROL_FEATURES, FOLLOWER_FEATURES, \
+from ..studies.leaders.study import MODELS
+from ..studies.leaders.precursors import BORDER_FEATURES, CONTROL_FEATURES, FOLLOWER_FEATURES, \
     HISTORY_FEATURES
-from leadercells.figures.style import NOTE_COLOR, SUBSTRATE_ORDER, new_figure, read_table, save_figure, style
+from .style import NOTE_COLOR, SUBSTRATE_ORDER, new_figure, read_table, save_figure, style
 
 #: bar colours by what a model reads
 COLOURS = {"border": "#1f77b4", "history": "#17becf", "followers": "#ff7f0e", "control": "0.6",

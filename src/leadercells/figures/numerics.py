@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from leadercells.figures import style
+from . import style
 
 # one colour and one label per integrator (leadercells.core.integrators.SCHEME_NAMES; a test checks the keys)
 SCHEME_COLORS = {"exponential": "#1f77b4", "euler_maruyama": "#d62728", "heun": "#2ca02c"}

@@ -14,7 +14,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from leadercells.figures import style
+from . import style
 
 #: (parameter, observable) -> the paper's statement, written in the cell's corner
 PAPER = {

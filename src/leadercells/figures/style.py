@@ -20,7 +20,7 @@ import matplotlib.figure  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from leadercells.core.io import atomic  # noqa: E402
+from ..core.io import atomic  # noqa: E402
 
 DPI = 200
 

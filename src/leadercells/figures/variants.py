@@ -14,10 +14,10 @@ import re
 import numpy as np
 import pandas as pd
 
-from leadercells.core.io import read_dataset
-from leadercells.measure import observables as measure
-from leadercells.figures import style
-from leadercells.figures.fig1 import cell_colours, cell_diameter, draw_cells, frame_at
+from ..core.io import read_dataset
+from ..measure import observables as measure
+from . import style
+from .fig1 import cell_colours, cell_diameter, draw_cells, frame_at
 
 VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0, "not testable": 0.0}
 VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no", "not testable": "n/t"}

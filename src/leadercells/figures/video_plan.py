@@ -13,8 +13,8 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from leadercells.planning.experiments import experiment_runs
-from leadercells.config.params import ConfigError
+from ..planning.experiments import experiment_runs
+from ..config.params import ConfigError
 
 EXPERIMENT = "substrates"
 #: the field-frame variables a video can show (leadercells.figures.videos.QUANTITIES)

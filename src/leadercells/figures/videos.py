@@ -26,8 +26,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from leadercells.core.io import atomic_write
-from leadercells.figures import style
+from ..core.io import atomic_write
+from . import style
 
 #: quantity -> (colour-bar label with units, colour map, limit rule)
 QUANTITIES = {
@@ -239,10 +239,10 @@ def run_frames(ds: xr.Dataset, piv_interval: float, piv_grid: float,
     ds: a run Dataset (docs/netcdf.md); field_frame: ``f(ds, t, piv_interval, piv_grid)``, default
     ``leadercells.measure.fields.field_frame``. Returns (frames, cells), cells as ``{xy, leader}``.
     """
-    from leadercells.measure import observables
+    from ..measure import observables
 
     if field_frame is None:
-        from leadercells.measure.fields import field_frame
+        from ..measure.fields import field_frame
     times = observables.frame_times(ds)
     frames, cells = [], []
     for t in times[times >= times[0] + piv_interval - 1e-9]:
@@ -257,7 +257,7 @@ def make(run, out_mp4, quantity: str, *, piv_interval: float, piv_grid: float, f
     """Write the video of one run (path or Dataset, docs/netcdf.md): ``quantity`` over every frame
     from ``piv_interval`` h on, with velocity arrows and/or the leaders marked. Returns what
     :func:`render` returns."""
-    from leadercells.core.io import read_dataset
+    from ..core.io import read_dataset
 
     _check_quantity(quantity)
     ds = run if isinstance(run, xr.Dataset) else read_dataset(run)

@@ -8,12 +8,12 @@
 All functions take plain arrays; positions in um. Every public name is re-exported here.
 """
 
-from leadercells.geometry.curves import (circle_curvature, outward_normals, second_derivative_along, smooth_circular,
+from .curves import (circle_curvature, outward_normals, second_derivative_along, smooth_circular,
                      tangent_curvature)
-from leadercells.geometry.polygons import distance_to_polyline, points_in_polygon, polygon_area
-from leadercells.geometry.sectors import (N_SECTORS, candidate_pairs, frame_vectors, padded_lists, sector_index,
+from .polygons import distance_to_polyline, points_in_polygon, polygon_area
+from .sectors import (N_SECTORS, candidate_pairs, frame_vectors, padded_lists, sector_index,
                       sector_neighbours, sector_search, sorted_padded)
-from leadercells.geometry.triangulation import alpha_shape_loops, cycles, delaunay_edges, neighbour_components
+from .triangulation import alpha_shape_loops, cycles, delaunay_edges, neighbour_components
 
 __all__ = [
     "N_SECTORS", "alpha_shape_loops", "candidate_pairs", "circle_curvature", "cycles",

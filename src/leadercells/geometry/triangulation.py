@@ -11,7 +11,7 @@ from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import Delaunay
 
-from leadercells.geometry.polygons import polygon_area
+from .polygons import polygon_area
 
 
 def _ccw_triangles(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -21,8 +21,8 @@ import numpy as np
 import xarray as xr
 from scipy.spatial import QhullError
 
-from leadercells.geometry import delaunay_edges, distance_to_polyline
-from leadercells.measure.observables import border_polygon, frame, frame_index, frame_times, piv_field
+from ..geometry import delaunay_edges, distance_to_polyline
+from .observables import border_polygon, frame, frame_index, frame_times, piv_field
 
 
 def _grid_index(xy, grid: float, origin, shape):

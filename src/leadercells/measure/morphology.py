@@ -24,11 +24,11 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from leadercells.geometry import delaunay_edges, polygon_area
-from leadercells.config.params import ConfigError
-from leadercells.measure.observables import border_polygon, frame
+from ..geometry import delaunay_edges, polygon_area
+from ..config.params import ConfigError
+from .observables import border_polygon, frame
 
-from leadercells.measure.columns import MORPHOLOGY, TESTED  # noqa: E402, F401 (the names, re-exported here)
+from .columns import MORPHOLOGY, TESTED  # noqa: E402, F401 (the names, re-exported here)
 #: Defaults of the analysis keys this module reads (config analysis: block).
 DEFAULTS = {"finger_depth": 20.0, "finger_window": 150.0, "finger_min_cells": 2,
             "contact_distance": 35.0}

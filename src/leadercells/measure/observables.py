@@ -20,7 +20,7 @@ from typing import Callable
 
 import numpy as np
 
-from leadercells.geometry import distance_to_polyline, points_in_polygon, polygon_area  # noqa: F401
+from ..geometry import distance_to_polyline, points_in_polygon, polygon_area  # noqa: F401
 
 
 # --------------------------------------------------------------------------------------------------
@@ -216,7 +216,7 @@ def piv_velocity(xy0, xy1, ids0, ids1, dt_h: float, grid: float = 16.0,
 # One run
 # --------------------------------------------------------------------------------------------------
 
-from leadercells.measure.columns import MEASUREMENTS  # noqa: E402 (the names, re-exported here)
+from .columns import MEASUREMENTS  # noqa: E402 (the names, re-exported here)
 
 
 def measure_run(ds, t: float = 16.0, band: tuple[float, float] = (50.0, 100.0),

@@ -23,9 +23,9 @@ import pandas as pd
 import xarray as xr
 from scipy.stats import norm
 
-from leadercells import geometry
-from leadercells.core.io import read_dataset
-from leadercells.measure.observables import border_polygon, frame, polygon_area
+from .. import geometry
+from ..core.io import read_dataset
+from .observables import border_polygon, frame, polygon_area
 
 DEFAULT_R_CUT = 35.0  # um, the sector-neighbour cutoff of the default parameters
 

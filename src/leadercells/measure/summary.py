@@ -13,8 +13,8 @@ __all__ = ["measure_summary"]
 def measure_summary(ds, analysis: Mapping) -> dict:
     """The measurement columns of a summary.csv row for one run Dataset (as the summary rule)."""
     # here, not at import: the planners that import the searches stay light (scipy)
-    from leadercells.measure.morphology import morphology_of_run
-    from leadercells.measure.observables import measure_run
+    from .morphology import morphology_of_run
+    from .observables import measure_run
 
     t = float(analysis["measure_time"])
     values = measure_run(ds, t, tuple(analysis["band"]), float(analysis["piv_interval"]),

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leadercells import geometry
-from leadercells.config.params import Params
+from .. import geometry
+from ..config.params import Params
 
 
 @dataclass

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from leadercells.config.params import Params
-from leadercells.model.state import State
+from ..config.params import Params
+from .state import State
 
 
 def division_time(rho: np.ndarray, p: Params) -> np.ndarray:

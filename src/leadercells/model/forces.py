@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from leadercells.config.params import Params
-from leadercells.model.neighbours import Neighbourhood
+from ..config.params import Params
+from .neighbours import Neighbourhood
 
 
 def interaction_magnitude(r: np.ndarray, p: Params) -> np.ndarray:

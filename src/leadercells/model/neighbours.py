@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from leadercells.geometry import (delaunay_edges, frame_vectors, padded_lists, sector_search,
+from ..geometry import (delaunay_edges, frame_vectors, padded_lists, sector_search,
                         sorted_padded)
-from leadercells.config.params import Params
+from ..config.params import Params
 
 
 @dataclass(frozen=True)

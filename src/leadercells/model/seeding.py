@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from leadercells.config.params import Params
-from leadercells.model.state import State
-from leadercells.model.forces import interaction_force
-from leadercells.model.neighbours import find_neighbours, sector_frame_angles
+from ..config.params import Params
+from .state import State
+from .forces import interaction_force
+from .neighbours import find_neighbours, sector_frame_angles
 
 
 def hexagonal_spacing(n_cells: int, diameter: float) -> float:

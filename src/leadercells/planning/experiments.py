@@ -20,8 +20,8 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
-from leadercells.config.params import ConfigError, format_level
-from leadercells.planning.seeds import block_seeds
+from ..config.params import ConfigError, format_level
+from .seeds import block_seeds
 
 __all__ = [
     "EXPERIMENT_KEYS",

@@ -26,8 +26,8 @@ from __future__ import annotations
 
 from typing import Any, Iterable, Mapping
 
-from leadercells.config.checks import check_keys, describe
-from leadercells.config.params import ConfigError
+from ..config.checks import check_keys, describe
+from ..config.params import ConfigError
 
 __all__ = ["DEFAULT_RANGES", "SEARCH_STUDIES", "VERDICT_STUDIES", "block_seeds", "check_held_out",
            "search_range", "study_seeds", "validate_seed_ranges", "verdict_ranges"]

@@ -15,10 +15,8 @@ from typing import Mapping
 
 import yaml
 
-from leadercells.config.params import format_level
-from leadercells.planning.experiments import (SAFE_LEVEL, RESERVED_NAMES, grid_points,
-                          substrates_of)
-from leadercells.config.params import MODEL_KEYS, ConfigError, resolve_params
+from ..config.params import MODEL_KEYS, ConfigError, format_level, resolve_params
+from .experiments import RESERVED_NAMES, SAFE_LEVEL, grid_points, substrates_of
 
 #: where the schema sits in a checkout, relative to the folder of config/config.yaml's folder
 SCHEMA_IN_CHECKOUT = Path("workflow") / "schemas" / "config.schema.yaml"

@@ -23,11 +23,11 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from leadercells.config.checks import check_keys, describe
-from leadercells.config.params import ConfigError
-from leadercells.planning.seeds import study_seeds
-from leadercells.studies.search.evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
-from leadercells.studies.search.space import Dimension, check_run, dimensions, substrate_values, table2_values
+from ..config.checks import check_keys, describe
+from ..config.params import ConfigError
+from ..planning.seeds import study_seeds
+from .search.evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
+from .search.space import Dimension, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["SENSITIVITY_KEYS", "design_table", "indices", "morris_indices", "run_chunk",
            "screen_dimensions", "tasks", "validate_sensitivity"]

@@ -26,12 +26,12 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from leadercells.config.checks import check_keys, describe
-from leadercells.config.parameter_sets import parameter_set
-from leadercells.planning.experiments import SAFE_NAME, substrates_of
-from leadercells.planning.seeds import study_seeds
-from leadercells.config.params import ConfigError
-from leadercells.planning.validation import validate_experiments
+from ..config.checks import check_keys, describe
+from ..config.parameter_sets import parameter_set
+from ..planning.experiments import SAFE_NAME, substrates_of
+from ..planning.seeds import study_seeds
+from ..config.params import ConfigError
+from ..planning.validation import validate_experiments
 
 __all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",
            "variant_experiments", "validate_variants"]

@@ -7,14 +7,14 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from leadercells.stats import bootstrap_rng, run_weights
-from leadercells.measure.events.analyse import (EVENTS, GROUPS, MAP_FIELDS, QUANTITY_COLUMNS, REGION_COLUMNS, SAMPLE_COLUMNS,
+from ...stats import bootstrap_rng, run_weights
+from .analyse import (EVENTS, GROUPS, MAP_FIELDS, QUANTITY_COLUMNS, REGION_COLUMNS, SAMPLE_COLUMNS,
                       SELECT_FIELD)
-from leadercells.measure.events.config import lag_axis, map_axis
-from leadercells.measure.events.controls import CONTROL_GROUPS
-from leadercells.measure.events.detect import DIVISION_COLUMNS, ONSET_COLUMNS
-from leadercells.measure.events.frame import sample_maps
-from leadercells.measure.events.quantities import quantities
+from .config import lag_axis, map_axis
+from .controls import CONTROL_GROUPS
+from .detect import DIVISION_COLUMNS, ONSET_COLUMNS
+from .frame import sample_maps
+from .quantities import quantities
 
 #: the columns of results/events/samples.csv
 SAMPLES_CSV_COLUMNS = (["run", "substrate", "seed"]

@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from leadercells.measure.observables import border_polygon, points_in_polygon
-from leadercells.measure.events.config import lag_axis, map_axis
-from leadercells.measure.events.controls import CONTROL_GROUPS, COVARIATES, controls
-from leadercells.measure.events.detect import children, find_events
-from leadercells.measure.events.frame import SAMPLED, frame_data, sample_frame
-from leadercells.measure.events.quantities import (CELL_QUANTITIES, MAP_QUANTITIES, follower_density_behind,
+from ..observables import border_polygon, points_in_polygon
+from .config import lag_axis, map_axis
+from .controls import CONTROL_GROUPS, COVARIATES, controls
+from .detect import children, find_events
+from .frame import SAMPLED, frame_data, sample_frame
+from .quantities import (CELL_QUANTITIES, MAP_QUANTITIES, follower_density_behind,
                          local_divergence, map_quantities, quantities, region_order)
-from leadercells.measure.events.runfile import RunArrays
+from .runfile import RunArrays
 
 EVENTS = ("onset", "division")
 GROUPS = ("event",) + CONTROL_GROUPS

@@ -20,8 +20,8 @@ import zlib
 import numpy as np
 import pandas as pd
 
-from leadercells.measure.events.detect import children, division_windows, lineage_cell
-from leadercells.measure.events.runfile import RunArrays
+from .detect import children, division_windows, lineage_cell
+from .runfile import RunArrays
 
 #: spawn-key tag of the controls' streams (the bootstrap's is ``leadercells.stats.STREAM_BOOTSTRAP``)
 STREAM_CONTROLS = 1

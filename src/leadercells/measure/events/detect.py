@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from leadercells.measure.events.runfile import RunArrays
+from .runfile import RunArrays
 
 ONSET_COLUMNS = ["run", "substrate", "seed", "cell", "onset_time", "x", "y", "duration", "origin",
                  "path_length", "net_displacement", "tortuosity", "alive_start", "alive_end",

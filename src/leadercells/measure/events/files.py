@@ -3,13 +3,13 @@ then combined."""
 
 from __future__ import annotations
 
-from leadercells.measure.events.aggregate import combine
-from leadercells.measure.events.analyse import analyse_run
-from leadercells.measure.events.runfile import run_arrays
+from .aggregate import combine
+from .analyse import analyse_run
+from .runfile import run_arrays
 
 
 def _analyse_file(job) -> dict:
-    from leadercells.core.io import read_dataset
+    from ...core.io import read_dataset
 
     path, name, cfg = job
     try:
@@ -36,7 +36,7 @@ def analyse_files(paths: list, names: list, cfg: dict, processes: int = 1) -> di
     """``combine`` of ``analyse_run`` over the run files ``paths`` named ``names``, on
     ``processes`` worker processes. Each run's controls come from its own streams (keyed by its
     name), so the result is the same for any ``processes`` and any order of the runs."""
-    from leadercells.core.io import read_dataset
+    from ...core.io import read_dataset
 
     results = map_run_files(_analyse_file, paths, names, cfg, processes)
     where = dict(zip(names, paths))

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from leadercells.geometry import outward_normals
-from leadercells.measure.fields import piv_frames, sheet_fields
-from leadercells.measure.events.config import map_axis
-from leadercells.measure.events.detect import tracked
-from leadercells.measure.events.runfile import RunArrays
+from ...geometry import outward_normals
+from ..fields import piv_frames, sheet_fields
+from .config import map_axis
+from .detect import tracked
+from .runfile import RunArrays
 
 #: the fields sampled into maps (``border_distance`` only where an onset needs it)
 SAMPLED = ("order", "divergence", "vorticity", "density_rel", "vx", "vy", "border_distance")
@@ -120,7 +120,7 @@ def sample_maps(run: RunArrays, samples, cfg: dict) -> dict:
     """Maps (S, n, n) float32 indexed [sample, v, u] of every field of ``SAMPLED`` for the rows of
     ``samples`` (columns ``event``, ``col``: the cell column, ``frame``), as ``sample_frame``
     makes them. ``border_distance`` is computed only at frames with an onset sample."""
-    from leadercells.measure.events.detect import children
+    from .detect import children
 
     n = map_axis(cfg).size
     maps = np.full((len(SAMPLED), len(samples), n, n), np.nan, dtype=np.float32)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from leadercells.measure.fields import linear_flow
+from ..fields import linear_flow
 
 #: per-sample numbers of the maps, by event type
 MAP_QUANTITIES = {"onset": ("order_100um", "order_edge", "order_interior", "density_behind"),

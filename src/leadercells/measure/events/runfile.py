@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from leadercells.measure.fields import run_params
-from leadercells.measure.observables import frame_times
+from ..fields import run_params
+from ..observables import frame_times
 
 
 @dataclass

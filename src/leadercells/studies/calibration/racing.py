@@ -27,9 +27,9 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from leadercells.config.checks import check_keys, describe
-from leadercells.config.params import ConfigError
-from leadercells.planning.seeds import search_range, study_seeds
+from ...config.checks import check_keys, describe
+from ...config.params import ConfigError
+from ...planning.seeds import search_range, study_seeds
 
 __all__ = ["candidates", "journal_path", "lost_claims", "race", "race_plan", "race_seeds",
            "race_winner", "validate_race"]
@@ -87,7 +87,7 @@ def race_seeds(config: Mapping, n: int) -> range:
 
 def journal_path(config: Mapping) -> str:
     """The race's run journal, beside the study's storage."""
-    from leadercells.studies.calibration.study import storage_path
+    from .study import storage_path
 
     path = storage_path(config)
     folder = os.path.dirname(path) if "://" not in path else "results/calibration"
@@ -156,8 +156,8 @@ def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
     run(config, tasks) -> the tasks' summary rows (default: `evaluate.run_tasks` on `processes`
     processes or `pool`); journal: the run journal (default `journal_path`).
     """
-    from leadercells.studies.calibration.study import trial_result, trial_tasks
-    from leadercells.studies.search.evaluate import run_tasks
+    from .study import trial_result, trial_tasks
+    from ..search.evaluate import run_tasks
 
     plan = race_plan(config)
     if not plan:

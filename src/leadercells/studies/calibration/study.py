@@ -45,14 +45,13 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from leadercells.config.params import format_level
-from leadercells.planning.experiments import run_stream, substrates_of
-from leadercells.config.params import ConfigError
-from leadercells.planning.seeds import study_seeds
-from leadercells.claims import margins as mg
-from leadercells.studies.search.evaluate import OBSERVABLES, Progress, Task, make_pool, run_tasks
-from leadercells.config.checks import check_keys, describe
-from leadercells.studies.search.space import Dimension, check_run, dimensions, substrate_values, table2_values
+from ...config.params import ConfigError, format_level
+from ...planning.experiments import run_stream, substrates_of
+from ...planning.seeds import study_seeds
+from ...claims import margins as mg
+from ..search.evaluate import OBSERVABLES, Progress, Task, make_pool, run_tasks
+from ...config.checks import check_keys, describe
+from ..search.space import Dimension, check_run, dimensions, substrate_values, table2_values
 
 __all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimensions",
            "evaluate_trial", "open_study", "run_worker", "trial_result", "trial_tasks",
@@ -165,7 +164,7 @@ def validate_calibration(config: Mapping) -> None:
     if not _number(sigma) or not sigma > 0:
         raise ConfigError(f"calibration.cma_sigma: expected a number > 0, got {describe(sigma)}")
     _validate_stages(block)
-    from leadercells.studies.calibration.racing import validate_race
+    from .racing import validate_race
 
     validate_race(config)
     cons = block["constraints"]
@@ -679,7 +678,7 @@ def best_trial(trials: pd.DataFrame, races: pd.DataFrame | None = None) -> pd.Se
     if done.empty:
         raise ValueError("no complete trial in the study")
     if races is not None and len(races):
-        from leadercells.studies.calibration.racing import lost_claims, race_winner
+        from .racing import lost_claims, race_winner
 
         win = race_winner(races)
         row = done[done["trial"] == int(win["trial"])].iloc[0].copy()
@@ -800,9 +799,9 @@ def frame_runs(config: Mapping, overlay: Mapping, paths: Sequence[str]) -> tuple
     calibration's first seed, hours and set:) and write the run files to `paths` (Table 2 runs
     first, then the calibrated ones, substrates in `scene_substrates` order).
     Returns ({'Table 2': {substrate: path}, 'calibrated': {...}}, seed)."""
-    from leadercells.core.simulate import simulate
-    from leadercells.planning.experiments import snapshot_times
-    from leadercells.core.io import write_dataset
+    from ...core.simulate import simulate
+    from ...planning.experiments import snapshot_times
+    from ...core.io import write_dataset
 
     block = _block(config)
     subs = scene_substrates(config)

@@ -33,12 +33,12 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from leadercells.model.forces import border_force
-from leadercells.config.params import Params
-from leadercells.measure.events.frame import outward_directions, sample_bins
-from leadercells.measure.events.quantities import disc_mean, follower_density_behind
-from leadercells.measure.events.runfile import RunArrays
-from leadercells.measure.fields import sheet_fields
+from ...model.forces import border_force
+from ...config.params import Params
+from ...measure.events.frame import outward_directions, sample_bins
+from ...measure.events.quantities import disc_mean, follower_density_behind
+from ...measure.events.runfile import RunArrays
+from ...measure.fields import sheet_fields
 
 BORDER_FEATURES = ("H", "eq6_force", "centre_distance", "radius_excess", "time_on_border",
                    "speed", "normal_angle", "loop_spacing")
@@ -295,9 +295,9 @@ def run_precursors(run: RunArrays, params: Params, cfg: dict) -> pd.DataFrame:
 
 def precursors_file(path, name: str, cfg: dict) -> pd.DataFrame:
     """``run_precursors`` of one run file (docs/netcdf.md), its parameters from the file."""
-    from leadercells.core.io import read_dataset
-    from leadercells.measure.events.runfile import run_arrays
-    from leadercells.measure.fields import run_params
+    from ...core.io import read_dataset
+    from ...measure.events.runfile import run_arrays
+    from ...measure.fields import run_params
 
     ds = read_dataset(path)
     try:
@@ -320,6 +320,6 @@ def _job(job):
 def precursors_files(paths: list, names: list, cfg: dict, processes: int = 1) -> pd.DataFrame:
     """Every sample of every run file, in the order of ``paths`` (the same for any
     ``processes``): one table."""
-    from leadercells.measure.events.files import map_run_files
+    from ...measure.events.files import map_run_files
 
     return pd.concat(map_run_files(_job, paths, names, cfg, processes), ignore_index=True)

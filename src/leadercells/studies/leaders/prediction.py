@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from leadercells.stats import run_weights
+from ...stats import run_weights
 
 
 def pair_counts(score, label, group, n_groups: int):

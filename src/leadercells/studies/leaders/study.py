@@ -30,11 +30,11 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from leadercells.config.checks import check_keys, describe
-from leadercells.measure.events import event_config
-from leadercells.studies.leaders.precursors import FEATURES, GROUPS, label_column
-from leadercells.studies.leaders.prediction import paired_difference, run_weights, score_summary
-from leadercells.config.params import ConfigError
+from ...config.checks import check_keys, describe
+from ...measure.events import event_config
+from .precursors import FEATURES, GROUPS, label_column
+from .prediction import paired_difference, run_weights, score_summary
+from ...config.params import ConfigError
 
 LEADER_KEYS = ("horizons_min", "history", "radius", "folds", "bootstrap", "confidence", "seed",
                "processes", "reliability_bins", "boosting")

@@ -17,12 +17,12 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from leadercells.model.noise import rng_streams
-from leadercells.model.seeding import seed_monolayer
-from leadercells.config.params import resolve_params
-from leadercells.core.simulate import simulate
-from leadercells.core.step import Caches, Clock, StepNoise
-from leadercells.studies.numerics.reference import plain_params, reference_step
+from ...model.noise import rng_streams
+from ...model.seeding import seed_monolayer
+from ...config.params import resolve_params
+from ...core.simulate import simulate
+from ...core.step import Caches, Clock, StepNoise
+from .reference import plain_params, reference_step
 
 
 def scaled(n: int, substrate: str = "33kPa", config: Mapping | str | None = None,

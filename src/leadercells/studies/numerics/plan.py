@@ -16,8 +16,8 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
-from leadercells.core.integrators import SCHEME_NAMES
-from leadercells.config.params import ConfigError, parse_number, resolve_params
+from ...core.integrators import SCHEME_NAMES
+from ...config.params import ConfigError, parse_number, resolve_params
 
 SCHEMES = SCHEME_NAMES
 #: The step shortcuts the study varies (model knobs); the table has one column each.

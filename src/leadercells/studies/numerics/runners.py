@@ -15,14 +15,14 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
-from leadercells.measure.observables import frame, measure_run
-from leadercells.model.noise import coarse_noise
-from leadercells.config.params import resolve_params
-from leadercells.core.simulate import NumericalInstability, simulate
-from leadercells.studies.numerics.errors import pathwise_error, pathwise_error_stats
-from leadercells.studies.numerics.plan import (NOISE_STREAM, PATHWISE_T0, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
+from ...measure.observables import frame, measure_run
+from ...model.noise import coarse_noise
+from ...config.params import resolve_params
+from ...core.simulate import NumericalInstability, simulate
+from .errors import pathwise_error, pathwise_error_stats
+from .plan import (NOISE_STREAM, PATHWISE_T0, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
                    stat_frames, stat_stream, study_plan)
-from leadercells.studies.numerics.stability import (amplification, failure_info, linear_bound, linear_growth, linear_rates,
+from .stability import (amplification, failure_info, linear_bound, linear_growth, linear_rates,
                         stability_bound, stiffest_rate)
 
 

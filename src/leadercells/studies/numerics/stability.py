@@ -17,10 +17,10 @@ import math
 
 import numpy as np
 
-from leadercells.core.integrators import check_time_step, stability_bound, stiffest_rate  # noqa: F401
-from leadercells.model import forces
-from leadercells.model.neighbours import find_neighbours
-from leadercells.config.params import Params
+from ...core.integrators import check_time_step, stability_bound, stiffest_rate  # noqa: F401
+from ...model import forces
+from ...model.neighbours import find_neighbours
+from ...config.params import Params
 
 
 def amplification(scheme: str, dt: float, alpha: float, beta: float) -> float:

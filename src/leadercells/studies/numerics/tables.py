@@ -9,8 +9,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from leadercells.studies.numerics.errors import observed_order, pareto_front, statistical_error
-from leadercells.studies.numerics.plan import SHORTCUT_KEYS, Plan
+from .errors import observed_order, pareto_front, statistical_error
+from .plan import SHORTCUT_KEYS, Plan
 
 
 PATHWISE_COLUMNS = ["pathwise_error_um", "pathwise_median_um", "pathwise_max_um", "n_jump",

@@ -31,9 +31,9 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
-from leadercells.config.checks import check_keys
-from leadercells.config.params import ConfigError, parse_number, resolve_params
-from leadercells.studies.numerics.plan import dt_label
+from ...config.checks import check_keys
+from ...config.params import ConfigError, parse_number, resolve_params
+from .plan import dt_label
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -95,7 +95,7 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
     for s in subs:
         if s not in (config.get("substrates") or {}):
             raise ConfigError(f"{where}.substrates: {s!r} is not under substrates:")
-    from leadercells.planning.seeds import study_seeds
+    from ...planning.seeds import study_seeds
 
     n, per = block.get("seeds"), block.get("seeds_per_job", 6)
     first = block.get("first_seed", study_seeds(config, "numerics.timestep").start)
@@ -142,8 +142,8 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
     labels and the loop's wall time: one simulation after another, in this process."""
     import pandas as pd
 
-    from leadercells.measure.summary import measure_summary
-    from leadercells.core.simulate import simulate
+    from ...measure.summary import measure_summary
+    from ...core.simulate import simulate
 
     analysis = config["analysis"]
     t = float(analysis["measure_time"])
@@ -170,7 +170,7 @@ def timestep_verdicts(runs: pd.DataFrame, plan: TimestepPlan) -> pd.DataFrame:
     over the reference's))."""
     import pandas as pd
 
-    from leadercells.stats import anova_bonferroni
+    from ...stats import anova_bonferroni
 
     cands = [s for s in plan.settings if s != REFERENCE]
     m = len(OBSERVABLES) * len(plan.substrates)
@@ -237,6 +237,6 @@ def _pooled_sd(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def _detectable(na: int, nb: int, sd: float, alpha: float, power: float) -> float:
-    from leadercells.stats import detectable_ttest
+    from ...stats import detectable_ttest
 
     return detectable_ttest(na, nb, sd, alpha, power) if sd > 0 else np.nan

@@ -32,10 +32,10 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from leadercells import stats
-from leadercells.claims.verdicts import (NOT, NOT_TESTABLE, PARTLY, REPORTED, REPRODUCED, STRICT,
+from ... import stats
+from ...claims.verdicts import (NOT, NOT_TESTABLE, PARTLY, REPORTED, REPRODUCED, STRICT,
                      ClaimInputs, Verdicts, evaluate)
-from leadercells.measure.seeding_stats import table1_from_seeding
+from ...measure.seeding_stats import table1_from_seeding
 
 __all__ = ["DISJOINT", "LAST_RUN_COLUMNS", "NO_DIFFERENCE", "RESAMPLED", "ROBUSTNESS_COLUMNS",
            "SET_COLUMNS", "SETTLE_COLUMNS", "SIX_SEED_COLUMNS", "VERDICTS", "claim_settling",

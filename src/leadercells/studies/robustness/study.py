@@ -33,9 +33,9 @@ import subprocess
 from pathlib import Path
 from typing import Mapping
 
-from leadercells.config.checks import check_keys, describe
-from leadercells.config.params import ConfigError
-from leadercells.planning.seeds import study_seeds
+from ...config.checks import check_keys, describe
+from ...config.params import ConfigError
+from ...planning.seeds import study_seeds
 
 __all__ = ["CLAIM_EXPERIMENTS", "ROBUSTNESS_KEYS", "DEFAULTS", "checkout_commit", "grid_subset",
            "load_overlay", "robustness_blocks", "robustness_experiment", "robustness_experiments",
@@ -71,7 +71,7 @@ def load_overlay(config: Mapping, name: str) -> dict:
     `set:`); ConfigError naming the key and the file."""
     import yaml
 
-    from leadercells.config.params import resolve_params
+    from ...config.params import resolve_params
 
     path = (robustness_settings(config).get("overlays") or {})[name]
     where = f"robustness.overlays.{name}"

@@ -2,8 +2,8 @@
 
 The searches (sensitivity screen, calibration) run hundreds of short runs; each is simulated with
 only the frames the measurements read (`experiments.snapshot_times`), measured as the workflow's
-summary rule measures (`leadercells.measure.summary.measure_summary`: the section-9 observables and the morphology columns)
-and never written to disk. A `Task` is one run; `run_tasks` runs a list of them in this process or
+summary rule measures (`leadercells.measure.summary.measure_summary`: the section-9 observables
+and the morphology columns) and never written to disk. A `Task` is one run; `run_tasks` runs a list of them in this process or
 in a pool of processes, each task a pure function of its fields, so the rows do not depend on the
 pool.
 """
@@ -17,9 +17,9 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping, Sequence
 
-from leadercells.planning.experiments import snapshot_times
-from leadercells.measure.columns import MEASUREMENTS, MORPHOLOGY
-from leadercells.measure.summary import measure_summary
+from ...planning.experiments import snapshot_times
+from ...measure.columns import MEASUREMENTS, MORPHOLOGY
+from ...measure.summary import measure_summary
 
 __all__ = ["OBSERVABLES", "Progress", "Task", "chunks", "make_pool", "run_task",
            "run_tasks"]
@@ -45,7 +45,7 @@ def run_task(config: Mapping, task: Task) -> dict:
     """Simulate and measure one task: its labels, substrate, seed, the measurements, `status`
     ('ok', or 'unstable' with the measurements missing when the run went numerically unstable)
     and `wall_s`."""
-    from leadercells.core.simulate import NumericalInstability, simulate
+    from ...core.simulate import NumericalInstability, simulate
 
     t0 = time.perf_counter()
     row = {**task.labels, "substrate": task.substrate, "seed": task.seed}

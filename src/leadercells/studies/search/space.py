@@ -16,8 +16,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
-from leadercells.config.checks import describe
-from leadercells.config.params import FIELDS, MODEL_KEYS, ConfigError, resolve_params
+from ...config.checks import describe
+from ...config.params import FIELDS, MODEL_KEYS, ConfigError, resolve_params
 
 __all__ = ["Dimension", "check_run", "dimensions", "substrate_values", "table2_values"]
 
