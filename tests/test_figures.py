@@ -287,6 +287,31 @@ def test_table1_and_fig1_on_a_hexagonal_lattice(tmp_path):
     assert row["diameter_border_sd_um"] == pytest.approx(0.0, abs=1e-3)
 
 
+def test_sheet_states_its_run_and_the_seeding_beside_table1(tmp_path, monkeypatch):
+    """The README's picture: one run's frame nearest t, its substrate, seed and time in the
+    title, its seeded count beside Table 1's, written from a run file."""
+    import matplotlib.axes
+    import matplotlib.figure
+
+    titles = []
+    for cls, name in ((matplotlib.figure.Figure, "suptitle"), (matplotlib.axes.Axes, "set_title")):
+        def spy(self, t, *a, _orig=getattr(cls, name), **kw):
+            titles.append(t)
+            return _orig(self, t, *a, **kw)
+        monkeypatch.setattr(cls, name, spy)
+    run = synthetic_run("33kPa", seed=4)
+    nc = tmp_path / "run.nc"
+    run.to_netcdf(nc)
+    png = tmp_path / "sheet.png"
+    assert fig1.sheet(str(nc), str(png), t=15.0) == [str(png)]
+    assert_figure(str(png))
+    n0, n16 = (int(np.isfinite(run["x"].values[k]).sum()) for k in (0, 1))
+    panel = next(t for t in titles if t.startswith("33 kPa"))
+    assert panel.startswith("33 kPa, t = 16 h, seed 4 (one run)") and f"{n16} cells" in panel
+    assert titles[-1] == (f"A simulated sheet at 16 h (model, one run, as the paper's Fig. 1a)\n"
+                          f"seeded {n0} cells at 0 h (Table 1 of the paper: 406 cells in a 354 µm disc)")
+
+
 def test_panels_state_the_detectable_difference_of_tests_that_are_not_significant():
     import matplotlib
     matplotlib.use("Agg")

@@ -91,8 +91,8 @@ def test_dry_run_plans_every_default_job(tmp_path):
     assert jobs["simulate_0_5"] == simulate_jobs(jobs) == 22  # points: 3 substrates, 10 Fmax, 9 Fcable
     for rule in ("summary", "stats", "boxplot"):
         assert jobs[rule] == 3, rule
-    for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "fig5", "events", "claims",
-                 "docs_tables", "all"):
+    for rule in ("table1", "fig1", "fig2", "fig3", "fig4", "sheet_figure", "fig5", "events",
+                 "claims", "docs_tables", "all"):
         assert jobs[rule] == 1, rule
     assert jobs["event_map_figure"] == 3  # figs 6-8
     assert jobs["video"] == 3  # videos: video1-video3
@@ -231,6 +231,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
     for n in (1, 2, 3, 4):
         assert _is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
+    assert _is_png(figures / "sheet_16h.png")   # the README's picture (here the 2 h frame)
     for n in (5, 6, 7, 8):  # the event figures, "no events" panels where a tiny run has none
         assert _is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n

@@ -11,7 +11,7 @@ FIGURE_TARGETS = [
     for fig, needs in FIGURE_EXPERIMENTS.items()
     if all(e in EXPERIMENTS for e in needs)
     for ext in ("png", "pdf")
-] + (["results/figures/table1.csv"] if "substrates" in EXPERIMENTS else [])
+] + (["results/figures/table1.csv", "results/figures/sheet_16h.png"] if "substrates" in EXPERIMENTS else [])
 
 
 rule fig1:
@@ -88,3 +88,29 @@ rule fig4:
         "../envs/leadercells.yaml"
     script:
         "../scripts/summary_figure.py"
+
+
+def sheet_run(config):
+    """The run the README's picture shows: the substrates experiment's 21 kPa run (else its first
+    substrate's) of the lowest seed, as Fig 1 (a)."""
+    runs = experiment_runs(config, "substrates")
+    substrate = "21kPa" if any(r.substrate == "21kPa" for r in runs) else runs[0].substrate
+    return min((r for r in runs if r.substrate == substrate), key=lambda r: r.seed).path
+
+
+rule sheet_figure:
+    """One simulated sheet at 16 h (Fig 1 (a) alone: cells at their size, leaders, the border loop,
+    a zoom on one cell's sector neighbours), the README's picture (docs/figures/sheet_16h.png is a
+    copy: docs/workflow.md, "Outputs")."""
+    input:
+        run=lambda wc: sheet_run(config),
+    output:
+        png=report("results/figures/sheet_16h.png", caption="../report/sheet.rst", category="Figures"),
+    params:
+        t=16.0,  # h, the time the file is named after
+    log:
+        "results/logs/figures/sheet_16h.log",
+    conda:
+        "../envs/leadercells.yaml"
+    script:
+        "../scripts/sheet.py"

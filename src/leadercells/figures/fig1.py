@@ -8,7 +8,8 @@
 (c) The same for the angle between neighbours.
 
 Table 1 itself (the model's seeding beside the paper's, ``table1.csv``; docs/model.md section 10,
-claim 11) is computed by ``measure.table1``; panels (b) and (c) draw its fits.
+claim 11) is computed by ``measure.table1``; panels (b) and (c) draw its fits. ``sheet`` draws
+panel (a) alone for any one run (the README's picture, rule sheet_figure).
 """
 
 from __future__ import annotations
@@ -78,7 +79,8 @@ def _draw_cells(ax, xy: np.ndarray, size: float, colours, zorder=2, alpha=1.0):
     ax.add_collection(coll)
 
 
-def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_cut: float):
+def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int | None, t: float, r_cut: float,
+             label: str | None = "a"):
     frame = _frame(ds, t)
     xy = frame["xy"]
     size = _cell_diameter(xy)
@@ -95,11 +97,13 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     ax.set_ylabel("y (µm)")
     seed = ds.attrs.get("seed", "?")
     n_border = int((frame["border_rank"] >= 0).sum())
+    of_n = f" (first of n = {n_seeds} seeds)" if n_seeds is not None else " (one run)"
     ax.set_title(f"{style.format_level(substrate, 'substrate')}, t = {frame['time']:g} h, "
-                 f"seed {seed} (first of n = {n_seeds} seeds)\n{len(xy)} cells: "
+                 f"seed {seed}{of_n}\n{len(xy)} cells: "
                  f"{int((~frame['born']).sum())} seeded, {int(frame['born'].sum())} born; "
                  f"{int(frame['leader'].sum())} leaders of {n_border} border cells")
-    style.panel_label(ax, "a")
+    if label:
+        style.panel_label(ax, label)
 
     key = [Line2D([], [], ls="", marker="o", color=c, label=lab) for c, lab in
            ((style.SEEDED_COLOR, "seeded cell (birth at t = 0)"),
@@ -139,8 +143,8 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     ax_zoom.set_aspect("equal")
     ax_zoom.set_xlabel("x (µm)")
     ax_zoom.set_ylabel("y (µm)")
-    ax_zoom.set_title(f"zoom (box in a): six 60° sectors,\nnearest cell per sector "
-                      f"within {r_cut:g} µm (dotted)", fontsize=8)
+    ax_zoom.set_title(f"zoom (box in {label or 'the sheet'}): six 60° sectors,\n"
+                      f"nearest cell per sector within {r_cut:g} µm (dotted)", fontsize=8)
     ax.indicate_inset_zoom(ax_zoom, edgecolor="black", linewidth=1.3, alpha=1.0)
 
 
@@ -234,4 +238,30 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table=None, reference=N
             loc="outside lower center", ncols=3, frameon=False)
         fig.suptitle("Fig. 1 (reproduction): the monolayer at 16 h and the seeding statistics "
                      "at t = 0 h")
+        return style.save_figure(fig, out_png, out_pdf)
+
+
+def sheet(run, out_png, out_pdf=None, t: float = 16.0, r_cut: float | None = None) -> list[str]:
+    """One simulated sheet at time ``t`` (h): panel (a) of Fig. 1 alone, with its key and zoom, for
+    the README (rule sheet_figure, results/figures/sheet_16h.png). run: a run file path or its
+    Dataset (substrate and seed from its attributes); r_cut (um): default the run's ``params``
+    r_cut. Beside it the seeding of Table 1 (paper) and of the run. Returns the paths written."""
+    ((substrate, (ds,)),) = measure.runs_by_substrate([run]).items()
+    params = measure.run_params(ds)
+    if r_cut is None:
+        r_cut = float(params.get("r_cut", measure.DEFAULT_R_CUT))
+    paper = refs.TABLE1.get(substrate)
+    seeded = len(measure.frame(ds, 0.0)["xy"])
+    shown = measure.frame(ds, t)["time"]              # the recorded frame nearest t
+    with style.style():
+        fig = style.new_figure((9.0, 6.4))
+        gs = fig.add_gridspec(2, 2, width_ratios=[2.3, 1.4], height_ratios=[0.45, 1.0])
+        ax, ax_key, ax_zoom = fig.add_subplot(gs[:, 0]), fig.add_subplot(gs[0, 1]), fig.add_subplot(gs[1, 1])
+        _panel_a(ax, ax_zoom, ax_key, ds, substrate, None, t, r_cut, label=None)
+        seeding = f"seeded {seeded} cells at 0 h"
+        if paper is not None:
+            seeding += (f" (Table 1 of the paper: {paper['n_cells']} cells in a "
+                        f"{paper['diameter_um']:g} µm disc)")
+        fig.suptitle(f"A simulated sheet at {shown:g} h (model, one run, as the paper's Fig. 1a)\n"
+                     f"{seeding}")
         return style.save_figure(fig, out_png, out_pdf)
