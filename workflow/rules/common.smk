@@ -69,3 +69,11 @@ def robustness_inputs(wc):
 
 def robustness_substrate_runs(wc):
     return experiment_runs(config, robustness_experiment(CLAIM_EXPERIMENTS["substrates"], wc.study))
+
+
+def sheet_run(config):
+    """The run the README's picture shows: the substrates experiment's 21 kPa run (else its first
+    substrate's) of the lowest seed, as Fig 1 (a)."""
+    runs = experiment_runs(config, "substrates")
+    substrate = "21kPa" if any(r.substrate == "21kPa" for r in runs) else runs[0].substrate
+    return min((r for r in runs if r.substrate == substrate), key=lambda r: r.seed).path

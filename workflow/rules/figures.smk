@@ -90,14 +90,6 @@ rule fig4:
         "../scripts/summary_figure.py"
 
 
-def sheet_run(config):
-    """The run the README's picture shows: the substrates experiment's 21 kPa run (else its first
-    substrate's) of the lowest seed, as Fig 1 (a)."""
-    runs = experiment_runs(config, "substrates")
-    substrate = "21kPa" if any(r.substrate == "21kPa" for r in runs) else runs[0].substrate
-    return min((r for r in runs if r.substrate == substrate), key=lambda r: r.seed).path
-
-
 rule sheet_figure:
     """One simulated sheet at 16 h (Fig 1 (a) alone: cells at their size, leaders, the border loop,
     a zoom on one cell's sector neighbours), the README's picture (docs/figures/sheet_16h.png is a
