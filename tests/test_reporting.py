@@ -51,8 +51,10 @@ def test_every_document_has_its_generated_blocks():
     names = set()
     for doc in DOCS:
         names |= set(R.blocks(doc.read_text()))
-    assert {"summary", "claims", "claims-detail", "matched-controls", "control-balance",
-            "robustness", "robustness-detail"} <= names
+    assert {"summary", "claims", "claims-short", "claims-detail", "matched-controls",
+            "control-balance", "robustness", "robustness-detail", "heldout-calibrated",
+            "calibration-moves"} <= names
+    assert set(R.blocks((ROOT / "README.md").read_text())) == {"claims-short"}   # the short one
     assert names <= set(R.SECTIONS)
 
 
@@ -128,6 +130,17 @@ def test_claims_table_shows_how_often_six_seeds_give_each_verdict_when_a_robustn
     assert md[2].endswith("| 55 % / 90 % |  |") and md[3].endswith("| 100 % / 97 % | x |")
     assert md[-1].startswith("Six seeds give it: the share of the six-seed sets of the last "
                              "robustness run (commit abc1234, seeds 1000-1023")
+
+
+def test_short_claims_table_is_one_row_per_claim_with_both_verdicts():
+    table = pd.DataFrame({"claim": [1, 2, 11], "paper": ["a", "b; c", "d"],
+                          "verdict": ["partly", "reproduced", "not testable"], "p": [0.05, 0.9, np.nan],
+                          "verdict_strict": ["not reproduced", "reproduced", "not testable"],
+                          "six_seeds": [0.5, 1.0, 1.0], "note": ["x", np.nan, np.nan]})
+    md = R.claims_short_markdown(table).splitlines()
+    assert md[0] == "| claim | as worded | strict |" and len(md) == 2 + 3
+    assert md[2:] == ["| 1. a | partly | not reproduced |", "| 2. b; c | reproduced | reproduced |",
+                      "| 11. d | not testable | not testable |"]
 
 
 def test_a_claims_block_with_six_seed_shares_is_judged_on_the_rest_by_a_run_without_them():

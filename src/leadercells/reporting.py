@@ -1,5 +1,5 @@
-"""The result tables a reader sees in README.md and docs/reproduction.md, generated from a run's
-results, never typed.
+"""The result tables a reader sees in README.md, docs/reproduction.md and docs/events.md,
+generated from a run's results, never typed.
 
 Each generated table sits in its document between two marker lines::
 
@@ -93,6 +93,15 @@ def claims_markdown(table: pd.DataFrame) -> str:
         lines += ["", SIX_SEEDS_NOTE + " the share of the six-seed sets of the last robustness run "
                   f"({'; '.join(runs)}) that give this table's verdict (docs/reproduction.md, "
                   "\"Verdicts on many seeds\")."]
+    return "\n".join(lines)
+
+
+def claims_short_markdown(table: pd.DataFrame) -> str:
+    """The README's claims table (results/reproduction/claims.csv): one row per claim, its
+    verdict as worded and strict, nothing else (docs/reproduction.md has the long one)."""
+    lines = ["| claim | as worded | strict |", "|---|---|---|"]
+    lines += [f"| {r['claim']}. {r['paper']} | {r['verdict']} | {r['verdict_strict']} |"
+              for _, r in table.iterrows()]
     return "\n".join(lines)
 
 
@@ -335,6 +344,7 @@ def _heldout(t, config):
 SECTIONS = {
     "summary": (("substrates/summary.csv",), lambda t: summary_markdown(t[0])),
     "claims": (("reproduction/claims.csv",), lambda t: claims_markdown(t[0])),
+    "claims-short": (("reproduction/claims.csv",), lambda t: claims_short_markdown(t[0])),
     "claims-detail": (("reproduction/claims.csv",), lambda t: claims_detail_markdown(t[0])),
     "matched-controls": (("figures/events.csv",), lambda t: matched_markdown(t[0])),
     "control-balance": (("events/samples.csv.gz",), lambda t: balance_markdown(t[0])),
