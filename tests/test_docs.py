@@ -1,5 +1,7 @@
 """The project stands on its own: no file points outside the repository, and docs/model.md states
-the model the code runs (every equation, every knob, Tables 1 and 2 as the config holds them)."""
+the model the code runs (every equation, every knob, Tables 1 and 2 as the config holds them).
+The README starts with the two newcomer commands, its picture and links exist, and its sweep
+example is a valid experiment block."""
 
 import re
 import subprocess
@@ -66,3 +68,66 @@ def test_model_doc_tables_are_the_shipped_parameters():
     for sub in order:
         cells = table1[sub.replace("kPa", " kPa")]
         assert float(cells[0]) == subs[sub]["diameter"] and int(cells[1]) == subs[sub]["n_cells"]
+
+
+README = (ROOT / "README.md").read_text()
+
+
+def test_readme_starts_with_the_two_commands():
+    first = [line.strip() for line in README.splitlines()[:6]]
+    assert any(line.startswith("pip install -e . && snakemake --cores 2") for line in first), first
+    assert any(line.startswith('pip install -e ".[test]" && pytest') for line in first), first
+
+
+def test_readme_picture_and_links_exist():
+    targets = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", README)
+    assert "docs/figures/sheet_16h.png" in targets
+    missing = [t for t in targets if not t.startswith("http") and not (ROOT / t).exists()]
+    assert not missing, missing
+
+
+def test_readme_sweep_example_is_a_valid_experiment_block():
+    """The YAML of "Adding a sweep", added to the shipped config, passes the schema and the
+    package's checks and plans its runs: 3 levels x 6 seeds."""
+    import copy
+
+    import yaml
+
+    from leadercells.experiments import experiment_runs
+    from leadercells.validation import validate_experiments
+
+    blocks = re.findall(r"^```yaml\n(.*?)^```$", README, re.M | re.S)
+    assert len(blocks) == 1
+    extra = yaml.safe_load(blocks[0])
+    (name, block), = extra["experiments"].items()
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    merged = copy.deepcopy(config)
+    merged["experiments"].update(extra["experiments"])
+    validate_experiments(merged, schema=ROOT / "workflow" / "schemas" / "config.schema.yaml")
+    runs = experiment_runs(merged, name)
+    assert len(runs) == len(block["grid"]["beta"]) * block["seeds"] == 18
+    assert f"adds {len(runs)} runs and `results/{name}/" in README
+
+
+@pytest.mark.parametrize("common", [False, True])
+def test_report_landing_text_says_each_experiments_design_as_stats_csv_does(common):
+    """workflow/report/workflow.rst, rendered as `snakemake --report` does (Jinja over the
+    config), names each experiment's design with the words of stats.csv's column `design`."""
+    import copy
+    import types
+
+    import jinja2
+    import yaml
+
+    from leadercells.experiments import stats_block
+    from leadercells.measure.stats import BLOCKED, INDEPENDENT
+
+    config = copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))
+    config["experiments"]["fcable_sweep"]["common_random_numbers"] = common
+    text = jinja2.Template((ROOT / "workflow" / "report" / "workflow.rst").read_text()).render(
+        snakemake=types.SimpleNamespace(config=config))
+    assert "one-way ANOVA" in text
+    for name in config["experiments"]:
+        design = BLOCKED if stats_block(config, name) else INDEPENDENT
+        assert f"``{name}`` {design}" in text, name
+    assert ("``fcable_sweep`` blocked by seed" in text) == common
