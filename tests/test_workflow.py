@@ -231,7 +231,7 @@ def test_tiny_workflow_end_to_end(tmp_path):
     for n in (1, 2, 3, 4):
         assert _is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
-    assert _is_png(figures / "sheet_16h.png")   # the README's picture (here the 2 h frame)
+    assert _is_png(figures / "sheet_16h.png")   # the README's picture (here at measure_time)
     for n in (5, 6, 7, 8):  # the event figures, "no events" panels where a tiny run has none
         assert _is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n

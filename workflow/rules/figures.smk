@@ -99,7 +99,7 @@ rule sheet_figure:
     output:
         png=report("results/figures/sheet_16h.png", caption="../report/sheet.rst", category="Figures"),
     params:
-        t=16.0,  # h, the time the file is named after
+        t=config["analysis"]["measure_time"],  # h: 16 in the shipped config, as the file's name says
     log:
         "results/logs/figures/sheet_16h.log",
     conda:
