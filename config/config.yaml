@@ -235,9 +235,9 @@ sensitivity:
 # on the same seeds (common random numbers) and scores the claims margins (loss), the sanity
 # checks (constraints) and the log distance from Table 2. Runs per trial: (3 + 2 + 2) x seeds = 21.
 calibration:
-  seeds: 3                     # per condition, from the search range, the same in every trial
+  seeds: 4                     # per condition, from the search range, the same in every trial
   hours: 16.0
-  trials: 80                   # complete search trials: the sum of the stages' trials
+  trials: 200                  # complete search trials: the sum of the stages' trials
   workers: 1                   # optuna workers sharing the storage (1: resume = straight through)
   threads: 2                   # processes that run one trial's runs
   sampler: cmaes               # cmaes (from Table 2 outward) | tpe | nsga2
@@ -250,16 +250,14 @@ calibration:
   study_name: calibration
   set: {dt: 1/24, border_interval: 2, density_interval: 8}   # the sweeps' time step (docs/numerics.md)
   stages:                      # the paper's own order; each stage starts at the best trial so far
-    - {name: counts, parameters: [T0], trials: 4}
-    - {name: velocities, parameters: [beta, sigma0, sigma1], trials: 12}
-    - {name: border, parameters: [Fmax, Fcable], trials: 44}
-    - {name: cohesion, parameters: [U1, U3, A3], trials: 6}
-    - {name: joint, parameters: all, trials: 14}
-  race: {keep: [4, 2], seeds: [12, 24]}    # the best 4 (and Table 2) on 12 new seeds, the best 2 on 24
+    - {name: counts, parameters: [T0], trials: 6}
+    - {name: velocities, parameters: [beta, sigma0, sigma1], trials: 30}
+    - {name: border, parameters: [Fmax, Fcable], trials: 70}
+    - {name: cohesion, parameters: [U1, U3, A3], trials: 24}
+    - {name: joint, parameters: all, trials: 70}
+  race: {keep: [6, 3], seeds: [12, 24]}    # the best 6 (and Table 2) on 12 new seeds, the best 3 on 24
   scenes:                      # the calibrated values stand below a scene's set and grid
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
-    fmax: {substrate: 33kPa, grid: {Fmax: [1600.0, 2500.0]}}
-    fcable: {substrate: 33kPa, grid: {Fcable: [100.0, 900.0]}}
   parameters:                  # factor: multiples of Table 2 (searched in ln); every value per substrate, as Table 2 sets it
     Fmax: {factor: [0.25, 4.0], per_substrate: true}    # holds the paper's sweeps (Fmax 1600-2500, Fcable 100-900 on 33 kPa)
     Fcable: {factor: [0.125, 4.0], per_substrate: true}  # and its own 9.4 kPa move to Fcable 200 (x0.25)
@@ -274,19 +272,15 @@ calibration:
     alpha: 0.05                # held: a margin holds where its one-sided 95 % lower bound clears 0
     cap: 1.0                   # a claim holding by this many sd adds nothing more to the sums
     floor: 10.0                # held: a margin counts at least -floor in the sum (NaN: -floor)
+    sanity: means              # held: the search reads the sanity checks on the seed means (bounds: one-sided test)
     tolerance: 1.0             # equivalence margin: sd a similar pair or a flat sweep may differ by
     distance_weight: 0.5       # weighted only: per unit of log distance (ln 2 = 0.69: one value doubled or halved)
     margins:
       claim1_top: {kind: highest, scene: substrates, value: leader_pct_border, top: 21kPa}
-      claim1_similar: {kind: similar, scene: substrates, value: leader_pct_border, pair: [9.4kPa, 33kPa]}
       claim2_top: {kind: highest, scene: substrates, value: normalised_area, top: 33kPa}
-      claim2_similar: {kind: similar, scene: substrates, value: normalised_area, pair: [9.4kPa, 21kPa]}
       claim3_radial: {kind: order, scene: substrates, value: radial_velocity, order: [33kPa, 21kPa, 9.4kPa]}
       claim3_piv: {kind: order, scene: substrates, value: piv_velocity, order: [33kPa, 21kPa, 9.4kPa]}
       claim4_top: {kind: highest, scene: substrates, value: n_cells, top: 21kPa}
-      claim5_area: {kind: slope, scene: fmax, value: normalised_area, x: Fmax}
-      claim5_flat: {kind: flat, scene: fmax, value: leader_pct_border, x: Fmax}
-      claim6_flat: {kind: flat, scene: fcable, value: leader_pct_border, x: Fcable}
   constraints:                 # the variant study's sanity checks (variants.score), every substrate
     min_fingers: 1.0
     max_off_sheet_pct: 2.0

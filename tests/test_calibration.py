@@ -165,6 +165,11 @@ def test_trial_result_on_hand_built_tables(config):
 def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
     cfg = copy.deepcopy(config)
     cfg["calibration"]["set"] = {"dt": "1/30"}
+    cfg["calibration"]["seeds"] = 3
+    cfg["calibration"]["scenes"] = {
+        "substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]},
+        "fmax": {"substrate": "33kPa", "grid": {"Fmax": [1600.0, 2500.0]}},
+        "fcable": {"substrate": "33kPa", "grid": {"Fcable": [100.0, 900.0]}}}
     values = cal.trial_values(cfg, {d: 0.0 for d in cal.dimension_names(cfg)})
     assert values["21kPa"]["Fmax"] == 1900.0 and values["9.4kPa"]["beta"] == 30.0
     values["33kPa"] = {**values["33kPa"], "Fmax": 1234.0, "Fcable": 555.0}
@@ -182,12 +187,15 @@ def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
 
 
 def test_bad_blocks_are_refused_with_the_key_named(config):
+    stage_sum = sum(st["trials"] for st in config["calibration"]["stages"])
     cases = [
         (("loss", "margins", "claim1_top", "kind"), "biggest", r"calibration\.loss\.margins\.claim1_top\.kind"),
         (("loss", "margins", "claim1_top", "scene"), "sweep", r"calibration\.loss\.margins\.claim1_top\.scene"),
-        (("loss", "margins", "claim6_flat", "x"), "Fmax", r"calibration\.loss\.margins\.claim6_flat\.x: 'Fmax' is not a grid key"),
+        (("loss", "margins", "claim6_flat"), {"kind": "flat", "scene": "substrates", "value": "leader_pct_border", "x": "Fmax"},
+         r"calibration\.loss\.margins\.claim6_flat\.x: 'Fmax' is not a grid key"),
         (("loss", "margins", "claim1_top", "top"), "50kPa", r"calibration\.loss\.margins\.claim1_top\.top"),
-        (("loss", "margins", "claim1_similar", "pair"), ["9.4kPa"], r"calibration\.loss\.margins\.claim1_similar\.pair"),
+        (("loss", "margins", "claim1_similar"), {"kind": "similar", "scene": "substrates", "value": "leader_pct_border", "pair": ["9.4kPa"]},
+         r"calibration\.loss\.margins\.claim1_similar\.pair"),
         (("loss", "margins", "claim4_top", "value"), "cells", r"calibration\.loss\.margins\.claim4_top\.value"),
         (("loss", "margins", "claim4_top", "wieght"), 2, r"calibration\.loss\.margins\.claim4_top\.wieght: unknown key"),
         (("loss", "cap"), -1, r"calibration\.loss\.cap"),
@@ -197,12 +205,12 @@ def test_bad_blocks_are_refused_with_the_key_named(config):
         (("seeds",), 1, r"calibration\.seeds: expected an integer >= 2"),
         (("sampler",), "bogus", r"calibration\.sampler"),
         (("objective",), "front", r"calibration\.objective: the cmaes sampler takes one objective"),
-        (("trials",), 79, r"calibration\.trials: expected the sum of the stages' trials \(80\)"),
+        (("trials",), stage_sum - 1, rf"calibration\.trials: expected the sum of the stages' trials \({stage_sum}\)"),
         (("stages",), [{"name": "a", "parameters": ["F0"], "trials": 80}], r"calibration\.stages\[0\]\.parameters"),
         (("race",), {"keep": [3, 10], "seeds": [12, 24]}, r"calibration\.race: keep must not grow"),
         (("race",), {"keep": [3], "seeds": [20000]}, r"calibration\.race\.seeds: the race's last seed"),
         (("loss", "alpha"), 0.7, r"calibration\.loss\.alpha"),
-        (("scenes", "fmax", "grid", "Fmax"), [1600.0], r"calibration\.scenes\.fmax\.grid\.Fmax"),
+        (("scenes", "fmax"), {"substrate": "33kPa", "grid": {"Fmax": [1600.0]}}, r"calibration\.scenes\.fmax\.grid\.Fmax"),
         (("set",), {"integrator": "rk4"}, r"calibration \(scene substrates, 9\.4kPa, .*\): integrator"),
     ]
     for path, value, match in cases:
@@ -344,3 +352,39 @@ def test_staged_cma_es_killed_midway_resumes_with_the_same_trials(config, tmp_pa
     first_all = a[a["stage"] == "calibration.all"]
     # CMA-ES of stage 'all' is centred on stage one's best: its samples spread around it
     assert abs(first_all["x_U3"].mean() - best_one["x_U3"]) < 0.5
+
+
+def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
+    """calibration.start: Table 2 runs first (the race's reference), the overlay's values second
+    (x = ln(value / Table 2)), and CMA-ES's first generation spreads around the start, not Table 2;
+    a value outside its range, or a file that does not read, is refused naming calibration.start."""
+    cfg = copy.deepcopy(config)
+    cfg["calibration"].pop("race")
+    fmax21 = resolve_params(cfg, "21kPa").Fmax
+    start = tmp_path / "start.yaml"
+    start.write_text(yaml.safe_dump({"substrates": {"21kPa": {"Fmax": 2.0 * fmax21}}}))
+    cfg["calibration"].update(storage=str(tmp_path / "study.journal"), trials=9, sampler="cmaes",
+                              start=str(start),
+                              stages=[{"name": "border", "parameters": ["Fmax", "Fcable"], "trials": 9}])
+    x0 = cal.start_point(cfg)
+    assert x0["Fmax@21kPa"] == pytest.approx(math.log(2.0))
+    assert all(v == 0 for k, v in x0.items() if k != "Fmax@21kPa")
+
+    def flat(config, x):
+        return {"objective": [1.0], "constraints": {"c": -1.0}, "margins": {}, "terms": {},
+                "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
+
+    cal.run_worker(cfg, evaluate=flat)
+    t = cal.trials_table(cal.stage_studies(cfg))
+    assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
+    assert t.loc[1, "start"] and t.loc[1, "x_Fmax@21kPa"] == pytest.approx(math.log(2.0))
+    gen = t.iloc[2:9]["x_Fmax@21kPa"]
+    assert abs(gen.mean() - math.log(2.0)) < 0.3 and (gen != 0).all()
+
+    start.write_text(yaml.safe_dump({"substrates": {"21kPa": {"Fmax": 10.0 * fmax21}}}))
+    with pytest.raises(ConfigError, match=r"calibration.start .*21kPa.Fmax .* outside "
+                                          r"calibration.parameters.Fmax.factor"):
+        cal.validate_calibration(cfg)
+    cfg["calibration"]["start"] = str(tmp_path / "missing.yaml")
+    with pytest.raises(ConfigError, match="calibration.start .*cannot read it"):
+        cal.validate_calibration(cfg)

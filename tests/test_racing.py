@@ -4,6 +4,7 @@ apart. Also: the claims a winner gives up against Table 2 are named, the race re
 journal without re-running a run, and its seeds are new seeds of the search range."""
 
 import copy
+import zlib
 
 import numpy as np
 import pandas as pd
@@ -28,7 +29,7 @@ def config(tmp_path):
     cfg = yaml.safe_load(CONFIG.read_text())
     block = cfg["calibration"]
     block.pop("stages")
-    block.update(storage=str(tmp_path / "study.journal"), trials=3,
+    block.update(storage=str(tmp_path / "study.journal"), trials=3, seeds=3,
                  scenes={"substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]}},
                  parameters={"Fmax": {"factor": [0.25, 4.0]}},
                  race={"keep": [2], "seeds": [12]})
@@ -48,7 +49,7 @@ def fake_runs(calls):
         calls.extend(tasks)
         rows = []
         for t in tasks:
-            rng = np.random.default_rng([t.seed, hash(t.substrate) % 2**32])
+            rng = np.random.default_rng([t.seed, zlib.crc32(t.substrate.encode())])   # not hash(): salted per process
             means = PLANTED[t.overrides["Fmax"]] if t.substrate == "21kPa" else {}
             row = {**t.labels, "substrate": t.substrate, "seed": t.seed, "status": "ok",
                    "n_fingers": 2.0, "off_sheet_pct": 0.5, "psi6": 0.02, "facet": 0.02,

@@ -29,6 +29,13 @@ calibration:
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}
     fmax: {substrate: 33kPa, grid: {Fmax: [1600.0, 2500.0]}}
     fcable: {substrate: 33kPa, grid: {Fcable: [100.0, 900.0]}}
+  loss:                        # every kind of margin (the shipped block weighs claims 1-4 only)
+    margins:
+      claim1_top: {kind: highest, scene: substrates, value: leader_pct_border, top: 21kPa}
+      claim1_similar: {kind: similar, scene: substrates, value: leader_pct_border, pair: [9.4kPa, 33kPa]}
+      claim3_piv: {kind: order, scene: substrates, value: piv_velocity, order: [33kPa, 21kPa, 9.4kPa]}
+      claim5_area: {kind: slope, scene: fmax, value: normalised_area, x: Fmax}
+      claim6_flat: {kind: flat, scene: fcable, value: leader_pct_border, x: Fcable}
   parameters:
     Fmax: {factor: [0.5, 2.0], per_substrate: true}
     U3: {factor: [0.5, 2.0]}

@@ -244,6 +244,7 @@ properties:
       threads: {type: integer, minimum: 1}
       sampler: {enum: [tpe, nsga2, cmaes]}
       objective: {enum: [weighted, front, held]}
+      start: {type: string, minLength: 1, description: "a YAML overlay (substrates: {substrate: {parameter: value}}) whose values start the first stage instead of Table 2"}
       cma_sigma: {type: number, exclusiveMinimum: 0, description: "CMA-ES's initial step in ln-factor units (ln 1.3 = 0.262)"}
       stages:
         type: array
@@ -303,6 +304,7 @@ properties:
           distance_weight: {$ref: "#/$defs/nonnegative"}
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
           floor: {$ref: "#/$defs/nonnegative"}
+          sanity: {enum: [bounds, means], description: "held: the search reads the sanity checks on one-sided bounds (bounds) or on the seed means (means)"}
           margins:
             type: object
             minProperties: 1

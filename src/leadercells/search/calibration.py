@@ -44,6 +44,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
+import yaml
 
 from ..experiments import format_level, run_stream, substrates_of
 from ..params import ConfigError
@@ -60,8 +61,9 @@ __all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimens
 CALIBRATION_KEYS = ("seeds", "first_seed", "hours", "trials", "workers", "threads", "sampler",
                     "objective", "startup_trials", "population", "sampler_seed", "storage",
                     "study_name", "set", "scenes", "parameters", "loss", "constraints",
-                    "cma_sigma", "stages", "race")
-LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor")
+                    "cma_sigma", "stages", "race", "start")
+LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor", "sanity")
+SANITY_READS = ("bounds", "means")
 STAGE_KEYS = ("name", "parameters", "trials")
 SAMPLERS = ("tpe", "nsga2", "cmaes")
 OBJECTIVES = ("weighted", "front", "held")
@@ -156,6 +158,8 @@ def validate_calibration(config: Mapping) -> None:
             if not isinstance(levels, list) or len(levels) < 2 or not all(_number(v) for v in levels):
                 raise ConfigError(f"calibration.scenes.{name}.grid.{key}: expected a list of at "
                                   f"least two numbers, got {describe(levels)}")
+    if "start" in block:
+        start_point(config)             # the file reads and every value lies in its range
     _validate_loss(block, scenes)
     if block.get("sampler") == "cmaes" and block.get("objective", "weighted") == "front":
         raise ConfigError("calibration.objective: the cmaes sampler takes one objective "
@@ -227,6 +231,10 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     if block.get("objective") == "held" and a is None:
         raise ConfigError("calibration.loss.alpha: missing (objective held counts the margins "
                           "whose 1 - alpha lower bound clears 0)")
+    read = loss.get("sanity", "bounds")
+    if read not in SANITY_READS:
+        raise ConfigError(f"calibration.loss.sanity: expected one of {', '.join(SANITY_READS)}, "
+                          f"got {describe(read)}")
     for key in ("cap", "tolerance", "distance_weight", "floor"):
         if key in loss and (not _number(loss[key]) or loss[key] < 0):
             raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {describe(loss[key])}")
@@ -341,9 +349,11 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
     subs_scene = next((n for n, sc in block["scenes"].items() if len(substrates_of(sc)) > 1),
                       next(iter(block["scenes"])))
     # objective held: a sanity limit is broken where a one-sided test says so (the search's few
-    # seeds), or where the means break it (on_means: the race's last level)
+    # seeds, loss.sanity: bounds), or where the means break it (loss.sanity: means; and always
+    # at the race's last level, on_means)
+    lenient = held_objective and not on_means and loss.get("sanity", "bounds") == "bounds"
     cons = mg.sanity_constraints(tables[subs_scene], block["constraints"],
-                                 alpha if held_objective and not on_means else None)
+                                 alpha if lenient else None)
     cons["stable"] = float(sum(int((t.get("status", pd.Series(dtype=str)) != "ok").sum())
                                for t in tables.values()))
     base = {(p, s): v for s in values for p, v in
@@ -392,6 +402,8 @@ def fingerprint(config: Mapping) -> dict:
     """What decides a trial's outcome: the calibration block without its run keys, the model,
     substrates and analysis blocks, the seeds. A stored study of another fingerprint is refused."""
     block = {k: v for k, v in _block(config).items() if k not in _RUN_KEYS}
+    if "start" in block:                  # the start's values, not only its file name
+        block = {**block, "start": {"path": block["start"], "x": start_point(config)}}
     return json.loads(json.dumps({"calibration": block, "model": config.get("model") or {},
                                   "substrates": config.get("substrates") or {},
                                   "analysis": config.get("analysis") or {},
@@ -522,12 +534,53 @@ def run_worker(config: Mapping, worker: int = 0,
     return done
 
 
+def start_point(config: Mapping) -> dict:
+    """The first stage's start: every coordinate 0 (Table 2), or, with `calibration.start: PATH`
+    (a YAML file with `substrates: {substrate: {parameter: value}}`, as config/calibrated.yaml),
+    ln(value / Table 2 value) for each searched parameter the file sets (0 where it sets none).
+    ConfigError naming calibration.start where the file does not read or a value lies outside
+    its parameter's range."""
+    dims = calibration_dimensions(config)
+    path = _block(config).get("start")
+    if path is None:
+        return {d.name: 0.0 for d in dims}
+    where = f"calibration.start ({path})"
+    if not isinstance(path, str) or not path:
+        raise ConfigError(f"calibration.start: expected the path of a YAML overlay, got {describe(path)}")
+    try:
+        with open(path) as fh:
+            doc = yaml.safe_load(fh) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(f"{where}: cannot read it ({exc})") from None
+    subs = doc.get("substrates") if isinstance(doc, Mapping) else None
+    if not isinstance(subs, Mapping):
+        raise ConfigError(f"{where}: expected a mapping substrates: {{substrate: {{parameter: value}}}}")
+    out = {}
+    for d in dims:
+        value = (subs.get(d.substrate) or {}).get(d.parameter)
+        if value is None:
+            out[d.name] = 0.0
+            continue
+        if not _number(value) or value <= 0:
+            raise ConfigError(f"{where}: substrates.{d.substrate}.{d.parameter}: expected a number "
+                              f"> 0, got {describe(value)}")
+        base = table2_values(config, d.substrate, [d.parameter])[d.parameter]
+        x = math.log(float(value) / base)
+        if not d.low - 1e-9 <= x <= d.high + 1e-9:
+            raise ConfigError(f"{where}: substrates.{d.substrate}.{d.parameter} = {value:g} is x"
+                              f"{math.exp(x):.3g} of Table 2, outside calibration.parameters."
+                              f"{d.parameter}.factor [{math.exp(d.low):.3g}, {math.exp(d.high):.3g}]")
+        out[d.name] = min(max(x, d.low), d.high)
+    return out
+
+
 def incumbent(config: Mapping, stage: int, storage=None) -> dict:
     """The full coordinates of the best complete trial of the stages before `stage` (smallest
-    loss, then the earliest); every coordinate 0 (Table 2) before the first stage."""
+    loss, then the earliest); the start (`start_point`: Table 2 unless calibration.start names
+    another set) before the first stage."""
     dims = [d.name for d in calibration_dimensions(config)]
     if stage == 0:
-        return {d: 0.0 for d in dims}
+        return start_point(config)
     table = trials_table(stage_studies(config, storage)[:stage])
     done = table[table["state"] == "COMPLETE"]
     if done.empty:
@@ -582,9 +635,16 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
                 # the first trial is the stage's start: Table 2 itself (every coordinate 0, the
                 # front's origin) in the first stage, the best trial so far in the others. It
                 # also gives CMA-ES its search space, which it reads from complete trials: without
-                # it a stage's first trial would be drawn uniformly over the whole range.
-                study.enqueue_trial({name: start[name] for name in dists},
-                                    user_attrs={"table2": True} if k == 0 else {"start": True})
+                # it a stage's first trial would be drawn uniformly over the whole range. With
+                # calibration.start the first stage runs Table 2 (the race's reference) first and
+                # its start second.
+                if k == 0 and any(start.values()):
+                    study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
+                    study.enqueue_trial({name: start[name] for name in dists},
+                                        user_attrs={"start": True})
+                else:
+                    study.enqueue_trial({name: start[name] for name in dists},
+                                        user_attrs={"table2": True} if k == 0 else {"start": True})
             trial = study.ask(dists)
             trial.set_user_attr("worker", worker)
             x = {**fixed, **trial.params}
