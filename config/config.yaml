@@ -249,12 +249,12 @@ calibration:
   storage: results/calibration/study.journal   # optuna journal file (or a database URL)
   study_name: calibration
   set: {dt: 1/24, border_interval: 2, density_interval: 8}   # the sweeps' time step (docs/numerics.md)
-  stages:                      # the paper's own order; each stage starts at the best trial so far
-    - {name: counts, parameters: [T0], trials: 6}
-    - {name: velocities, parameters: [beta, sigma0, sigma1], trials: 30}
-    - {name: border, parameters: [Fmax, Fcable], trials: 70}
-    - {name: cohesion, parameters: [U1, U3, A3], trials: 24}
-    - {name: joint, parameters: all, trials: 70}
+  start: config/calibration_start.yaml   # the first search's winner (that file's header); Table 2 still runs first
+  stages:                      # one substrate at a time (a substrate's runs depend on its values only), then jointly
+    - {name: substrate21, parameters: all, substrates: [21kPa], trials: 50}
+    - {name: substrate33, parameters: all, substrates: [33kPa], trials: 50}
+    - {name: substrate9, parameters: all, substrates: [9.4kPa], trials: 40}
+    - {name: joint, parameters: all, trials: 60}
   race: {keep: [6, 3], seeds: [12, 24]}    # the best 6 (and Table 2) on 12 new seeds, the best 3 on 24
   scenes:                      # the calibrated values stand below a scene's set and grid
     substrates: {substrate: [9.4kPa, 21kPa, 33kPa]}

@@ -381,10 +381,67 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
     gen = t.iloc[2:9]["x_Fmax@21kPa"]
     assert abs(gen.mean() - math.log(2.0)) < 0.3 and (gen != 0).all()
 
+    # a first stage of another substrate: its Table 2 trial is Table 2 on every substrate, its
+    # other trials hold 21 kPa at the start
+    cfg["calibration"].update(storage=str(tmp_path / "other.journal"), stages=[
+        {"name": "s33", "parameters": ["Fmax"], "substrates": ["33kPa"], "trials": 9}])
+    cal.run_worker(cfg, evaluate=flat)
+    t = cal.trials_table(cal.stage_studies(cfg))
+    assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
+    assert np.allclose(t.loc[1:, "x_Fmax@21kPa"], math.log(2.0))
+    assert (t.loc[2:, "x_Fmax@33kPa"] != 0).all()
+
     start.write_text(yaml.safe_dump({"substrates": {"21kPa": {"Fmax": 10.0 * fmax21}}}))
     with pytest.raises(ConfigError, match=r"calibration.start .*21kPa.Fmax .* outside "
                                           r"calibration.parameters.Fmax.factor"):
         cal.validate_calibration(cfg)
     cfg["calibration"]["start"] = str(tmp_path / "missing.yaml")
     with pytest.raises(ConfigError, match="calibration.start .*cannot read it"):
+        cal.validate_calibration(cfg)
+
+
+def test_the_run_cache_reruns_only_the_moved_substrate(config, monkeypatch):
+    """A trial that moves one substrate's values re-uses the other substrates' rows (a run is a
+    function of its task), and scores exactly as without the cache."""
+    cfg = copy.deepcopy(config)
+    cfg["calibration"].update(seeds=2, scenes={"substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]}})
+    ran = []
+
+    def fake_run_tasks(config, tasks, processes=1, pool=None):
+        ran.extend(tasks)
+        rows = []
+        for t in tasks:
+            rng = np.random.default_rng([t.seed, int(t.overrides["Fmax"]), int(t.overrides["T0"] * 10)])
+            rows.append({**t.labels, "substrate": t.substrate, "seed": t.seed, "status": "ok",
+                         "wall_s": 1.0, "n_fingers": 2.0, "off_sheet_pct": 0.5, "psi6": 0.02,
+                         "facet": 0.02, "normalised_area": 2.0 + rng.normal(0, 0.1),
+                         **{c: rng.normal() for c in ("leader_pct_border", "radial_velocity",
+                                                       "piv_velocity", "n_cells")}})
+        return rows
+
+    monkeypatch.setattr(cal, "run_tasks", fake_run_tasks)
+    x0 = {d: 0.0 for d in cal.dimension_names(cfg)}
+    x1 = {**x0, "Fmax@21kPa": 0.3}
+    cache: dict = {}
+    first = cal.evaluate_trial(cfg, x0, cache=cache)
+    assert first["n_simulated"] == first["n_runs"] == 6 and len(ran) == 6
+    moved = cal.evaluate_trial(cfg, x1, cache=cache)
+    assert moved["n_runs"] == 6 and moved["n_simulated"] == 2 and len(ran) == 8
+    assert {t.substrate for t in ran[6:]} == {"21kPa"}
+    plain = cal.evaluate_trial(cfg, x1)
+    for key in ("loss", "held", "tie", "feasible", "margins", "estimates", "constraints"):
+        assert moved[key] == plain[key], key
+    assert moved["wall_s"] == 2.0 and plain["wall_s"] == 6.0
+
+
+def test_a_stage_of_one_substrate_searches_its_dimensions_only(config):
+    cfg = copy.deepcopy(config)
+    cfg["calibration"]["stages"] = [{"name": "s21", "parameters": "all", "substrates": ["21kPa"],
+                                     "trials": cfg["calibration"]["trials"]}]
+    cal.validate_calibration(cfg)
+    (stage,) = cal.stage_plan(cfg)
+    assert stage["dims"] and all(d.endswith("@21kPa") for d in stage["dims"])
+    assert len(stage["dims"]) == len(cfg["calibration"]["parameters"])
+    cfg["calibration"]["stages"][0]["substrates"] = ["50kPa"]
+    with pytest.raises(ConfigError, match=r"calibration\.stages\[0\]\.substrates"):
         cal.validate_calibration(cfg)

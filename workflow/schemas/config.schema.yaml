@@ -260,6 +260,7 @@ properties:
                 - {const: all}
                 - {type: array, minItems: 1, items: {type: string}}
             trials: {type: integer, minimum: 1}
+            substrates: {type: array, minItems: 1, items: {type: string}, description: "search only these substrates' dimensions (per_substrate parameters)"}
       race:
         type: object
         additionalProperties: false

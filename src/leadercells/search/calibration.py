@@ -64,7 +64,8 @@ CALIBRATION_KEYS = ("seeds", "first_seed", "hours", "trials", "workers", "thread
                     "cma_sigma", "stages", "race", "start")
 LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor", "sanity")
 SANITY_READS = ("bounds", "means")
-STAGE_KEYS = ("name", "parameters", "trials")
+STAGE_KEYS = ("name", "parameters", "trials", "substrates")
+STAGE_REQUIRED = ("name", "parameters", "trials")
 SAMPLERS = ("tpe", "nsga2", "cmaes")
 OBJECTIVES = ("weighted", "front", "held")
 MARGIN_KEYS = {"highest": ("top",), "order": ("order",), "similar": ("pair",), "flat": ("x",),
@@ -204,7 +205,7 @@ def _validate_stages(block: Mapping) -> None:
         w = f"calibration.stages[{i}]"
         if not isinstance(st, Mapping):
             raise ConfigError(f"{w}: expected a mapping {{name, parameters, trials}}, got {describe(st)}")
-        check_keys(st, w, STAGE_KEYS, STAGE_KEYS)
+        check_keys(st, w, STAGE_KEYS, STAGE_REQUIRED)
         if not isinstance(st["name"], str) or not st["name"] or st["name"] in names:
             raise ConfigError(f"{w}.name: expected a new non-empty name, got {describe(st['name'])}")
         names.add(st["name"])
@@ -213,6 +214,17 @@ def _validate_stages(block: Mapping) -> None:
         if ps != "all" and (not isinstance(ps, list) or not ps or any(p not in known for p in ps)):
             raise ConfigError(f"{w}.parameters: expected 'all' or a list of calibration.parameters "
                               f"({', '.join(known)}), got {describe(ps)}")
+        subs = st.get("substrates")
+        if subs is not None:
+            known_subs = scene_substrates({"calibration": block})
+            if not isinstance(subs, list) or not subs or any(x not in known_subs for x in subs):
+                raise ConfigError(f"{w}.substrates: expected a list of the scenes' substrates "
+                                  f"({', '.join(known_subs)}), got {describe(subs)}")
+            per = [p for p in (known if ps == "all" else ps)
+                   if (block["parameters"][p] or {}).get("per_substrate")]
+            if not per:
+                raise ConfigError(f"{w}.substrates: none of the stage's parameters is "
+                                  "per_substrate, so no dimension moves one substrate alone")
         t = st["trials"]
         if not isinstance(t, int) or isinstance(t, bool) or t < 1:
             raise ConfigError(f"{w}.trials: expected an integer >= 1, got {describe(t)}")
@@ -380,17 +392,35 @@ def _violation(cons: Mapping[str, float]) -> float:
     return float(sum(max(float(v), 0.0) if np.isfinite(v) else 1e12 for v in cons.values()))
 
 
-def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, pool=None) -> dict:
-    """Run a trial's runs in process (or in `pool`) and score them (`trial_result`)."""
+def task_key(task: Task) -> str:
+    """What decides a run's row: substrate, seed, stream, hours, overrides and labels."""
+    return json.dumps([task.substrate, task.seed, task.stream, task.hours,
+                       sorted(task.overrides.items()), sorted(task.labels.items())], default=str)
+
+
+def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, pool=None,
+                   cache: dict | None = None) -> dict:
+    """Run a trial's runs in process (or in `pool`) and score them (`trial_result`).
+
+    cache (task_key -> row): rows of runs done before. A run is a function of its task (seeded
+    from seed, substrate and stream; same task, same bytes), so a trial that moves only one
+    substrate's values re-uses the other substrates' rows of an earlier trial instead of running
+    them again (`n_simulated` counts the runs this trial did; `wall_s` their time)."""
     values = trial_values(config, x)
     todo = trial_tasks(config, values)
-    rows = pd.DataFrame(run_tasks(config, todo, processes, pool=pool))
+    keys = [task_key(t) for t in todo]
+    fresh = [i for i, key in enumerate(keys) if cache is None or key not in cache]
+    new = dict(zip(fresh, run_tasks(config, [todo[i] for i in fresh], processes, pool=pool)))
+    if cache is not None:
+        cache.update({keys[i]: row for i, row in new.items()})
+    rows = pd.DataFrame([new[i] if i in new else cache[key] for i, key in enumerate(keys)])
     tables = {name: rows[rows["scene"] == name].reset_index(drop=True)
               for name in _block(config)["scenes"]}
     out = trial_result(config, tables, values)
     out["values"] = values
     out["n_runs"] = len(todo)
-    out["wall_s"] = float(rows["wall_s"].sum())
+    out["n_simulated"] = len(fresh)
+    out["wall_s"] = float(sum(row["wall_s"] for row in new.values()))
     return out
 
 
@@ -429,7 +459,8 @@ def stage_plan(config: Mapping) -> list[dict]:
     """The search's stages: [{name, study, dims, trials}], in order. Without `stages:` one stage
     over every dimension (study: the study_name); with them, stage k's study is
     `<study_name>.<stage name>` and searches the dimensions of its parameters (every substrate's),
-    the others held at the best trial of the stages before it (`incumbent`)."""
+    the others held at the best trial of the stages before it (`incumbent`); a stage with
+    `substrates:` searches only those substrates' dimensions of its parameters."""
     block = _block(config)
     dims = calibration_dimensions(config)
     base = block.get("study_name", "calibration")
@@ -438,7 +469,9 @@ def stage_plan(config: Mapping) -> list[dict]:
         return [{"name": "all", "study": base, "dims": [d.name for d in dims],
                  "trials": int(block["trials"])}]
     return [{"name": st["name"], "study": f"{base}.{st['name']}",
-             "dims": [d.name for d in dims if st["parameters"] == "all" or d.parameter in st["parameters"]],
+             "dims": [d.name for d in dims
+                      if (st["parameters"] == "all" or d.parameter in st["parameters"])
+                      and (not st.get("substrates") or d.substrate in st["substrates"])],
              "trials": int(st["trials"])} for st in stages]
 
 
@@ -524,6 +557,11 @@ def run_worker(config: Mapping, worker: int = 0,
     storage = _storage(storage_path(config))
     processes = int(block.get("threads", 1)) if processes is None else processes
     pool = make_pool(processes) if evaluate is None and processes > 1 else None
+    if evaluate is None:
+        cache: dict = {}                  # rows of this worker's runs (evaluate_trial)
+
+        def evaluate(cfg, x):
+            return evaluate_trial(cfg, x, processes, pool, cache)
     done = 0
     try:
         for k, stage in enumerate(stage_plan(config)):
@@ -648,6 +686,8 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
             trial = study.ask(dists)
             trial.set_user_attr("worker", worker)
             x = {**fixed, **trial.params}
+            if trial.user_attrs.get("table2"):    # Table 2 everywhere, whatever the start holds
+                x = {name: 0.0 for name in start}
             trial.set_user_attr("x", x)
         res = evaluate(config, x) if evaluate is not None else \
             evaluate_trial(config, x, processes, pool)
@@ -685,7 +725,7 @@ def _record(trial, res: Mapping) -> None:
     trial.set_user_attr("terms", {k: float(v) for k, v in res["terms"].items()})
     if "values" in res:
         trial.set_user_attr("values", {s: dict(v) for s, v in res["values"].items()})
-    for key in ("n_runs", "wall_s"):
+    for key in ("n_runs", "n_simulated", "wall_s"):
         if key in res:
             trial.set_user_attr(key, res[key])
 
@@ -723,6 +763,7 @@ def trials_table(studies) -> pd.DataFrame:
             row.update({f"constraint_{k}": v for k, v in zip(ua.get("constraint_names") or [],
                                                               ua.get("constraint_values") or [])})
             row["n_runs"], row["wall_s"] = ua.get("n_runs"), ua.get("wall_s")
+            row["n_simulated"] = ua.get("n_simulated", ua.get("n_runs"))
             rows.append(row)
         offset += len(trials)
     return pd.DataFrame(rows)
