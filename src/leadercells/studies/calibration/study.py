@@ -44,6 +44,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
+import yaml
 
 from ...config.params import ConfigError, format_level
 from ...planning.experiments import run_stream, substrates_of
@@ -60,9 +61,11 @@ __all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimens
 CALIBRATION_KEYS = ("seeds", "first_seed", "hours", "trials", "workers", "threads", "sampler",
                     "objective", "startup_trials", "population", "sampler_seed", "storage",
                     "study_name", "set", "scenes", "parameters", "loss", "constraints",
-                    "cma_sigma", "stages", "race")
-LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor")
-STAGE_KEYS = ("name", "parameters", "trials")
+                    "cma_sigma", "stages", "race", "start")
+LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor", "sanity")
+SANITY_READS = ("bounds", "means")
+STAGE_KEYS = ("name", "parameters", "trials", "substrates")
+STAGE_REQUIRED = ("name", "parameters", "trials")
 SAMPLERS = ("tpe", "nsga2", "cmaes")
 OBJECTIVES = ("weighted", "front", "held")
 MARGIN_KEYS = {"highest": ("top",), "order": ("order",), "similar": ("pair",), "flat": ("x",),
@@ -156,6 +159,8 @@ def validate_calibration(config: Mapping) -> None:
             if not isinstance(levels, list) or len(levels) < 2 or not all(_number(v) for v in levels):
                 raise ConfigError(f"calibration.scenes.{name}.grid.{key}: expected a list of at "
                                   f"least two numbers, got {describe(levels)}")
+    if "start" in block:
+        start_point(config)             # the file reads and every value lies in its range
     _validate_loss(block, scenes)
     if block.get("sampler") == "cmaes" and block.get("objective", "weighted") == "front":
         raise ConfigError("calibration.objective: the cmaes sampler takes one objective "
@@ -200,7 +205,7 @@ def _validate_stages(block: Mapping) -> None:
         w = f"calibration.stages[{i}]"
         if not isinstance(st, Mapping):
             raise ConfigError(f"{w}: expected a mapping {{name, parameters, trials}}, got {describe(st)}")
-        check_keys(st, w, STAGE_KEYS, STAGE_KEYS)
+        check_keys(st, w, STAGE_KEYS, STAGE_REQUIRED)
         if not isinstance(st["name"], str) or not st["name"] or st["name"] in names:
             raise ConfigError(f"{w}.name: expected a new non-empty name, got {describe(st['name'])}")
         names.add(st["name"])
@@ -209,6 +214,17 @@ def _validate_stages(block: Mapping) -> None:
         if ps != "all" and (not isinstance(ps, list) or not ps or any(p not in known for p in ps)):
             raise ConfigError(f"{w}.parameters: expected 'all' or a list of calibration.parameters "
                               f"({', '.join(known)}), got {describe(ps)}")
+        subs = st.get("substrates")
+        if subs is not None:
+            known_subs = scene_substrates({"calibration": block})
+            if not isinstance(subs, list) or not subs or any(x not in known_subs for x in subs):
+                raise ConfigError(f"{w}.substrates: expected a list of the scenes' substrates "
+                                  f"({', '.join(known_subs)}), got {describe(subs)}")
+            per = [p for p in (known if ps == "all" else ps)
+                   if (block["parameters"][p] or {}).get("per_substrate")]
+            if not per:
+                raise ConfigError(f"{w}.substrates: none of the stage's parameters is "
+                                  "per_substrate, so no dimension moves one substrate alone")
         t = st["trials"]
         if not isinstance(t, int) or isinstance(t, bool) or t < 1:
             raise ConfigError(f"{w}.trials: expected an integer >= 1, got {describe(t)}")
@@ -227,6 +243,10 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     if block.get("objective") == "held" and a is None:
         raise ConfigError("calibration.loss.alpha: missing (objective held counts the margins "
                           "whose 1 - alpha lower bound clears 0)")
+    read = loss.get("sanity", "bounds")
+    if read not in SANITY_READS:
+        raise ConfigError(f"calibration.loss.sanity: expected one of {', '.join(SANITY_READS)}, "
+                          f"got {describe(read)}")
     for key in ("cap", "tolerance", "distance_weight", "floor"):
         if key in loss and (not _number(loss[key]) or loss[key] < 0):
             raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {describe(loss[key])}")
@@ -341,9 +361,11 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
     subs_scene = next((n for n, sc in block["scenes"].items() if len(substrates_of(sc)) > 1),
                       next(iter(block["scenes"])))
     # objective held: a sanity limit is broken where a one-sided test says so (the search's few
-    # seeds), or where the means break it (on_means: the race's last level)
+    # seeds, loss.sanity: bounds), or where the means break it (loss.sanity: means; and always
+    # at the race's last level, on_means)
+    lenient = held_objective and not on_means and loss.get("sanity", "bounds") == "bounds"
     cons = mg.sanity_constraints(tables[subs_scene], block["constraints"],
-                                 alpha if held_objective and not on_means else None)
+                                 alpha if lenient else None)
     cons["stable"] = float(sum(int((t.get("status", pd.Series(dtype=str)) != "ok").sum())
                                for t in tables.values()))
     base = {(p, s): v for s in values for p, v in
@@ -370,17 +392,35 @@ def _violation(cons: Mapping[str, float]) -> float:
     return float(sum(max(float(v), 0.0) if np.isfinite(v) else 1e12 for v in cons.values()))
 
 
-def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, pool=None) -> dict:
-    """Run a trial's runs in process (or in `pool`) and score them (`trial_result`)."""
+def task_key(task: Task) -> str:
+    """What decides a run's row: substrate, seed, stream, hours, overrides and labels."""
+    return json.dumps([task.substrate, task.seed, task.stream, task.hours,
+                       sorted(task.overrides.items()), sorted(task.labels.items())], default=str)
+
+
+def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, pool=None,
+                   cache: dict | None = None) -> dict:
+    """Run a trial's runs in process (or in `pool`) and score them (`trial_result`).
+
+    cache (task_key -> row): rows of runs done before. A run is a function of its task (seeded
+    from seed, substrate and stream; same task, same bytes), so a trial that moves only one
+    substrate's values re-uses the other substrates' rows of an earlier trial instead of running
+    them again (`n_simulated` counts the runs this trial did; `wall_s` their time)."""
     values = trial_values(config, x)
     todo = trial_tasks(config, values)
-    rows = pd.DataFrame(run_tasks(config, todo, processes, pool=pool))
+    keys = [task_key(t) for t in todo]
+    fresh = [i for i, key in enumerate(keys) if cache is None or key not in cache]
+    new = dict(zip(fresh, run_tasks(config, [todo[i] for i in fresh], processes, pool=pool)))
+    if cache is not None:
+        cache.update({keys[i]: row for i, row in new.items()})
+    rows = pd.DataFrame([new[i] if i in new else cache[key] for i, key in enumerate(keys)])
     tables = {name: rows[rows["scene"] == name].reset_index(drop=True)
               for name in _block(config)["scenes"]}
     out = trial_result(config, tables, values)
     out["values"] = values
     out["n_runs"] = len(todo)
-    out["wall_s"] = float(rows["wall_s"].sum())
+    out["n_simulated"] = len(fresh)
+    out["wall_s"] = float(sum(row["wall_s"] for row in new.values()))
     return out
 
 
@@ -392,6 +432,8 @@ def fingerprint(config: Mapping) -> dict:
     """What decides a trial's outcome: the calibration block without its run keys, the model,
     substrates and analysis blocks, the seeds. A stored study of another fingerprint is refused."""
     block = {k: v for k, v in _block(config).items() if k not in _RUN_KEYS}
+    if "start" in block:                  # the start's values, not only its file name
+        block = {**block, "start": {"path": block["start"], "x": start_point(config)}}
     return json.loads(json.dumps({"calibration": block, "model": config.get("model") or {},
                                   "substrates": config.get("substrates") or {},
                                   "analysis": config.get("analysis") or {},
@@ -417,7 +459,8 @@ def stage_plan(config: Mapping) -> list[dict]:
     """The search's stages: [{name, study, dims, trials}], in order. Without `stages:` one stage
     over every dimension (study: the study_name); with them, stage k's study is
     `<study_name>.<stage name>` and searches the dimensions of its parameters (every substrate's),
-    the others held at the best trial of the stages before it (`incumbent`)."""
+    the others held at the best trial of the stages before it (`incumbent`); a stage with
+    `substrates:` searches only those substrates' dimensions of its parameters."""
     block = _block(config)
     dims = calibration_dimensions(config)
     base = block.get("study_name", "calibration")
@@ -426,7 +469,9 @@ def stage_plan(config: Mapping) -> list[dict]:
         return [{"name": "all", "study": base, "dims": [d.name for d in dims],
                  "trials": int(block["trials"])}]
     return [{"name": st["name"], "study": f"{base}.{st['name']}",
-             "dims": [d.name for d in dims if st["parameters"] == "all" or d.parameter in st["parameters"]],
+             "dims": [d.name for d in dims
+                      if (st["parameters"] == "all" or d.parameter in st["parameters"])
+                      and (not st.get("substrates") or d.substrate in st["substrates"])],
              "trials": int(st["trials"])} for st in stages]
 
 
@@ -512,6 +557,11 @@ def run_worker(config: Mapping, worker: int = 0,
     storage = _storage(storage_path(config))
     processes = int(block.get("threads", 1)) if processes is None else processes
     pool = make_pool(processes) if evaluate is None and processes > 1 else None
+    if evaluate is None:
+        cache: dict = {}                  # rows of this worker's runs (evaluate_trial)
+
+        def evaluate(cfg, x):
+            return evaluate_trial(cfg, x, processes, pool, cache)
     done = 0
     try:
         for k, stage in enumerate(stage_plan(config)):
@@ -522,12 +572,53 @@ def run_worker(config: Mapping, worker: int = 0,
     return done
 
 
+def start_point(config: Mapping) -> dict:
+    """The first stage's start: every coordinate 0 (Table 2), or, with `calibration.start: PATH`
+    (a YAML file with `substrates: {substrate: {parameter: value}}`, as config/calibrated.yaml),
+    ln(value / Table 2 value) for each searched parameter the file sets (0 where it sets none).
+    ConfigError naming calibration.start where the file does not read or a value lies outside
+    its parameter's range."""
+    dims = calibration_dimensions(config)
+    path = _block(config).get("start")
+    if path is None:
+        return {d.name: 0.0 for d in dims}
+    where = f"calibration.start ({path})"
+    if not isinstance(path, str) or not path:
+        raise ConfigError(f"calibration.start: expected the path of a YAML overlay, got {describe(path)}")
+    try:
+        with open(path) as fh:
+            doc = yaml.safe_load(fh) or {}
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(f"{where}: cannot read it ({exc})") from None
+    subs = doc.get("substrates") if isinstance(doc, Mapping) else None
+    if not isinstance(subs, Mapping):
+        raise ConfigError(f"{where}: expected a mapping substrates: {{substrate: {{parameter: value}}}}")
+    out = {}
+    for d in dims:
+        value = (subs.get(d.substrate) or {}).get(d.parameter)
+        if value is None:
+            out[d.name] = 0.0
+            continue
+        if not _number(value) or value <= 0:
+            raise ConfigError(f"{where}: substrates.{d.substrate}.{d.parameter}: expected a number "
+                              f"> 0, got {describe(value)}")
+        base = table2_values(config, d.substrate, [d.parameter])[d.parameter]
+        x = math.log(float(value) / base)
+        if not d.low - 1e-9 <= x <= d.high + 1e-9:
+            raise ConfigError(f"{where}: substrates.{d.substrate}.{d.parameter} = {value:g} is x"
+                              f"{math.exp(x):.3g} of Table 2, outside calibration.parameters."
+                              f"{d.parameter}.factor [{math.exp(d.low):.3g}, {math.exp(d.high):.3g}]")
+        out[d.name] = min(max(x, d.low), d.high)
+    return out
+
+
 def incumbent(config: Mapping, stage: int, storage=None) -> dict:
     """The full coordinates of the best complete trial of the stages before `stage` (smallest
-    loss, then the earliest); every coordinate 0 (Table 2) before the first stage."""
+    loss, then the earliest); the start (`start_point`: Table 2 unless calibration.start names
+    another set) before the first stage."""
     dims = [d.name for d in calibration_dimensions(config)]
     if stage == 0:
-        return {d: 0.0 for d in dims}
+        return start_point(config)
     table = trials_table(stage_studies(config, storage)[:stage])
     done = table[table["state"] == "COMPLETE"]
     if done.empty:
@@ -582,12 +673,21 @@ def _stage_loop(config, worker, k, stage, storage, evaluate, processes, pool) ->
                 # the first trial is the stage's start: Table 2 itself (every coordinate 0, the
                 # front's origin) in the first stage, the best trial so far in the others. It
                 # also gives CMA-ES its search space, which it reads from complete trials: without
-                # it a stage's first trial would be drawn uniformly over the whole range.
-                study.enqueue_trial({name: start[name] for name in dists},
-                                    user_attrs={"table2": True} if k == 0 else {"start": True})
+                # it a stage's first trial would be drawn uniformly over the whole range. With
+                # calibration.start the first stage runs Table 2 (the race's reference) first and
+                # its start second.
+                if k == 0 and any(start.values()):
+                    study.enqueue_trial({name: 0.0 for name in dists}, user_attrs={"table2": True})
+                    study.enqueue_trial({name: start[name] for name in dists},
+                                        user_attrs={"start": True})
+                else:
+                    study.enqueue_trial({name: start[name] for name in dists},
+                                        user_attrs={"table2": True} if k == 0 else {"start": True})
             trial = study.ask(dists)
             trial.set_user_attr("worker", worker)
             x = {**fixed, **trial.params}
+            if trial.user_attrs.get("table2"):    # Table 2 everywhere, whatever the start holds
+                x = {name: 0.0 for name in start}
             trial.set_user_attr("x", x)
         res = evaluate(config, x) if evaluate is not None else \
             evaluate_trial(config, x, processes, pool)
@@ -625,7 +725,7 @@ def _record(trial, res: Mapping) -> None:
     trial.set_user_attr("terms", {k: float(v) for k, v in res["terms"].items()})
     if "values" in res:
         trial.set_user_attr("values", {s: dict(v) for s, v in res["values"].items()})
-    for key in ("n_runs", "wall_s"):
+    for key in ("n_runs", "n_simulated", "wall_s"):
         if key in res:
             trial.set_user_attr(key, res[key])
 
@@ -663,6 +763,7 @@ def trials_table(studies) -> pd.DataFrame:
             row.update({f"constraint_{k}": v for k, v in zip(ua.get("constraint_names") or [],
                                                               ua.get("constraint_values") or [])})
             row["n_runs"], row["wall_s"] = ua.get("n_runs"), ua.get("wall_s")
+            row["n_simulated"] = ua.get("n_simulated", ua.get("n_runs"))
             rows.append(row)
         offset += len(trials)
     return pd.DataFrame(rows)
