@@ -24,7 +24,6 @@ import os
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
 
-import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import leadercells as lc  # noqa: E402

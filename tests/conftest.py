@@ -1,7 +1,6 @@
 """Helpers shared by the tests: the shipped config, quiet overrides, states and lattices."""
 
 import math
-import os
 from pathlib import Path
 
 import numpy as np

@@ -9,7 +9,6 @@ import pytest
 
 import leadercells as lc
 from leadercells.studies.numerics import stiffest_rate
-from leadercells.model.state import State
 
 from conftest import CONFIG, hex_patch, quiet_overrides, state_at
 

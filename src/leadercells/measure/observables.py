@@ -216,7 +216,7 @@ def piv_velocity(xy0, xy1, ids0, ids1, dt_h: float, grid: float = 16.0,
 # One run
 # --------------------------------------------------------------------------------------------------
 
-from .columns import MEASUREMENTS  # noqa: E402 (the names, re-exported here)
+from .columns import MEASUREMENTS  # noqa: E402, F401 (the names, re-exported here)
 
 
 def measure_run(ds, t: float = 16.0, band: tuple[float, float] = (50.0, 100.0),

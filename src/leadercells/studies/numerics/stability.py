@@ -20,7 +20,6 @@ import numpy as np
 from ...core.integrators import check_time_step, stability_bound, stiffest_rate  # noqa: F401
 from ...model import forces
 from ...model.neighbours import find_neighbours
-from ...config.params import Params
 
 
 def amplification(scheme: str, dt: float, alpha: float, beta: float) -> float:
