@@ -14,6 +14,7 @@ from leadercells import ConfigError
 from leadercells.planning.experiments import experiment_runs, stats_block
 from leadercells.claims import verdicts as C
 from leadercells.studies.robustness import analysis as R
+from leadercells.studies.robustness import settling
 from leadercells import stats
 from leadercells.measure.seeding_stats import seeding_runs, table1, table1_from_seeding
 from leadercells.studies.robustness.study import (grid_subset, robustness_blocks, robustness_experiments,
@@ -215,7 +216,7 @@ def test_settling_on_hand_built_evidence():
         _ev(11, "table1", C.STRICT, True, substrate="9.4kPa", estimate=0.03, reference=0.1),
         _ev(8, "ordered", C.STRICT, None, substrate="9.4kPa"),
     ]
-    st = R.settling(pd.DataFrame(rows, columns=C.EVIDENCE_COLUMNS), n_seeds=24)
+    st = settling.settling(pd.DataFrame(rows, columns=C.EVIDENCE_COLUMNS), n_seeds=24)
     by = {(r.claim, r.part, r.substrate): r for r in st.itertuples()}
     assert len(st) == 10                                   # the head and the worded row left out
     assert by[(1, "top:21kPa>9.4kPa", "")].outcome == "holds"
@@ -232,11 +233,11 @@ def test_settling_on_hand_built_evidence():
     assert not by[(9, "before", "33kPa")].settled             # across 0: not shown otherwise
     assert by[(11, "table1", "9.4kPa")].kind == "no test"
     assert by[(8, "ordered", "9.4kPa")].kind == "not testable"
-    summary = R.claim_settling(st[st["claim"] == 1])
+    summary = settling.claim_settling(st[st["claim"] == 1])
     assert summary["settled"] == "no" and summary["seeds_needed"] == 96
     assert summary["unsettled"] == "top:21kPa>33kPa: 96"
-    assert R.claim_settling(st[st["claim"] == 6])["settled"] == "yes"
-    assert R.claim_settling(st[st["claim"] == 11])["settled"] == "no test"
+    assert settling.claim_settling(st[st["claim"] == 6])["settled"] == "yes"
+    assert settling.claim_settling(st[st["claim"] == 11])["settled"] == "no test"
 
 
 def test_seeds_to_detect_scales_with_the_square_of_the_ratio():
