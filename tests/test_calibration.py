@@ -301,6 +301,7 @@ def test_cma_es_steps_from_table2_in_ln_units(config, tmp_path):
     dimension to [0, 1]: the sampler divides by the widest ln range), around x0 = Table 2."""
     cfg = copy.deepcopy(config)
     cfg["calibration"].pop("race")
+    cfg["calibration"].pop("start", None)                  # from Table 2, not the shipped start
     cfg["calibration"].update(storage=str(tmp_path / "study.journal"), trials=9, sampler="cmaes",
                               stages=[{"name": "border", "parameters": ["Fmax", "Fcable"], "trials": 9}])
 
