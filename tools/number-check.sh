@@ -16,7 +16,7 @@ python - <<'PY'
 import yaml
 p = "config/config.yaml"; c = yaml.safe_load(open(p))
 c["calibration"] = {
-    "seeds": 2, "hours": 4.0, "trials": 3, "workers": 1, "threads": 2, "sampler": "cmaes",
+    "seeds": 2, "hours": 16.0, "trials": 3, "workers": 1, "threads": 2, "sampler": "cmaes",
     "objective": "held", "cma_sigma": 0.2624, "sampler_seed": 0,
     "storage": "results/calibration/study.journal", "study_name": "calibration",
     "set": {"dt": "1/24", "border_interval": 2, "density_interval": 8},
@@ -37,7 +37,7 @@ c["calibration"] = {
                     "area_range": [1.3, 3.5]},
 }
 s = c["sensitivity"]
-s.update({"trajectories": 2, "levels": 4, "chunks": 2, "hours": 4.0, "bootstrap": 50,
+s.update({"trajectories": 2, "levels": 4, "chunks": 2, "hours": 16.0, "bootstrap": 50,
           "substrates": ["21kPa"],
           "ranges": {k: s["ranges"][k] for k in ("Fmax", "Fcable", "T0")}})
 yaml.safe_dump(c, open(p, "w"), sort_keys=False)
