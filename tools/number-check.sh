@@ -55,8 +55,8 @@ names = ("summary.csv", "stats.csv", "claims.csv", "evidence.csv", "events.csv",
 for f in sorted(glob.glob("results/**/*.csv", recursive=True)):
     if f.split("/")[-1] in names:
         lines.append(f"{h(open(f, 'rb').read())}  {f}")
-t = pd.read_csv("results/calibration/trials.csv").drop(columns=["wall_s"], errors="ignore")
-lines.append(f"{h(t.to_csv(index=False).encode())}  results/calibration/trials.csv (without wall_s)")
+t = pd.read_csv("results/calibration/trials.csv").drop(columns=["wall_s", "n_simulated"], errors="ignore")
+lines.append(f"{h(t.to_csv(index=False).encode())}  results/calibration/trials.csv (without wall_s, n_simulated)")
 f = "results/sensitivity/indices.csv"
 lines.append(f"{h(open(f, 'rb').read())}  {f}")
 nc = sorted(glob.glob("results/fmax_sweep/runs/*.nc"))[0]
