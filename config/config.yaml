@@ -276,17 +276,8 @@ calibration:
     floor: 10.0                # held: a margin counts at least -floor in the sum (NaN: -floor)
     tolerance: 1.0             # equivalence margin: sd a similar pair or a flat sweep may differ by
     distance_weight: 0.5       # weighted only: per unit of log distance (ln 2 = 0.69: one value doubled or halved)
-    margins:
-      claim1_top: {kind: highest, scene: substrates, value: leader_pct_border, top: 21kPa}
-      claim1_similar: {kind: similar, scene: substrates, value: leader_pct_border, pair: [9.4kPa, 33kPa]}
-      claim2_top: {kind: highest, scene: substrates, value: normalised_area, top: 33kPa}
-      claim2_similar: {kind: similar, scene: substrates, value: normalised_area, pair: [9.4kPa, 21kPa]}
-      claim3_radial: {kind: order, scene: substrates, value: radial_velocity, order: [33kPa, 21kPa, 9.4kPa]}
-      claim3_piv: {kind: order, scene: substrates, value: piv_velocity, order: [33kPa, 21kPa, 9.4kPa]}
-      claim4_top: {kind: highest, scene: substrates, value: n_cells, top: 21kPa}
-      claim5_area: {kind: slope, scene: fmax, value: normalised_area, x: Fmax}
-      claim5_flat: {kind: flat, scene: fmax, value: leader_pct_border, x: Fmax}
-      claim6_flat: {kind: flat, scene: fcable, value: leader_pct_border, x: Fcable}
+    claims: [claim1_top, claim1_similar, claim2_top, claim2_similar, claim3_radial, claim3_piv,
+             claim4_top, claim5_area, claim5_flat, claim6_flat]   # parts of leadercells.claims.definitions
   constraints:                 # the variant study's sanity checks (variants.score), every substrate
     min_fingers: 1.0
     max_off_sheet_pct: 2.0

@@ -124,9 +124,7 @@ def test_trial_result_on_hand_built_tables(config):
     cfg = copy.deepcopy(config)
     cfg["calibration"]["loss"].update(distance_weight=0.5, cap=1.0)
     cfg["calibration"]["objective"] = "front"
-    cfg["calibration"]["loss"]["margins"] = {
-        "top": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
-        "flat": {"kind": "flat", "scene": "fcable", "value": "leader_pct_border", "x": "Fcable"}}
+    cfg["calibration"]["loss"]["claims"] = ["claim1_top", "claim6_flat"]
     rows = []
     for sub, lead in (("9.4kPa", [1, 2, 3]), ("21kPa", [2.5, 3.5, 4.5]), ("33kPa", [0, 1, 2])):
         for i, v in enumerate(lead):
@@ -139,9 +137,9 @@ def test_trial_result_on_hand_built_tables(config):
                            for lv, vs in ((100, [1, 2, 3]), (900, [3, 4, 5])) for v in vs])
     values = {"21kPa": {"Fmax": 3800.0}, "33kPa": {"Fmax": 1900.0}}
     res = cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
-    assert res["margins"]["top"] == pytest.approx(1.5)             # 21 vs 9.4: 1.5 sd
-    assert res["margins"]["flat"] == pytest.approx(1.0 - 2.0)      # level means 2 and 4, sd 1
-    assert res["terms"] == pytest.approx({"top": 0.0, "flat": 2.0})
+    assert res["margins"]["claim1_top"] == pytest.approx(1.5)      # 21 vs 9.4: 1.5 sd
+    assert res["margins"]["claim6_flat"] == pytest.approx(1.0 - 2.0)   # level means 2 and 4, sd 1
+    assert res["terms"] == pytest.approx({"claim1_top": 0.0, "claim6_flat": 2.0})
     assert res["distance"] == pytest.approx(math.log(2))
     assert res["loss"] == pytest.approx(2.0 + 0.5 * math.log(2))
     assert res["objective"] == pytest.approx([2.0, math.log(2)])   # objective front
@@ -151,9 +149,9 @@ def test_trial_result_on_hand_built_tables(config):
     cfg["calibration"]["objective"] = "held"
     held = cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
     t = 2.131847 * math.sqrt(2 / 3)
-    assert held["margins"]["top"] == pytest.approx(1.5 - t, abs=1e-5)
-    assert held["estimates"]["top"] == pytest.approx(1.5)
-    assert held["margins"]["flat"] == pytest.approx(1.0 - 2.0 - t, abs=1e-5)
+    assert held["margins"]["claim1_top"] == pytest.approx(1.5 - t, abs=1e-5)
+    assert held["estimates"]["claim1_top"] == pytest.approx(1.5)
+    assert held["margins"]["claim6_flat"] == pytest.approx(1.0 - 2.0 - t, abs=1e-5)
     assert held["held"] == 0
     tie = (1.5 - t) + (-1.0 - t)
     assert held["tie"] == pytest.approx(tie, abs=1e-5)
@@ -183,13 +181,16 @@ def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
 
 def test_bad_blocks_are_refused_with_the_key_named(config):
     cases = [
-        (("loss", "margins", "claim1_top", "kind"), "biggest", r"calibration\.loss\.margins\.claim1_top\.kind"),
-        (("loss", "margins", "claim1_top", "scene"), "sweep", r"calibration\.loss\.margins\.claim1_top\.scene"),
-        (("loss", "margins", "claim6_flat", "x"), "Fmax", r"calibration\.loss\.margins\.claim6_flat\.x: 'Fmax' is not a grid key"),
-        (("loss", "margins", "claim1_top", "top"), "50kPa", r"calibration\.loss\.margins\.claim1_top\.top"),
-        (("loss", "margins", "claim1_similar", "pair"), ["9.4kPa"], r"calibration\.loss\.margins\.claim1_similar\.pair"),
-        (("loss", "margins", "claim4_top", "value"), "cells", r"calibration\.loss\.margins\.claim4_top\.value"),
-        (("loss", "margins", "claim4_top", "wieght"), 2, r"calibration\.loss\.margins\.claim4_top\.wieght: unknown key"),
+        (("loss", "claims", 2), "claim9_top",
+         r"calibration\.loss\.claims\[2\]: 'claim9_top' is not a claim part \(known: claim1_top, claim1_similar, .*claim6_flat\)"),
+        (("loss", "claims", 0), {"name": "claim1_top"}, r"calibration\.loss\.claims\[0\]: \{'name': 'claim1_top'\} is not a claim part"),
+        (("loss", "claims", 3), "claim1_top", r"calibration\.loss\.claims\[3\]: 'claim1_top' is listed twice"),
+        (("loss", "claims"), [], r"calibration\.loss\.claims: expected a non-empty list of claim parts \(known: claim1_top"),
+        (("loss", "claims"), {"claim1_top": {"kind": "highest"}}, r"calibration\.loss\.claims: expected a non-empty list"),
+        (("scenes", "fcable", "grid"), {"Fmax": [100.0, 900.0]},
+         r"calibration\.loss\.claims\[9\]: claim6_flat sweeps Fcable, which is not a grid key of calibration\.scenes\.fcable \(Fmax\)"),
+        (("scenes", "substrates", "substrate"), ["9.4kPa", "33kPa"],
+         r"calibration\.loss\.claims\[0\]: claim1_top compares 21kPa; calibration\.scenes\.substrates does not run 21kPa"),
         (("loss", "cap"), -1, r"calibration\.loss\.cap"),
         (("parameters", "F0"), {"range": [0, 800]}, r"calibration\.parameters\.F0\.range: not allowed here"),
         (("parameters", "U3", "per_substrate"), "yes", r"calibration\.parameters\.U3\.per_substrate"),

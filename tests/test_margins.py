@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from leadercells.claims.definitions import claim_part
 from leadercells.search import margins as mg
 
 
@@ -95,15 +96,14 @@ def test_claims_loss_hinge_clipped_at_both_ends():
 def test_margin_dispatch_reads_the_scene():
     tables = {"substrates": subs_table({"9.4kPa": [1, 2, 3], "21kPa": [4, 5, 6]}),
               "fcable": sweep_table({100: [1, 2, 3], 900: [2, 3, 4]})}
-    spec = {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"}
-    assert mg.margin(spec, tables) == pytest.approx(3.0)
-    spec = {"kind": "flat", "scene": "fcable", "value": "leader_pct_border", "x": "Fcable",
-            "tolerance": 2.0}
-    assert mg.margin(spec, tables) == pytest.approx(1.0)
+    assert mg.margin("claim1_top", tables) == pytest.approx(3.0)
+    assert mg.margin(claim_part("claim1_top"), tables) == pytest.approx(3.0)
+    assert mg.margin("claim6_flat", tables, tolerance=2.0) == pytest.approx(1.0)
     # a scene whose runs all went unstable has no measurement column: the margin is NaN
     unstable = {"substrates": pd.DataFrame({"substrate": ["21kPa"], "status": ["unstable"]})}
-    spec = {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"}
-    assert math.isnan(mg.margin(spec, unstable))
+    assert math.isnan(mg.margin("claim1_top", unstable))
+    with pytest.raises(KeyError, match=r"'claim9_top' is not a claim part \(known: claim1_top"):
+        mg.margin("claim9_top", tables)
 
 
 def test_sanity_constraints_by_hand():

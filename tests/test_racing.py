@@ -11,6 +11,8 @@ import pytest
 import yaml
 
 from leadercells import ConfigError
+from leadercells.claims import definitions
+from leadercells.claims.definitions import ClaimPart
 from leadercells.search import calibration as cal
 from leadercells.search import racing
 
@@ -23,8 +25,14 @@ PLANTED = {1000.0: dict(zip(COLUMNS, (0.3, 0.3, 0.0))),      # lucky: worse in t
            1900.0: dict(zip(COLUMNS, (-3.0, -3.0, 3.0)))}    # Table 2: one, which the best loses
 
 
+#: the planted problem's claim parts (claims.definitions form), registered for these tests only
+PARTS = [ClaimPart("leaders", 1, "top", "substrates", "leader_pct_border", "highest", top="21kPa"),
+         ClaimPart("count", 4, "top", "substrates", "n_cells", "highest", top="21kPa"),
+         ClaimPart("velocity", 3, "top", "substrates", "radial_velocity", "highest", top="21kPa")]
+
+
 @pytest.fixture
-def config(tmp_path):
+def config(tmp_path, monkeypatch):
     cfg = yaml.safe_load(CONFIG.read_text())
     block = cfg["calibration"]
     block.pop("stages")
@@ -32,10 +40,9 @@ def config(tmp_path):
                  scenes={"substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]}},
                  parameters={"Fmax": {"factor": [0.25, 4.0]}},
                  race={"keep": [2], "seeds": [12]})
-    block["loss"]["margins"] = {
-        "leaders": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
-        "count": {"kind": "highest", "scene": "substrates", "value": "n_cells", "top": "21kPa"},
-        "velocity": {"kind": "highest", "scene": "substrates", "value": "radial_velocity", "top": "21kPa"}}
+    for p in PARTS:
+        monkeypatch.setitem(definitions.PARTS, p.name, p)
+    block["loss"]["claims"] = [p.name for p in PARTS]
     cal.validate_calibration(cfg)
     return cfg
 

@@ -185,9 +185,7 @@ def test_heldout_block_pairs_verdicts_and_reads_similar_parts_as_equivalence():
     def subs(shift):
         return pd.DataFrame([{"substrate": s, "seed": i, "leader_pct_border": v + (shift if s == "21kPa" else 0)}
                              for s in ("9.4kPa", "21kPa", "33kPa") for i, v in enumerate(noise)])
-    margins = {"claim1_top": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
-               "claim1_similar": {"kind": "similar", "scene": "substrates", "value": "leader_pct_border",
-                                  "pair": ["9.4kPa", "33kPa"]}}
+    margins = ["claim1_top", "claim1_similar"]
     md = R.heldout_markdown(rob, cal, {"substrates": subs(0.0)}, {"substrates": subs(3.0)}, margins)
     lines = md.splitlines()
     assert lines[2] == "| 1 | no (80 %) | no (100 %) | partly (90 %) | no (100 %) |"    # matched by claim

@@ -80,8 +80,8 @@ def test_sensitivity_and_calibrate_end_to_end(tmp_path):
 # One case per validator the Snakefile calls for the searches; the others are unit-tested.
 @pytest.mark.parametrize("edit, key", [
     (lambda c: c["seed_ranges"].update(search={"first": 3, "last": 30}), "seed_ranges.search"),
-    (lambda c: c["calibration"]["loss"]["margins"]["claim6_flat"].update(x="Fmax"),
-     "calibration.loss.margins.claim6_flat.x"),
+    (lambda c: c["calibration"]["loss"]["claims"].append("claim9_top"),
+     "calibration.loss.claims[10]"),
 ])
 def test_a_bad_search_block_stops_before_any_job(tmp_path, edit, key):
     cfg = copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))

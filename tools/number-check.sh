@@ -15,6 +15,7 @@ cd "$out/clone"; export PYTHONPATH="$out/clone/src"
 python - <<'PY'
 import yaml
 p = "config/config.yaml"; c = yaml.safe_load(open(p))
+old_loss = c["calibration"]["loss"]
 c["calibration"] = {
     "seeds": 2, "hours": 4.0, "trials": 3, "workers": 1, "threads": 2, "sampler": "cmaes",
     "objective": "held", "cma_sigma": 0.2624, "sampler_seed": 0,
@@ -26,16 +27,17 @@ c["calibration"] = {
     "scenes": {"substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]},
                "fmax": {"substrate": "33kPa", "grid": {"Fmax": [1600.0, 2500.0]}}},
     "parameters": {k: {"factor": [0.25, 4.0], "per_substrate": True} for k in ("Fmax", "Fcable", "T0")},
-    "loss": {"alpha": 0.05, "cap": 1.0, "floor": 10.0, "tolerance": 1.0, "distance_weight": 0.5,
-             "margins": {
-                 "claim1_top": {"kind": "highest", "scene": "substrates", "value": "leader_pct_border", "top": "21kPa"},
-                 "claim1_similar": {"kind": "similar", "scene": "substrates", "value": "leader_pct_border", "pair": ["9.4kPa", "33kPa"]},
-                 "claim3_piv": {"kind": "order", "scene": "substrates", "value": "piv_velocity", "order": ["33kPa", "21kPa", "9.4kPa"]},
-                 "claim5_area": {"kind": "slope", "scene": "fmax", "value": "normalised_area", "x": "Fmax"},
-                 "claim5_flat": {"kind": "flat", "scene": "fmax", "value": "leader_pct_border", "x": "Fmax"}}},
+    "loss": {"alpha": 0.05, "cap": 1.0, "floor": 10.0, "tolerance": 1.0, "distance_weight": 0.5},
     "constraints": {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.1, "max_facet": 0.06,
                     "area_range": [1.3, 3.5]},
 }
+# the same five claim parts in either form: names of leadercells.claims.definitions (loss.claims)
+# or, before the parts were defined once, the specs of loss.margins
+parts = ["claim1_top", "claim1_similar", "claim3_piv", "claim5_area", "claim5_flat"]
+if "margins" in old_loss:
+    c["calibration"]["loss"]["margins"] = {k: old_loss["margins"][k] for k in parts}
+else:
+    c["calibration"]["loss"]["claims"] = parts
 s = c["sensitivity"]
 s.update({"trajectories": 2, "levels": 4, "chunks": 2, "hours": 4.0, "bootstrap": 50,
           "substrates": ["21kPa"],

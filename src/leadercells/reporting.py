@@ -25,7 +25,7 @@ import argparse
 import re
 import sys
 from pathlib import Path
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -259,26 +259,29 @@ HELDOUT_MEANS = [("leader_pct_border", "leaders (%)", ".1f"), ("normalised_area"
                  ("facet", "facet", ".3f")]
 
 
-def heldout_margins(tables: Mapping[str, pd.DataFrame], margins: Mapping[str, Mapping],
+def heldout_margins(tables: Mapping[str, pd.DataFrame], parts: Sequence[str],
                     tolerance: float = 1.0, alpha: float = 0.05) -> pd.DataFrame:
-    """The calibration's claim margins (config `calibration.loss.margins`, scene -> table) on a
-    study's tables: part, estimate (pooled sd) and its one-sided 1 - alpha bound (the similar and
-    flat parts: equivalence within +-tolerance sd, TOST), held where the bound > 0."""
+    """The calibration's claim margins (config `calibration.loss.claims`: names of
+    claims.definitions parts; tables: experiment -> table) on a study's tables: part, estimate
+    (pooled sd) and its one-sided 1 - alpha bound (the similar and flat parts: equivalence within
+    +-tolerance sd, TOST), held where the bound > 0."""
+    from .claims.definitions import claim_part
     from .search.margins import margin
 
     rows = []
-    for name, spec in margins.items():
-        if spec["scene"] not in tables:
+    for name in parts:
+        p = claim_part(name)
+        if p.experiment not in tables:
             continue
-        est = margin(spec, tables, tolerance)
-        bound = margin(spec, tables, tolerance, alpha=alpha)
-        rows.append({"part": name, "kind": spec["kind"], "estimate": est, "bound": bound,
+        est = margin(p, tables, tolerance)
+        bound = margin(p, tables, tolerance, alpha=alpha)
+        rows.append({"part": name, "kind": p.kind, "estimate": est, "bound": bound,
                      "held": bool(bound > 0)})
     return pd.DataFrame(rows)
 
 
 def heldout_markdown(rob: pd.DataFrame, rob_cal: pd.DataFrame, tables: Mapping[str, pd.DataFrame],
-                     tables_cal: Mapping[str, pd.DataFrame], margins: Mapping[str, Mapping],
+                     tables_cal: Mapping[str, pd.DataFrame], margins: Sequence[str],
                      tolerance: float = 1.0, alpha: float = 0.05) -> str:
     """Table 2 against the calibrated overlay on the robustness study's held-out seeds: each
     claim's verdicts (as worded, strict) with the share of six-seed sets giving them; each claim
@@ -326,7 +329,7 @@ def _heldout(t, config):
     loss = block.get("loss") or {}
     names = ("substrates", "fmax", "fcable")
     return heldout_markdown(t[0], t[1], dict(zip(names, t[2:5])), dict(zip(names, t[5:8])),
-                            loss.get("margins") or {}, float(loss.get("tolerance", 1.0)),
+                            loss.get("claims") or [], float(loss.get("tolerance", 1.0)),
                             float(loss.get("alpha", 0.05)))
 
 

@@ -12,12 +12,14 @@ from typing import Mapping, Sequence
 
 import pandas as pd
 
+from .claims.definitions import PARTS, SANITY_CHECKS, SANITY_DEFAULTS, SANITY_LIMITS
 from .measure.claims import (NOT_TESTABLE, PARTLY, REPRODUCED, SUBSTRATES, ClaimInputs,
                              evaluate)
 
-from .variants import SANITY_DEFAULTS  # noqa: E402 (the sanity limits' defaults)
-VARIANT_CLAIMS = (1, 2, 3, 4, 5, 6, 11)
-SANITY_CHECKS = ("sane_fingers", "sane_cohesion", "sane_lattice", "sane_area")
+#: the claims with defined parts (claims.definitions: 1-6) and the seeding (11)
+VARIANT_CLAIMS = tuple(sorted({p.claim for p in PARTS.values()})) + (11,)
+#: the per-substrate means the scores report: the sanity columns, then two more
+REPORTED = tuple(s.column for s in SANITY_LIMITS) + ("leader_pct_border", "border_spacing")
 
 
 def verdict_score(verdicts: Sequence[str]) -> float:
@@ -26,18 +28,18 @@ def verdict_score(verdicts: Sequence[str]) -> float:
 
 
 def sanity(subs: pd.DataFrame, limits: Mapping | None = None) -> dict:
-    """Per-substrate means of the morphology columns and whether each sanity check passes.
+    """Per-substrate means of the morphology columns and whether each sanity check of
+    ``claims.definitions.SANITY_LIMITS`` passes on every substrate (limits: config values over
+    their defaults):
 
-    fingers: mean n_fingers >= min_fingers on every substrate; cohesion: mean off_sheet_pct <
-    max_off_sheet_pct on every substrate; lattice: mean psi6 <= max_psi6 and mean facet <=
-    max_facet on every substrate; area: every substrate's mean normalised area within area_range.
+    fingers: mean n_fingers >= min_fingers; cohesion: mean off_sheet_pct < max_off_sheet_pct;
+    lattice: mean psi6 <= max_psi6 and mean facet <= max_facet; area: mean normalised area
+    within area_range.
     """
     lim = {**SANITY_DEFAULTS, **(limits or {})}
     out: dict = {}
     g = subs.groupby("substrate")
-    means = {c: g[c].mean() for c in ("n_fingers", "off_sheet_pct", "psi6", "facet",
-                                      "normalised_area", "leader_pct_border", "border_spacing")
-             if c in subs}
+    means = {c: g[c].mean() for c in REPORTED if c in subs}
     for c, m in means.items():
         for s in SUBSTRATES:
             out[f"{c}_{s}"] = float(m.get(s, float("nan")))
@@ -45,12 +47,9 @@ def sanity(subs: pd.DataFrame, limits: Mapping | None = None) -> dict:
     def every(col, fn):
         return bool(col in means and all(fn(means[col].get(s, float("nan"))) for s in SUBSTRATES))
 
-    lo, hi = lim["area_range"]
-    out["sane_fingers"] = every("n_fingers", lambda v: v >= lim["min_fingers"])
-    out["sane_cohesion"] = every("off_sheet_pct", lambda v: v < lim["max_off_sheet_pct"])
-    out["sane_lattice"] = (every("psi6", lambda v: v <= lim["max_psi6"])
-                           and every("facet", lambda v: v <= lim["max_facet"]))
-    out["sane_area"] = every("normalised_area", lambda v: lo <= v <= hi)
+    for s in SANITY_LIMITS:             # a check of two limits passes where both do
+        ok = every(s.column, lambda v: s.passes(v, lim[s.key]))
+        out[s.check] = out.get(s.check, True) and ok
     out["sane"] = all(out[k] for k in SANITY_CHECKS)
     return out
 

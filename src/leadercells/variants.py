@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from typing import Mapping
 
+from .claims.definitions import SANITY_DEFAULTS
 from .config_checks import check_keys, describe
 from .experiments import _SAFE, variant_blocks, variant_experiment
 from .params import ConfigError
@@ -38,13 +39,9 @@ VARIANT_KEYS = ("seeds", "first_seed", "hours", "record", "set", "scenes", "choi
 SCENE_KEYS = ("substrate", "set", "grid")
 #: Scenes the scores read, by role: the substrates scene and the two sweeps.
 REQUIRED_SCENES = ("substrates", "fmax", "fcable")
-SCORE_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range", "alpha")
+#: the sanity limits (claims.definitions.SANITY_LIMITS) and the claims' significance level
+SCORE_KEYS = tuple(SANITY_DEFAULTS) + ("alpha",)
 
-
-#: The sanity limits' defaults of the scores (config variants.score overrides them;
-#: `variant_scores.sanity`).
-SANITY_DEFAULTS = {"min_fingers": 1.0, "max_off_sheet_pct": 2.0, "max_psi6": 0.10,
-                   "max_facet": 0.06, "area_range": [1.3, 3.5]}
 
 def variant_names(config: Mapping) -> list[str]:
     """The choices of the study, in config order ([] without a `variants:` block)."""

@@ -11,7 +11,7 @@ from leadercells.experiments import (
     variant_experiment,
 )
 from leadercells.robustness import CLAIM_EXPERIMENTS, robustness_experiment, robustness_experiments
-from leadercells.variants import SANITY_DEFAULTS
+from leadercells.claims.definitions import SANITY_DEFAULTS
 from leadercells.search.calibration import fingerprint as calibration_fingerprint
 from leadercells.search.calibration import scene_substrates as calibration_substrates
 from leadercells.seeds import study_seeds

@@ -1,6 +1,7 @@
 # The claims table (docs/reproduction.md): the paper's claims 1-11, each read as worded and by the
 # project's stricter tests on the default pipeline's tables. Generated, never typed. Always
 # planned: a claim whose experiment is not in the config is "not testable" and says why.
+from leadercells.claims.inputs import claims_alpha, claims_bootstrap
 from leadercells.measure.robustness import last_robustness
 from leadercells.robustness import CLAIM_EXPERIMENTS as CLAIM_ROLES
 
@@ -38,11 +39,11 @@ rule claims:
                       category="Reproduction"),
         evidence="results/reproduction/evidence.csv",
     params:
-        alpha=0.05,
+        alpha=claims_alpha(config),
         blocks={role: stats_block(config, exp) for role, exp in CLAIM_ROLES.items()
                 if exp in EXPERIMENTS},
         missing=CLAIMS_MISSING,
-        bootstrap={k: config["analysis"].get("events", {}).get(k) for k in ("bootstrap", "seed")},
+        bootstrap=claims_bootstrap(config),
         robustness=LAST_ROBUSTNESS,
     log:
         "results/logs/reproduction/claims.log",

@@ -4,6 +4,7 @@
 # the events of its substrate runs by the events rule's own script; every claim on all its seeds
 # and on every six-seed set. Not part of the default run: `snakemake --cores 2 robustness`.
 from leadercells.measure.events import event_config
+from leadercells.claims.inputs import claims_alpha, claims_bootstrap
 from leadercells.robustness import robustness_settings, robustness_studies, study_notes
 
 ROBUSTNESS = robustness_settings(config)
@@ -65,13 +66,13 @@ if ROBUSTNESS and ROBUSTNESS_ROLES:
             evidence="results/{study}/evidence.csv",
             settling="results/{study}/settling.csv",
         params:
-            alpha=0.05,
+            alpha=claims_alpha(config),
             study=ROBUSTNESS,
             blocks=lambda wc: {role: stats_block(config, exp)
                                for role, exp in robustness_roles(wc.study).items()},
             missing={role: f"the config has no {exp} experiment"
                      for role, exp in CLAIM_EXPERIMENTS.items() if role not in ROBUSTNESS_ROLES},
-            bootstrap={k: config["analysis"].get("events", {}).get(k) for k in ("bootstrap", "seed")},
+            bootstrap=claims_bootstrap(config),
             notes=study_notes(config),
         threads: ROBUSTNESS["processes"]
         log:

@@ -49,6 +49,7 @@ properties:
       finger_window: {type: number, exclusiveMinimum: 0, description: "um, diameter of the disc that opens the sheet into its local front (default 150)"}
       finger_min_cells: {type: number, minimum: 0, description: "interior cells a finger must hold (default 2)"}
       contact_distance: {type: number, exclusiveMinimum: 0, description: "um, cells farther than this from the sheet are off it (default 35)"}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, description: "significance level of the claims table and the robustness study (default 0.05, leadercells.claims.inputs.ALPHA)"}
       events:
         description: "Leader onsets and divisions of the substrates experiment (docs/events.md)."
         type: object
@@ -127,7 +128,7 @@ properties:
           type: [object, "null"]
           additionalProperties: {$ref: "#/$defs/level"}
       score:
-        description: "sanity limits of the scores (leadercells.variants.SANITY_DEFAULTS)"
+        description: "sanity limits of the scores (leadercells.claims.definitions.SANITY_LIMITS)"
         type: object
         additionalProperties: false
         properties:
@@ -296,31 +297,19 @@ properties:
       loss:
         type: object
         additionalProperties: false
-        required: [margins]
+        required: [claims]
         properties:
           cap: {$ref: "#/$defs/nonnegative"}
           tolerance: {$ref: "#/$defs/nonnegative"}
           distance_weight: {$ref: "#/$defs/nonnegative"}
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
           floor: {$ref: "#/$defs/nonnegative"}
-          margins:
-            type: object
-            minProperties: 1
-            additionalProperties:
-              type: object
-              required: [kind, scene, value]
-              properties:
-                kind: {enum: [highest, order, similar, flat, slope]}
-                scene: {$ref: "#/$defs/name"}
-                value: {$ref: "#/$defs/observable"}
-                top: {$ref: "#/$defs/name"}
-                order: {type: array, minItems: 2, items: {$ref: "#/$defs/name"}}
-                pair: {type: array, minItems: 2, maxItems: 2, items: {$ref: "#/$defs/name"}}
-                x: {type: string}
-                weight: {$ref: "#/$defs/nonnegative"}
-                cap: {$ref: "#/$defs/nonnegative"}
-                tolerance: {$ref: "#/$defs/nonnegative"}
-              additionalProperties: false
+          claims:
+            description: "the claim parts the loss weighs, by name (leadercells.claims.definitions.PARTS: claim1_top ... claim6_flat; each reads the scene named as its experiment)"
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string}
       constraints:
         type: object
         additionalProperties: false

@@ -1,7 +1,8 @@
 """Rule claims: the paper's claims 1-11 on the default pipeline's tables (measure.claims.evaluate)."""
 import pandas as pd
 
-from leadercells.measure.claims import ClaimInputs, evaluate
+from leadercells.claims.inputs import claim_inputs
+from leadercells.measure.claims import evaluate
 from leadercells.measure.robustness import six_seed_columns
 from leadercells.seeds import check_held_out
 from wfutil import logged, write_csv
@@ -12,10 +13,8 @@ with logged(snakemake.log[0]):
     for k in ("substrates", "fmax", "fcable"):
         if k in t:
             check_held_out(snakemake.config, t[k]["seed"], f"claims ({snakemake.input[k]})")
-    boot = snakemake.params.bootstrap
-    inputs = ClaimInputs(**t, blocks=dict(snakemake.params.blocks),
-                         missing=dict(snakemake.params.missing), alpha=float(snakemake.params.alpha),
-                         n_boot=int(boot["bootstrap"] or 1000), boot_seed=int(boot["seed"] or 0))
+    p = snakemake.params
+    inputs = claim_inputs(t, p.alpha, p.blocks, p.missing, p.bootstrap)
     out = evaluate(inputs)
     print(out.table[["claim", "verdict", "verdict_strict", "verdict_unmatched", "p", "note"]]
           .to_string(), flush=True)

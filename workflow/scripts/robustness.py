@@ -5,7 +5,7 @@ from pathlib import Path
 import pandas as pd
 
 from leadercells.figures.reference import as_reference
-from leadercells.measure.claims import ClaimInputs
+from leadercells.claims.inputs import claim_inputs
 from leadercells.measure.robustness import run_study
 from leadercells.robustness import checkout_commit
 from leadercells.seeds import check_held_out, study_seeds
@@ -21,9 +21,7 @@ with logged(snakemake.log[0]):
     for k in ("substrates", "fmax", "fcable"):   # held-out seeds only (leadercells.seeds)
         if k in t:
             check_held_out(config, t[k]["seed"], f"robustness ({files[k]})")
-    boot = p.bootstrap
-    inputs = ClaimInputs(**t, blocks=dict(p.blocks), missing=dict(p.missing), alpha=float(p.alpha),
-                         n_boot=int(boot["bootstrap"] or 1000), boot_seed=int(boot["seed"] or 0))
+    inputs = claim_inputs(t, p.alpha, p.blocks, p.missing, p.bootstrap)
     out = run_study(inputs, seeds, seeding, paper, set_size=int(p.study["set_size"]),
                     resampled=int(p.study["resampled_sets"]), sets_seed=int(p.study["sets_seed"]),
                     processes=snakemake.threads, commit=checkout_commit(Path(snakemake.scriptdir)),

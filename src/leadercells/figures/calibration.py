@@ -66,7 +66,7 @@ def history(trials: pd.DataFrame, moves: pd.DataFrame, block: Mapping, out_png: 
         if best is not None:
             ax2.plot([best["distance"]], [best["claims_loss"]], "*", color=style.EXP_COLOR, ms=12,
                      label=f"best (trial {int(best['trial'])})")
-        n_m = len(block["loss"]["margins"])
+        n_m = len(block["loss"]["claims"])
         ax2.set_xlabel("log distance from Table 2, sqrt(Σ ln(value / Table 2)²) (1)")
         ax2.set_ylabel(f"claims loss (0: all {n_m} margins >= cap; {2 * n_m} x cap at most)")
         ax2.set_title("How far the parameters move against how much of the claims", fontsize=8)
@@ -100,7 +100,7 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
     trials = style.read_table(trials)
     done = trials[trials["state"] == "COMPLETE"].sort_values("trial")
     feas = done["feasible"].astype(bool).to_numpy()
-    n_m = len(block["loss"]["margins"])
+    n_m = len(block["loss"]["claims"])
     seeds = block.get("seeds")
     best = done[done["best"].astype(bool)] if "best" in done else done.iloc[:0]
     t2 = done[done["table2"].astype(bool)] if "table2" in done else done[done["trial"] == 0]

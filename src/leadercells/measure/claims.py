@@ -24,12 +24,15 @@ detectable difference). Every p-value comes from ``measure.stats`` (the same row
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from dataclasses import dataclass
+from itertools import combinations
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
+from ..claims.definitions import claim_part, parts_of
+from ..claims.inputs import ClaimInputs
 from . import stats
 from .events.aggregate import event_table
 
@@ -61,32 +64,6 @@ EVIDENCE_COLUMNS = ["claim", "part", "reading", "what", "substrate", "estimate",
 EVENT_QUANTITIES = ("order_100um", "order_edge", "order_interior", "divergence_site",
                     "divergence_cells", "dip_site", "dip_cells", "follower_density_behind",
                     "follower_density_change", "density_behind")
-
-
-@dataclass
-class ClaimInputs:
-    """The tables the claims read (None where the experiment or file is absent).
-
-    substrates, fmax, fcable: summary.csv of the substrates, fmax_sweep and fcable_sweep
-    experiments; table1: results/figures/table1.csv; onsets: results/events/leader_onsets.csv;
-    per_run: results/events/per_run.csv; regions: results/events/order_regions.csv.
-    blocks: experiment role ("substrates", "fmax", "fcable") -> the stats block ("seed" under
-    common random numbers, else None), as stats.csv uses it. missing: role -> why it is absent
-    (shown on the claims that need it). alpha: significance level; n_boot, boot_seed: the run
-    bootstrap of the event claims (config analysis.events bootstrap and seed).
-    """
-    substrates: pd.DataFrame | None = None
-    fmax: pd.DataFrame | None = None
-    fcable: pd.DataFrame | None = None
-    table1: pd.DataFrame | None = None
-    onsets: pd.DataFrame | None = None
-    per_run: pd.DataFrame | None = None
-    regions: pd.DataFrame | None = None
-    blocks: Mapping[str, str | None] = field(default_factory=dict)
-    missing: Mapping[str, str] = field(default_factory=dict)
-    alpha: float = 0.05
-    n_boot: int = 1000
-    boot_seed: int = 0
 
 
 @dataclass
@@ -239,32 +216,38 @@ def _pairs_part(claim, part, what, t: "_Tests", pairs, alpha, substrate="") -> l
 # Claims 1-4: the substrates
 
 
-def _top_and_similar(claim, inp, value, top, similar, what):
-    subs, alpha = inp.substrates, inp.alpha
+def _top_and_similar(claim, inp, what):
+    """A claim of a ``highest`` part and a ``similar`` part (claim{N}_top, claim{N}_similar of
+    ``claims.definitions``) on one observable of the substrates."""
+    hi, lk = claim_part(f"claim{claim}_top"), claim_part(f"claim{claim}_similar")
+    assert (hi.kind, lk.kind, hi.experiment) == ("highest", "similar", "substrates")
+    assert hi.observable == lk.observable
+    value, top, similar = hi.observable, hi.top, lk.pair
+    subs, alpha = getattr(inp, hi.experiment), inp.alpha
     test = (f"{what}: mean highest on {top}; {similar[0]} vs {similar[1]} Bonferroni t-test "
             f"p >= {alpha}")
     test_s = (f"{top} above both others (Bonferroni p < {alpha}); {similar[0]} vs {similar[1]} "
               f"p >= {alpha} and its 80 % power detectable difference <= the smaller difference "
               f"between {top} and the others")
-    why = inp.missing.get("substrates") or _constant_or_absent(subs, value)
+    why = inp.missing.get(hi.experiment) or _constant_or_absent(subs, value)
     if why:
         return _untestable(claim, why, test, test_s)
     levels = [s for s in SUBSTRATES if len(_values(subs, "substrate", s, value))]
     if len(levels) < 3:
         return _untestable(claim, "fewer than three substrates", test, test_s)
-    t = _Tests(subs, "substrate", value, alpha, inp.blocks.get("substrates"))
+    t = _Tests(subs, "substrate", value, alpha, inp.blocks.get(hi.experiment))
     others = [s for s in levels if s != top]
     is_top = all(t.means[top] > t.means[o] for o in others)
     sim = t.pair[tuple(similar)]
     effect = min(abs(t.pair[(top, o)]["diff"]) for o in others)
-    parts = [_part(claim, "top", WORDED, f"{top} has the highest mean", is_top, top,
+    parts = [_part(claim, hi.part, WORDED, f"{top} has the highest mean", is_top, top,
                    estimate=min(t.pair[(top, o)]["diff"] for o in others))]
-    parts.append(_part(claim, "similar", WORDED, f"{similar[0]} vs {similar[1]} not significant",
+    parts.append(_part(claim, lk.part, WORDED, f"{similar[0]} vs {similar[1]} not significant",
                        sim["p_bonferroni"] >= alpha, estimate=sim["diff"], p=sim["p_bonferroni"],
                        row=sim))
-    parts += _pairs_part(claim, "top", f"{top} above both others (Bonferroni)", t,
+    parts += _pairs_part(claim, hi.part, f"{top} above both others (Bonferroni)", t,
                          [(top, o) for o in others], alpha, top)
-    parts.append(_part(claim, "similar", STRICT, f"{similar[0]} vs {similar[1]} not significant and "
+    parts.append(_part(claim, lk.part, STRICT, f"{similar[0]} vs {similar[1]} not significant and "
                        "powered", sim["p_bonferroni"] >= alpha and sim["min_detectable"] <= effect,
                        estimate=sim["diff"], p=sim["p_bonferroni"],
                        min_detectable=sim["min_detectable"], reference=effect, row=sim))
@@ -276,32 +259,33 @@ def _top_and_similar(claim, inp, value, top, similar, what):
 
 
 def claim_1(inp):
-    return _top_and_similar(1, inp, "leader_pct_border", "21kPa", ("9.4kPa", "33kPa"),
-                            "leader % of border cells")
+    return _top_and_similar(1, inp, "leader % of border cells")
 
 
 def claim_2(inp):
-    return _top_and_similar(2, inp, "normalised_area", "33kPa", ("9.4kPa", "21kPa"),
-                            "normalised area")
+    return _top_and_similar(2, inp, "normalised area")
 
 
 def claim_3(inp):
-    subs, alpha, claim = inp.substrates, inp.alpha, 3
+    """Every ``order`` part of claim 3 (``claims.definitions``): one per velocity."""
+    alpha, claim = inp.alpha, 3
     test = "per velocity (radial, PIV): means ordered 33 > 21 > 9.4 kPa"
     test_s = f"per velocity: 33 > 21, 33 > 9.4 and 21 > 9.4 kPa, each Bonferroni p < {alpha}"
     parts, ours = [], []
-    for value in ("radial_velocity", "piv_velocity"):
-        why = inp.missing.get("substrates") or _constant_or_absent(subs, value)
+    for d in parts_of(claim):
+        assert d.kind == "order"
+        value, subs = d.observable, getattr(inp, d.experiment)
+        why = inp.missing.get(d.experiment) or _constant_or_absent(subs, value)
         if why:
-            parts += [_part(claim, value, rd, why, None) for rd in (WORDED, STRICT)]
+            parts += [_part(claim, d.part, rd, why, None) for rd in (WORDED, STRICT)]
             continue
-        t = _Tests(subs, "substrate", value, alpha, inp.blocks.get("substrates"))
+        t = _Tests(subs, "substrate", value, alpha, inp.blocks.get(d.experiment))
         m = t.means
-        ordered = m["33kPa"] > m["21kPa"] > m["9.4kPa"]
-        parts.append(_part(claim, value, WORDED, f"{value}: means 33 > 21 > 9.4 kPa", ordered,
+        ordered = all(m[a] > m[b] for a, b in zip(d.order, d.order[1:]))
+        parts.append(_part(claim, d.part, WORDED, f"{value}: means 33 > 21 > 9.4 kPa", ordered,
                            p=t.anova["p"], row=t.anova))
-        parts += _pairs_part(claim, value, f"{value}: 33 > 21, 33 > 9.4 and 21 > 9.4 kPa", t,
-                             [("33kPa", "21kPa"), ("33kPa", "9.4kPa"), ("21kPa", "9.4kPa")], alpha)
+        parts += _pairs_part(claim, d.part, f"{value}: 33 > 21, 33 > 9.4 and 21 > 9.4 kPa", t,
+                             list(combinations(d.order, 2)), alpha)
         ours.append(f"{value}: {_describe(subs, 'substrate', value, SUBSTRATES)}")
     held = {rd: sum(bool(p["holds"]) for p in parts if p["reading"] == rd and not pd.isna(p["holds"]))
             for rd in (WORDED, STRICT)}
@@ -311,18 +295,20 @@ def claim_3(inp):
 
 
 def claim_4(inp):
-    subs, alpha, claim, value = inp.substrates, inp.alpha, 4, "n_cells"
+    (d,) = parts_of(4)
+    assert d.kind == "highest"
+    subs, alpha, claim, value, top = getattr(inp, d.experiment), inp.alpha, 4, d.observable, d.top
     test, test_s = "mean cell count highest on 21 kPa", f"21 kPa above both others, Bonferroni p < {alpha}"
-    why = inp.missing.get("substrates") or _constant_or_absent(subs, value)
+    why = inp.missing.get(d.experiment) or _constant_or_absent(subs, value)
     if why:
         return _untestable(claim, why, test, test_s)
-    t = _Tests(subs, "substrate", value, alpha, inp.blocks.get("substrates"))
-    others = ("9.4kPa", "33kPa")
-    parts = [_part(claim, "top", WORDED, "21 kPa has the highest mean",
-                   all(t.means["21kPa"] > t.means[o] for o in others), "21kPa", p=t.anova["p"],
+    t = _Tests(subs, "substrate", value, alpha, inp.blocks.get(d.experiment))
+    others = [s for s in SUBSTRATES if s != top]
+    parts = [_part(claim, d.part, WORDED, "21 kPa has the highest mean",
+                   all(t.means[top] > t.means[o] for o in others), top, p=t.anova["p"],
                    row=t.anova)]
-    parts += _pairs_part(claim, "top", "21 kPa above both others", t,
-                         [("21kPa", o) for o in others], alpha, "21kPa")
+    parts += _pairs_part(claim, d.part, "21 kPa above both others", t,
+                         [(top, o) for o in others], alpha, top)
     return _claim_row(claim, parts, test, test_s, _describe(subs, "substrate", value, SUBSTRATES, ".4g"),
                       alpha=alpha), parts
 
@@ -333,46 +319,53 @@ def claim_4(inp):
 
 def substrate_leader_effect(subs: pd.DataFrame | None) -> float:
     """The reference effect of the 'no change' claims: the largest difference of substrate means
-    of leader % (the effect the paper calls significant in claim 1)."""
-    if subs is None or "leader_pct_border" not in subs:
+    of leader % (the effect the paper calls significant in claim 1: claim1_top's observable)."""
+    value = claim_part("claim1_top").observable
+    if subs is None or value not in subs:
         return float("nan")
-    m = [np.mean(_values(subs, "substrate", s, "leader_pct_border")) for s in SUBSTRATES
-         if len(_values(subs, "substrate", s, "leader_pct_border"))]
+    m = [np.mean(_values(subs, "substrate", s, value)) for s in SUBSTRATES
+         if len(_values(subs, "substrate", s, value))]
     return float(max(m) - min(m)) if len(m) > 1 else float("nan")
 
 
 def claim_5(inp):
-    df, alpha, claim, key = inp.fmax, inp.alpha, 5, "Fmax"
-    block = inp.blocks.get("fmax")
+    """The parts claim5_flat (leader %) and claim5_area (the area's slope) of
+    ``claims.definitions``, with two parts of this claim alone: leader % rising over the runs
+    without detachment, and detachment at high Fmax."""
+    flat, area_p = claim_part("claim5_flat"), claim_part("claim5_area")
+    assert (flat.kind, area_p.kind, flat.experiment, flat.x) == ("flat", "slope", area_p.experiment, area_p.x)
+    df, alpha, claim, key = getattr(inp, flat.experiment), inp.alpha, 5, flat.x
+    lead, grow = flat.observable, area_p.observable
+    block = inp.blocks.get(flat.experiment)
     test = (f"leader % on Fmax over the runs without detachment: slope > 0; leader % ANOVA over the "
             f"levels p >= {alpha}; area on Fmax: slope > 0; where cells detach (detached % rising "
             "with Fmax) the runs with detachment have fewer leaders than the others of their levels")
     test_s = (f"leader % ANOVA p >= {alpha} and its detectable difference <= the substrate effect on "
               f"leader %; area slope > 0 with p < {alpha}; detached % slope > 0 with p < {alpha} and "
               f"fewer leaders in runs with detachment (t-test p < {alpha})")
-    why = inp.missing.get("fmax") or _constant_or_absent(df, "leader_pct_border")
+    why = inp.missing.get(flat.experiment) or _constant_or_absent(df, lead)
     if why:
         return _untestable(claim, why, test, test_s)
-    df = df.assign(Fmax=pd.to_numeric(df[key]))
+    df = df.assign(**{key: pd.to_numeric(df[key])})
     ref = substrate_leader_effect(inp.substrates)
-    t = _Tests(df, key, "leader_pct_border", alpha, block)
+    t = _Tests(df, key, lead, alpha, block)
     a = t.anova
     det = pd.to_numeric(df["detached_pct"], errors="coerce") if "detached_pct" in df else None
     calm = df[det == 0] if det is not None else df
-    rise = stats.trend(calm, key, "leader_pct_border", block=None, alpha=alpha)
-    area = stats.trend(df, key, "normalised_area", block=block, alpha=alpha)
+    rise = stats.trend(calm, key, lead, block=None, alpha=alpha)
+    area = stats.trend(df, key, grow, block=block, alpha=alpha)
     parts = [
         _part(claim, "rises", WORDED, "leader % rises with Fmax where no cell detaches",
               rise["slope"] > 0 if np.isfinite(rise["slope"]) else None, estimate=rise["slope"],
               ci_low=rise["ci_low"], ci_high=rise["ci_high"], n=rise["n"]),
-        _part(claim, "not_significant", WORDED, "leader % differences not significant (ANOVA)",
+        _part(claim, flat.part, WORDED, "leader % differences not significant (ANOVA)",
               a["p"] >= alpha if np.isfinite(a["p"]) else None, p=a["p"], row=a),
-        _part(claim, "expansion", WORDED, "area rises with Fmax", area["slope"] > 0,
+        _part(claim, area_p.part, WORDED, "area rises with Fmax", area["slope"] > 0,
               estimate=area["slope"], ci_low=area["ci_low"], ci_high=area["ci_high"], n=area["n"]),
-        _part(claim, "not_significant", STRICT, "leader % not significant and powered",
+        _part(claim, flat.part, STRICT, "leader % not significant and powered",
               (a["p"] >= alpha and a["min_detectable"] <= ref) if np.isfinite(a["p"]) else None,
               p=a["p"], min_detectable=a["min_detectable"], reference=ref, row=a),
-        _part(claim, "expansion", STRICT, "area slope on Fmax > 0, significant",
+        _part(claim, area_p.part, STRICT, "area slope on Fmax > 0, significant",
               area["slope"] > 0 and area["p"] < alpha, estimate=area["slope"], p=area["p"],
               ci_low=area["ci_low"], ci_high=area["ci_high"], n=area["n"]),
     ]
@@ -387,10 +380,10 @@ def claim_5(inp):
         levels = df.loc[det > 0, key].unique()
         at = df[df[key].isin(levels)].assign(detached=np.where(det[df[key].isin(levels)] > 0,
                                                                "detached", "attached"))
-        lower = (at.loc[at.detached == "detached", "leader_pct_border"].mean()
-                 < at.loc[at.detached == "attached", "leader_pct_border"].mean())
+        lower = (at.loc[at.detached == "detached", lead].mean()
+                 < at.loc[at.detached == "attached", lead].mean())
         if (at.detached == "attached").any():
-            tt = _Tests(at, "detached", "leader_pct_border", alpha)
+            tt = _Tests(at, "detached", lead, alpha)
             r = tt.pair[("detached", "attached")]
         else:
             r = {"p_bonferroni": np.nan, "diff": np.nan, "min_detectable": np.nan}
@@ -406,34 +399,36 @@ def claim_5(inp):
                   if np.isfinite(r["p_bonferroni"]) else np.nan, n=int((det > 0).sum())),
         ]
     lo, hi = sorted(df[key].unique())[0], sorted(df[key].unique())[-1]
-    ours = (f"leader %: {_describe(df, key, 'leader_pct_border', [lo, hi])}; area: "
-            f"{_describe(df, key, 'normalised_area', [lo, hi])}; detached %: "
+    ours = (f"leader %: {_describe(df, key, lead, [lo, hi])}; area: "
+            f"{_describe(df, key, grow, [lo, hi])}; detached %: "
             f"{_describe(df, key, 'detached_pct', [lo, hi]) if det is not None else 'n/a'}")
     detail = (f"leader % slope without detachment {rise['slope']:.3g} per um/h^2 (n={rise['n']}); "
               f"ANOVA p = {a['p']:.3g}{_detectable(a, ref)}; area slope {area['slope']:.3g}, "
               f"p = {area['p']:.3g}")
-    return _claim_row(claim, parts, test, test_s, ours, detail, central=("not_significant",),
+    return _claim_row(claim, parts, test, test_s, ours, detail, central=(flat.part,),
                       note=note, alpha=alpha), parts
 
 
 def claim_6(inp):
-    df, alpha, claim, key = inp.fcable, inp.alpha, 6, "Fcable"
+    (d,) = parts_of(6)
+    assert d.kind == "flat"
+    df, alpha, claim, key, value = getattr(inp, d.experiment), inp.alpha, 6, d.x, d.observable
     test = f"leader % ANOVA over the Fcable levels p >= {alpha}"
     test_s = test + " and its detectable difference <= the substrate effect on leader %"
-    why = inp.missing.get("fcable") or _constant_or_absent(df, "leader_pct_border")
+    why = inp.missing.get(d.experiment) or _constant_or_absent(df, value)
     if why:
         return _untestable(claim, why, test, test_s)
-    df = df.assign(Fcable=pd.to_numeric(df[key]))
+    df = df.assign(**{key: pd.to_numeric(df[key])})
     ref = substrate_leader_effect(inp.substrates)
-    a = _Tests(df, key, "leader_pct_border", alpha, inp.blocks.get("fcable")).anova
+    a = _Tests(df, key, value, alpha, inp.blocks.get(d.experiment)).anova
     ok = a["p"] >= alpha if np.isfinite(a["p"]) else None
-    parts = [_part(claim, "no_change", WORDED, "leader % differences not significant", ok, p=a["p"],
+    parts = [_part(claim, d.part, WORDED, "leader % differences not significant", ok, p=a["p"],
                    row=a),
-             _part(claim, "no_change", STRICT, "not significant and powered",
+             _part(claim, d.part, STRICT, "not significant and powered",
                    None if ok is None else ok and a["min_detectable"] <= ref, p=a["p"],
                    min_detectable=a["min_detectable"], reference=ref, row=a)]
     lo, hi = sorted(df[key].unique())[0], sorted(df[key].unique())[-1]
-    return _claim_row(claim, parts, test, test_s, _describe(df, key, "leader_pct_border", [lo, hi]),
+    return _claim_row(claim, parts, test, test_s, _describe(df, key, value, [lo, hi]),
                       f"ANOVA p = {a['p']:.3g}{_detectable(a, ref)}", alpha=alpha), parts
 
 

@@ -11,7 +11,7 @@ ends of the Fmax and Fcable sweeps) on the same `seeds` for every trial (common 
 every trial sees the same seeding and noise streams; a sweep's levels keep their own streams,
 `experiments.run_stream`), with the calibrated values standing where Table 2's stand: the scene's
 `set:`/`grid:` and the block's `set:` (dt, integrator) win over them. From the runs' summary
-tables (`trial_result`): each margin of `loss.margins` (`margins.margin`; with `loss.alpha` its
+tables (`trial_result`): each claim part of `loss.claims` (`claims.definitions`; `margins.margin`; with `loss.alpha` its
 one-sided lower bound too), the claims held and the held loss (`margins.held_loss`), the claims
 loss (`margins.claims_loss`), the constraints (`margins.sanity_constraints`, plus `stable`: the
 number of runs that went numerically unstable), and the log distance from Table 2 over every
@@ -45,6 +45,8 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from ..claims.definitions import EXPERIMENTS as PART_EXPERIMENTS
+from ..claims.definitions import PARTS, SANITY_DEFAULTS
 from ..experiments import format_level, run_stream, substrates_of
 from ..params import ConfigError
 from ..seeds import study_seeds
@@ -61,14 +63,11 @@ CALIBRATION_KEYS = ("seeds", "first_seed", "hours", "trials", "workers", "thread
                     "objective", "startup_trials", "population", "sampler_seed", "storage",
                     "study_name", "set", "scenes", "parameters", "loss", "constraints",
                     "cma_sigma", "stages", "race")
-LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor")
+LOSS_KEYS = ("claims", "cap", "tolerance", "distance_weight", "alpha", "floor")
 STAGE_KEYS = ("name", "parameters", "trials")
 SAMPLERS = ("tpe", "nsga2", "cmaes")
 OBJECTIVES = ("weighted", "front", "held")
-MARGIN_KEYS = {"highest": ("top",), "order": ("order",), "similar": ("pair",), "flat": ("x",),
-               "slope": ("x",)}
-MARGIN_OPTIONAL = ("weight", "cap", "tolerance")
-CONSTRAINT_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range")
+CONSTRAINT_KEYS = tuple(SANITY_DEFAULTS)
 #: Keys that do not change what a trial computes: changing them keeps the stored study.
 _RUN_KEYS = ("trials", "workers", "threads", "storage", "race")
 #: CMA-ES's initial step in ln-factor units: one value x1.3 or /1.3
@@ -230,48 +229,38 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     for key in ("cap", "tolerance", "distance_weight", "floor"):
         if key in loss and (not _number(loss[key]) or loss[key] < 0):
             raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {describe(loss[key])}")
-    ms = loss.get("margins")
-    if not isinstance(ms, Mapping) or not ms:
-        raise ConfigError(f"calibration.loss.margins: expected a non-empty mapping of name -> "
-                          f"margin, got {describe(ms)}")
-    for name, spec in ms.items():
-        w = f"calibration.loss.margins.{name}"
-        if not isinstance(spec, Mapping):
-            raise ConfigError(f"{w}: expected a mapping, got {describe(spec)}")
-        kind = spec.get("kind")
-        if kind not in MARGIN_KEYS:
-            raise ConfigError(f"{w}.kind: expected one of {', '.join(MARGIN_KEYS)}, got {describe(kind)}")
-        need = ("kind", "scene", "value") + MARGIN_KEYS[kind]
-        for key in spec:
-            if key not in need + MARGIN_OPTIONAL:
-                raise ConfigError(f"{w}.{key}: unknown key for kind {kind} (allowed: "
-                                  f"{', '.join(need + MARGIN_OPTIONAL)})")
-        for key in need:
-            if key not in spec:
-                raise ConfigError(f"{w}.{key}: missing (kind {kind} needs {', '.join(need)})")
-        if spec["scene"] not in scenes:
-            raise ConfigError(f"{w}.scene: {spec['scene']!r} is not a scene of calibration.scenes "
-                              f"({', '.join(scenes)})")
-        if spec["value"] not in OBSERVABLES:
-            raise ConfigError(f"{w}.value: expected a summary column ({', '.join(OBSERVABLES)}), "
-                              f"got {describe(spec['value'])}")
-        sc = scenes[spec["scene"]]
-        subs = substrates_of(sc)
-        if kind == "highest" and spec["top"] not in subs:
-            raise ConfigError(f"{w}.top: {spec['top']!r} is not a substrate of scene {spec['scene']}")
-        if kind in ("order", "similar"):
-            levels = spec[MARGIN_KEYS[kind][0]]
-            n = 2 if kind == "similar" else None
-            if not isinstance(levels, list) or len(levels) < 2 or (n and len(levels) != n) \
-                    or any(lv not in subs for lv in levels):
-                raise ConfigError(f"{w}.{MARGIN_KEYS[kind][0]}: expected a list of "
-                                  f"{'two' if n else 'at least two'} substrates of scene "
-                                  f"{spec['scene']} ({', '.join(subs)}), got {describe(levels)}")
-        if kind in ("flat", "slope") and spec["x"] not in (sc.get("grid") or {}):
-            raise ConfigError(f"{w}.x: {spec['x']!r} is not a grid key of scene {spec['scene']}")
-        for key in MARGIN_OPTIONAL:
-            if key in spec and (not _number(spec[key]) or spec[key] < 0):
-                raise ConfigError(f"{w}.{key}: expected a number >= 0, got {describe(spec[key])}")
+    _validate_claims(loss.get("claims"), scenes)
+
+
+def _validate_claims(names, scenes: Mapping) -> None:
+    """calibration.loss.claims: a list of claim parts (claims.definitions.PARTS), each reading
+    a scene of calibration.scenes named as its experiment, with the substrates and the grid key
+    it compares."""
+    if not isinstance(names, list) or not names:
+        raise ConfigError(f"calibration.loss.claims: expected a non-empty list of claim parts "
+                          f"(known: {', '.join(PARTS)}), got {describe(names)}")
+    for i, name in enumerate(names):
+        w = f"calibration.loss.claims[{i}]"
+        if not isinstance(name, str) or name not in PARTS:
+            raise ConfigError(f"{w}: {name!r} is not a claim part (known: {', '.join(PARTS)})")
+        if name in names[:i]:
+            raise ConfigError(f"{w}: {name!r} is listed twice")
+        p = PARTS[name]
+        if p.observable not in OBSERVABLES:      # a definition the summary cannot give
+            raise ConfigError(f"{w}: {name} reads {p.observable!r}, not a summary column "
+                              f"({', '.join(OBSERVABLES)})")
+        if p.experiment not in scenes:
+            raise ConfigError(f"{w}: {name} reads {PART_EXPERIMENTS[p.experiment]}, and "
+                              f"calibration.scenes has no scene {p.experiment} "
+                              f"(scenes: {', '.join(scenes)})")
+        sc, where = scenes[p.experiment], f"calibration.scenes.{p.experiment}"
+        missing = [s for s in p.substrates if s not in substrates_of(sc)]
+        if missing:
+            raise ConfigError(f"{w}: {name} compares {', '.join(p.substrates)}; {where} does not "
+                              f"run {', '.join(missing)}")
+        if p.x is not None and p.x not in (sc.get("grid") or {}):
+            raise ConfigError(f"{w}: {name} sweeps {p.x}, which is not a grid key of {where} "
+                              f"({', '.join(sc.get('grid') or {}) or 'no grid'})")
 
 
 # --------------------------------------------------------------------------------------------
@@ -327,17 +316,15 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
     objective value(s) `objective`."""
     block = _block(config)
     loss = block["loss"]
-    specs = loss["margins"]
+    parts = [PARTS[n] for n in loss["claims"]]          # claims.definitions
     tol = float(loss.get("tolerance", 1.0))
     held_objective = block.get("objective", "weighted") == "held"
     alpha = loss.get("alpha")
-    estimates = {n: mg.margin(s, tables, tol) for n, s in specs.items()}
-    bounds = {n: mg.margin(s, tables, tol, alpha=alpha) for n, s in specs.items()} \
+    estimates = {p.name: mg.margin(p, tables, tol) for p in parts}
+    bounds = {p.name: mg.margin(p, tables, tol, alpha=alpha) for p in parts} \
         if alpha is not None else estimates
     margins = bounds if held_objective else estimates      # what the objective reads
-    claims, terms = mg.claims_loss(margins, {n: s.get("weight", 1.0) for n, s in specs.items()},
-                                   {n: s["cap"] for n, s in specs.items() if "cap" in s},
-                                   float(loss.get("cap", 1.0)))
+    claims, terms = mg.claims_loss(margins, cap=float(loss.get("cap", 1.0)))
     subs_scene = next((n for n, sc in block["scenes"].items() if len(substrates_of(sc)) > 1),
                       next(iter(block["scenes"])))
     # objective held: a sanity limit is broken where a one-sided test says so (the search's few
@@ -759,7 +746,7 @@ def overlay_text(config: Mapping, best: pd.Series, overlay: Mapping) -> str:
         f"{best['best_reason']}.",
     ]
     if _block(config).get("objective") == "held" and pd.notna(best.get("held")):
-        head.append(f"# search: {int(best['held'])} of {len(_block(config)['loss']['margins'])} "
+        head.append(f"# search: {int(best['held'])} of {len(_block(config)['loss']['claims'])} "
                     f"claim margins held, loss {best['loss']:.4g}, log distance {best['distance']:.4g}"
                     f" on seeds {format_level(seeds.start)}-{seeds[-1]} (search range).")
         if "race_held" in best:

@@ -15,7 +15,8 @@ different measurements add up:
 * `slope(df, value, x)`: the least-squares slope of `value` on `x` times the range of `x`, over the
   pooled sd (claim 5: the area's rise across Fmax 1600-2500),
 
-with d(a, b) = (mean a - mean b) / pooled sd of a and b. Where the pooled sd is 0, a non-zero
+with d(a, b) = (mean a - mean b) / pooled sd of a and b. `margin(part, tables)` applies the
+kind of a claim part of ``claims.definitions`` to its experiment's table. Where the pooled sd is 0, a non-zero
 difference is +-inf (clipped by the loss's cap) and a zero one 0; with fewer than two finite values
 in a group the margin is NaN, which the loss counts as the worst.
 
@@ -40,10 +41,11 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from ..claims.definitions import KINDS, SANITY_DEFAULTS, SANITY_LIMITS, ClaimPart, claim_part
+
 __all__ = ["KINDS", "claims_loss", "flat", "held_loss", "highest", "log_distance", "margin", "order",
            "pooled_sd", "sanity_constraints", "similar", "slope", "standardised_difference"]
 
-KINDS = ("highest", "order", "similar", "flat", "slope")
 
 
 def _groups(df: pd.DataFrame, group: str, value: str) -> dict:
@@ -177,26 +179,26 @@ def slope(df: pd.DataFrame, value: str, x: str, alpha: float | None = None) -> f
     return change - _t(alpha, dof) * float(np.ptp(xs[ok])) / math.sqrt(sxx)
 
 
-def margin(spec: Mapping, tables: Mapping[str, pd.DataFrame], tolerance: float = 1.0,
+def margin(part: ClaimPart | str, tables: Mapping[str, pd.DataFrame], tolerance: float = 1.0,
            alpha: float | None = None) -> float:
-    """One margin of a loss's `margins:` entry: spec = {kind, scene, value, ...} (the kind's
-    arguments: top; order; pair; x), tables = scene -> summary table; with `alpha`, its lower
-    confidence bound (module docstring)."""
-    df = tables[spec["scene"]]
-    kind, value = spec["kind"], spec["value"]
+    """The margin of one claim part (a ``claims.definitions.ClaimPart`` or its name, as config
+    calibration.loss.claims lists them) on tables = experiment (the part's scene) -> summary
+    table; with `alpha`, its lower confidence bound (module docstring)."""
+    p = claim_part(part) if isinstance(part, str) else part
+    df = tables[p.experiment]
+    kind, value = p.kind, p.observable
     if value not in df:                 # no run of the scene measured it (all unstable)
         return float("nan")
-    tol = float(spec.get("tolerance", tolerance))
     if kind == "highest":
-        return highest(df, value, spec["top"], alpha=alpha)
+        return highest(df, value, p.top, alpha=alpha)
     if kind == "order":
-        return order(df, value, spec["order"], alpha=alpha)
+        return order(df, value, p.order, alpha=alpha)
     if kind == "similar":
-        return similar(df, value, spec["pair"], tol, alpha=alpha)
+        return similar(df, value, p.pair, tolerance, alpha=alpha)
     if kind == "flat":
-        return flat(df, value, spec["x"], tol, alpha=alpha)
+        return flat(df, value, p.x, tolerance, alpha=alpha)
     if kind == "slope":
-        return slope(df, value, spec["x"], alpha=alpha)
+        return slope(df, value, p.x, alpha=alpha)
     raise ValueError(f"margin kind {kind!r}: expected one of {', '.join(KINDS)}")
 
 
@@ -240,14 +242,17 @@ def held_loss(bounds: Mapping[str, float], feasible: bool, violation: float = 0.
     return float(loss), int(held), tie
 
 
-def sanity_constraints(subs: pd.DataFrame, limits: Mapping, alpha: float | None = None) -> dict:
-    """The sanity checks as constraint values, feasible where <= 0, from the per-substrate means
-    of the substrates table (as `measure.claims.sanity` reads them):
+def sanity_constraints(subs: pd.DataFrame, limits: Mapping | None = None,
+                       alpha: float | None = None) -> dict:
+    """The sanity checks of ``claims.definitions.SANITY_LIMITS`` (limits: config values over
+    their defaults) as constraint values, feasible where <= 0, from the per-substrate means of
+    the substrates table (as ``variant_scores.sanity`` reads them), one per limit under its
+    constraint name:
 
-    fingers: min_fingers - the smallest mean n_fingers; off_sheet: the largest mean off_sheet_pct -
-    max_off_sheet_pct; psi6, facet: the largest mean - its limit; area: how far the mean
-    normalised area of the substrate farthest out lies outside area_range (negative inside).
-    A missing column or NaN mean gives +inf (infeasible).
+    a ``min`` bound: the limit - the smallest mean (fingers); a ``max`` bound: the largest mean -
+    the limit (off_sheet, psi6, facet); a ``range``: how far the mean of the substrate farthest
+    out lies outside it (area; negative inside). A missing column or NaN mean gives +inf
+    (infeasible).
 
     With `alpha`, each substrate's mean is first moved by t(1 - alpha, n - 1) sd / sqrt(n) towards
     its limit: a limit counts as broken only where a one-sided test at alpha says the substrate's
@@ -273,15 +278,19 @@ def sanity_constraints(subs: pd.DataFrame, limits: Mapping, alpha: float | None 
     def worst(v, fn):
         return float(fn(v)) if len(v) and np.all(np.isfinite(v)) else math.inf
 
-    lo, hi = (float(v) for v in limits["area_range"])
-    area_lo, area_hi = col("normalised_area", +1), col("normalised_area", -1)
-    return {
-        "fingers": worst(col("n_fingers", +1), lambda v: float(limits["min_fingers"]) - v.min()),
-        "off_sheet": worst(col("off_sheet_pct", -1), lambda v: v.max() - float(limits["max_off_sheet_pct"])),
-        "psi6": worst(col("psi6", -1), lambda v: v.max() - float(limits["max_psi6"])),
-        "facet": worst(col("facet", -1), lambda v: v.max() - float(limits["max_facet"])),
-        "area": worst(area_lo, lambda v: max(lo - v.min(), float(np.max(area_hi)) - hi)),
-    }
+    lim = {**SANITY_DEFAULTS, **(limits or {})}
+    out = {}
+    for s in SANITY_LIMITS:
+        if s.bound == "min":
+            out[s.constraint] = worst(col(s.column, +1), lambda v: float(lim[s.key]) - v.min())
+        elif s.bound == "max":
+            out[s.constraint] = worst(col(s.column, -1), lambda v: v.max() - float(lim[s.key]))
+        else:
+            lo, hi = (float(v) for v in lim[s.key])
+            top = col(s.column, -1)
+            out[s.constraint] = worst(col(s.column, +1),
+                                      lambda v: max(lo - v.min(), float(np.max(top)) - hi))
+    return out
 
 
 def log_distance(base: Mapping[str, float], new: Mapping[str, float]) -> float:
