@@ -133,6 +133,11 @@ def _claim_row(claim, parts, test, test_strict, ours, detail="", central=(), not
             "detail": detail}
 
 
+def _kpa(substrate: str, unit: str = " kPa") -> str:
+    """'21kPa' as the claims' texts write it: '21 kPa' (unit '': '21')."""
+    return substrate.replace("kPa", unit)
+
+
 def _untestable(claim, why, test="", test_strict="") -> tuple[dict, list]:
     parts = [_part(claim, "all", rd, why, None) for rd in (WORDED, STRICT)]
     return _claim_row(claim, parts, test, test_strict, "", why, note=why), parts
@@ -282,10 +287,13 @@ def claim_3(inp):
         t = _Tests(subs, "substrate", value, alpha, inp.blocks.get(d.experiment))
         m = t.means
         ordered = all(m[a] > m[b] for a, b in zip(d.order, d.order[1:]))
-        parts.append(_part(claim, d.part, WORDED, f"{value}: means 33 > 21 > 9.4 kPa", ordered,
+        pairs = list(combinations(d.order, 2))
+        chain = " > ".join(_kpa(s, "") for s in d.order)
+        each = ", ".join(f"{_kpa(a, '')} > {_kpa(b, '')}" for a, b in pairs[:-1])
+        each += f" and {_kpa(pairs[-1][0], '')} > {_kpa(pairs[-1][1], '')}"
+        parts.append(_part(claim, d.part, WORDED, f"{value}: means {chain} kPa", ordered,
                            p=t.anova["p"], row=t.anova))
-        parts += _pairs_part(claim, d.part, f"{value}: 33 > 21, 33 > 9.4 and 21 > 9.4 kPa", t,
-                             list(combinations(d.order, 2)), alpha)
+        parts += _pairs_part(claim, d.part, f"{value}: {each} kPa", t, pairs, alpha)
         ours.append(f"{value}: {_describe(subs, 'substrate', value, SUBSTRATES)}")
     held = {rd: sum(bool(p["holds"]) for p in parts if p["reading"] == rd and not pd.isna(p["holds"]))
             for rd in (WORDED, STRICT)}
@@ -298,16 +306,17 @@ def claim_4(inp):
     (d,) = parts_of(4)
     assert d.kind == "highest"
     subs, alpha, claim, value, top = getattr(inp, d.experiment), inp.alpha, 4, d.observable, d.top
-    test, test_s = "mean cell count highest on 21 kPa", f"21 kPa above both others, Bonferroni p < {alpha}"
+    test = f"mean cell count highest on {_kpa(top)}"
+    test_s = f"{_kpa(top)} above both others, Bonferroni p < {alpha}"
     why = inp.missing.get(d.experiment) or _constant_or_absent(subs, value)
     if why:
         return _untestable(claim, why, test, test_s)
     t = _Tests(subs, "substrate", value, alpha, inp.blocks.get(d.experiment))
     others = [s for s in SUBSTRATES if s != top]
-    parts = [_part(claim, d.part, WORDED, "21 kPa has the highest mean",
+    parts = [_part(claim, d.part, WORDED, f"{_kpa(top)} has the highest mean",
                    all(t.means[top] > t.means[o] for o in others), top, p=t.anova["p"],
                    row=t.anova)]
-    parts += _pairs_part(claim, d.part, "21 kPa above both others", t,
+    parts += _pairs_part(claim, d.part, f"{_kpa(top)} above both others", t,
                          [(top, o) for o in others], alpha, top)
     return _claim_row(claim, parts, test, test_s, _describe(subs, "substrate", value, SUBSTRATES, ".4g"),
                       alpha=alpha), parts
