@@ -275,12 +275,7 @@ calibration:
     sanity: means              # held: the search reads the sanity checks on the seed means (bounds: one-sided test)
     tolerance: 1.0             # equivalence margin: sd a similar pair or a flat sweep may differ by
     distance_weight: 0.5       # weighted only: per unit of log distance (ln 2 = 0.69: one value doubled or halved)
-    margins:
-      claim1_top: {kind: highest, scene: substrates, value: leader_pct_border, top: 21kPa}
-      claim2_top: {kind: highest, scene: substrates, value: normalised_area, top: 33kPa}
-      claim3_radial: {kind: order, scene: substrates, value: radial_velocity, order: [33kPa, 21kPa, 9.4kPa]}
-      claim3_piv: {kind: order, scene: substrates, value: piv_velocity, order: [33kPa, 21kPa, 9.4kPa]}
-      claim4_top: {kind: highest, scene: substrates, value: n_cells, top: 21kPa}
+    claims: [claim1_top, claim2_top, claim3_radial, claim3_piv, claim4_top]   # parts of leadercells.claims.definitions
   constraints:                 # the variant study's sanity checks (variants.score), every substrate
     min_fingers: 1.0
     max_off_sheet_pct: 2.0

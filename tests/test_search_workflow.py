@@ -25,7 +25,7 @@ def tiny_search_config() -> dict:
         cfg[key] = _merge(cfg[key], block)
     cfg["sensitivity"]["ranges"] = search["sensitivity"]["ranges"]
     cfg["calibration"]["parameters"] = search["calibration"]["parameters"]
-    cfg["calibration"]["loss"]["margins"] = search["calibration"]["loss"]["margins"]
+    cfg["calibration"]["loss"]["claims"] = search["calibration"]["loss"]["claims"]
     return cfg
 
 
@@ -81,8 +81,8 @@ def test_sensitivity_and_calibrate_end_to_end(tmp_path):
 # One case per validator the Snakefile calls for the searches; the others are unit-tested.
 @pytest.mark.parametrize("edit, key", [
     (lambda c: c["seed_ranges"].update(search={"first": 3, "last": 30}), "seed_ranges.search"),
-    (lambda c: c["calibration"]["loss"]["margins"]["claim4_top"].update(top="50kPa"),
-     "calibration.loss.margins.claim4_top.top"),
+    (lambda c: c["calibration"]["loss"]["claims"].append("claim9_top"),
+     "calibration.loss.claims[5]"),
 ])
 def test_a_bad_search_block_stops_before_any_job(tmp_path, edit, key):
     cfg = copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))

@@ -10,7 +10,7 @@ from leadercells.planning.experiments import (
     stats_block,
 )
 from leadercells.studies.robustness.study import CLAIM_EXPERIMENTS, robustness_experiment, robustness_experiments
-from leadercells.claims.variant_scores import SANITY_DEFAULTS
+from leadercells.claims.definitions import SANITY_DEFAULTS
 from leadercells.studies.calibration.study import fingerprint as calibration_fingerprint
 from leadercells.studies.calibration.study import scene_substrates as calibration_substrates
 from leadercells.planning.seeds import study_seeds

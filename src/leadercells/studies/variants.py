@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from typing import Mapping
 
+from ..claims.definitions import SANITY_DEFAULTS
 from ..config.checks import check_keys, describe
 from ..config.parameter_sets import parameter_set
 from ..planning.experiments import SAFE_NAME, substrates_of
@@ -40,7 +41,8 @@ VARIANT_KEYS = ("seeds", "first_seed", "hours", "record", "set", "scenes", "choi
 SCENE_KEYS = ("substrate", "set", "grid")
 #: Scenes the scores read, by role: the substrates scene and the two sweeps.
 REQUIRED_SCENES = ("substrates", "fmax", "fcable")
-SCORE_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range", "alpha")
+#: the sanity limits (claims.definitions.SANITY_LIMITS) and the claims' significance level
+SCORE_KEYS = tuple(SANITY_DEFAULTS) + ("alpha",)
 
 
 def variant_experiment(choice: str, scene: str) -> str:
