@@ -19,7 +19,8 @@ from __future__ import annotations
 import shlex
 from typing import Any, Mapping, Sequence
 
-from .experiments import Run, experiment_runs, format_level
+from .experiments import Run, experiment_runs
+from .levels import format_level
 from .params import MODEL_KEYS, ConfigError, Params, default_config, resolve_params
 
 #: attributes that measure the machine, not the run (not written to run files)

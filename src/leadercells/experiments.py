@@ -16,13 +16,15 @@ from __future__ import annotations
 
 import itertools
 import re
-import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from .params import ConfigError
 from .parameter_sets import parameter_set
 from .seeds import block_seeds, study_seeds
+from .frames import record_frames as _frames
+from .levels import format_level
+from .streams import point_stream
 
 __all__ = [
     "EXPERIMENT_KEYS",
@@ -90,17 +92,6 @@ class Run:
     name: str
     path: str
     stream: int = 0
-
-
-def format_level(value: Any) -> str:
-    """A level as it appears in a file name: 2100.0 -> '2100', 0.5 -> '0.5', True -> 'true'."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        if value.is_integer() and abs(value) < 1e15:
-            return str(int(value))
-        return repr(value)
-    return str(value)
 
 
 def substrates_of(block: Mapping) -> list[str]:
@@ -188,8 +179,7 @@ def run_stream(point: Mapping, common: bool = False) -> int:
     """
     if common or not point:
         return 0
-    text = ",".join(f"{k}={format_level(point[k])}" for k in sorted(point))
-    return zlib.crc32(text.encode())
+    return point_stream([(k, format_level(v)) for k, v in point.items()])
 
 
 def stats_block(config: Mapping, experiment: str) -> str | None:
@@ -279,11 +269,7 @@ def snapshot_times(config: Mapping, hours: float) -> list[float]:
     [0, measure_time - piv_interval, measure_time], and `hours` if the run goes on longer.
     """
     analysis = config["analysis"]
-    t = float(analysis["measure_time"])
-    times = [0.0, t - float(analysis["piv_interval"]), t]
-    if hours > t:
-        times.append(float(hours))
-    return times
+    return _frames(hours, analysis["measure_time"], analysis["piv_interval"])
 
 
 def record_frames(run: Run, config: Mapping) -> str | list[float]:

@@ -30,6 +30,7 @@ from typing import Mapping
 import numpy as np
 import pandas as pd
 
+from . import streams
 from .config_checks import check_keys, describe
 from .measure.events import event_config
 from .measure.precursors import FEATURES, GROUPS, label_column
@@ -236,7 +237,7 @@ def study_cell(table: pd.DataFrame, substrate: str, horizon: float, s: dict) -> 
     scores, run_idx, fold = out_of_fold(t, label, MODELS, s["folds"], s["boosting"], s["seed"])
     R = int(run_idx.max() + 1)
     y = t[label].to_numpy(float)
-    rng = np.random.default_rng(np.random.SeedSequence(s["seed"], spawn_key=(7, int(horizon))))
+    rng = streams.tagged_rng(s["seed"], streams.LEADERS, int(horizon))
     weights = run_weights(R, s["bootstrap"], rng)
     base = {"substrate": substrate, "horizon_min": horizon, "n_samples": len(t),
             "n_positive": int(y.sum()), "n_onsets": n_onsets(t, label), "n_runs": R, "n_folds": int(fold.max() + 1)}

@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
+from ..numerics.plan import dt_label
 from . import style
 
 # one colour and one label per integrator (leadercells.integrators.SCHEME_NAMES; a test checks the keys)
@@ -344,7 +345,7 @@ def _panel_traces(ax, stab: pd.DataFrame, traces: list) -> None:
         ax.plot(steps, a[:, 1], "-", marker=SUBSTRATE_MARKERS.get(r["substrate"], "o"), ms=3,
                 color=SCHEME_COLORS.get(r["scheme"]), lw=1.0,
                 label=f"{SCHEME_LABELS.get(r['scheme'], r['scheme'])}, {r['substrate']}, "
-                      f"dt {_frac(r['smallest_failing_dt'])} h: fails at {r['fail_t_h']:.2f} h")
+                      f"dt {dt_label(r['smallest_failing_dt'])} h: fails at {r['fail_t_h']:.2f} h")
         shown += 1
     ax.set_yscale("log")
     ax.set_xlabel("steps before the failure (0 = the step the guard stopped)")
@@ -354,11 +355,6 @@ def _panel_traces(ax, stab: pd.DataFrame, traces: list) -> None:
     if shown:
         ax.legend(loc="upper left", fontsize=6, frameon=False)
     ax.set_xlim(left=-(longest + 1), right=1)
-
-
-def _frac(dt: float) -> str:
-    k = 1.0 / dt
-    return f"1/{int(round(k))}" if abs(k - round(k)) < 1e-6 * k else f"{dt:g}"
 
 
 def _panel_growth(ax, table: pd.DataFrame) -> None:
@@ -387,7 +383,7 @@ def _panel_growth(ax, table: pd.DataFrame) -> None:
             n = int((t["part"].eq(part) & t["substrate"].eq(sub) & np.isclose(t["dt"], dt)
                      & (t["scheme"] == "exponential")).sum())
             tt, gf = g["fail_t_h"], g["growth_factor"]
-            lines.append(f"{part} {sub} {_frac(dt)} h: {len(g)}/{n} runs, "
+            lines.append(f"{part} {sub} {dt_label(dt)} h: {len(g)}/{n} runs, "
                          f"t {tt.min():.2f}-{tt.max():.2f}, x{gf.min():.2f}-{gf.max():.2f}")
         ax.text(0.99, 0.02, "\n".join(lines), transform=ax.transAxes, ha="right", va="bottom",
                 fontsize=6, color="0.3")

@@ -33,6 +33,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from .. import streams
 from ..model.forces import border_force
 from ..params import Params
 from .events.frame import outward_directions, sample_bins
@@ -282,7 +283,7 @@ def run_precursors(run: RunArrays, params: Params, cfg: dict) -> pd.DataFrame:
     sample = on_loop & ~run.leader
     sample[:max(lag_h, lag_v)] = False
     k, c = np.nonzero(sample)
-    rng = np.random.default_rng(np.random.SeedSequence(int(cfg["seed"]), spawn_key=(run.seed,)))
+    rng = streams.tagged_rng(int(cfg["seed"]), run.seed)   # keyed by the run's seed alone
     table = {"run": run.name, "substrate": run.substrate, "seed": run.seed,
              "cell": run.ids[c], "frame": k, "time": run.times[k]}
     table.update({label_column(h): labels[h][k, c] for h in cfg["horizons_min"]})

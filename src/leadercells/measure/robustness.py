@@ -32,6 +32,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from .. import streams
 from . import stats
 from .claims import (NOT, NOT_TESTABLE, PARTLY, REPORTED, REPRODUCED, STRICT,
                      ClaimInputs, Verdicts, evaluate)
@@ -64,8 +65,8 @@ ROBUSTNESS_COLUMNS = (
 #: the columns ``six_seed_columns`` adds to the default claims table
 SIX_SEED_COLUMNS = ["six_seeds", "six_seeds_strict", "robustness_run"]
 
-#: spawn-key tag of the resampled sets' stream (the controls' is 1, the bootstrap's 2)
-STREAM_SETS = 3
+#: spawn-key tag of the resampled sets' stream (``leadercells.streams`` holds every tag)
+STREAM_SETS = streams.SEED_SETS
 
 
 # --------------------------------------------------------------------------------------------
@@ -82,7 +83,7 @@ def seed_sets(seeds: Sequence[int], size: int = 6, resampled: int = 200,
     if size < 1 or size > len(pool):
         raise ValueError(f"sets of {size} seeds from {len(pool)} seeds")
     out = [(DISJOINT, i, tuple(pool[i * size:(i + 1) * size])) for i in range(len(pool) // size)]
-    rng = np.random.default_rng(np.random.SeedSequence(rng_seed, spawn_key=(STREAM_SETS,)))
+    rng = streams.tagged_rng(rng_seed, STREAM_SETS)
     for i in range(resampled):
         pick = rng.choice(len(pool), size=size, replace=False)
         out.append((RESAMPLED, i, tuple(sorted(pool[j] for j in pick))))

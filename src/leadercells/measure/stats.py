@@ -53,10 +53,11 @@ from __future__ import annotations
 import functools
 import itertools
 import warnings
-import zlib
 
 import numpy as np
 import pandas as pd
+
+from .. import streams
 
 COLUMNS = ["measurement", "test", "design", "group_a", "group_b", "n_a", "n_b", "mean_a", "mean_b",
            "statistic", "df", "df_resid", "p", "p_bonferroni", "significant", "min_detectable",
@@ -217,6 +218,16 @@ def _anova_rm(wide: pd.DataFrame, measurement: str, alpha: float, note: str) -> 
     return row
 
 
+def pooled_sd(a: np.ndarray, b: np.ndarray) -> float:
+    """The pooled sd of two samples, sqrt(((n_a - 1) s_a^2 + (n_b - 1) s_b^2) / (n_a + n_b - 2)):
+    the sd of a two-sample Student t-test. NaN if a sample has fewer than two values."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if len(a) < 2 or len(b) < 2:
+        return float("nan")
+    return float(np.sqrt(((len(a) - 1) * a.var(ddof=1) + (len(b) - 1) * b.var(ddof=1))
+                         / (len(a) + len(b) - 2)))
+
+
 def _pairwise(groups: dict, levels: list, measurement: str) -> list[dict]:
     from scipy.stats import ttest_ind
 
@@ -233,8 +244,7 @@ def _pairwise(groups: dict, levels: list, measurement: str) -> list[dict]:
         else:
             res = ttest_ind(va, vb, equal_var=True)
             row.update(statistic=float(res.statistic), df=float(len(va) + len(vb) - 2), p=float(res.pvalue))
-            pooled = ((len(va) - 1) * va.var(ddof=1) + (len(vb) - 1) * vb.var(ddof=1)) / row["df"]
-            row["_power"] = lambda alpha, na=len(va), nb=len(vb), sd=np.sqrt(pooled): \
+            row["_power"] = lambda alpha, na=len(va), nb=len(vb), sd=pooled_sd(va, vb): \
                 detectable_ttest(na, nb, sd, alpha)
         rows.append(row)
     return rows
@@ -462,15 +472,14 @@ def seeds_to_detect(n: int, detectable: float, effect: float) -> float:
 
 # --- the run bootstrap -------------------------------------------------------------------------
 
-#: spawn-key tag of the bootstrap's stream (the event controls' is 1: ``events.controls``)
-STREAM_BOOTSTRAP = 2
+#: spawn-key tag of the bootstrap's stream (``leadercells.streams`` holds every tag)
+STREAM_BOOTSTRAP = streams.BOOTSTRAP
 
 
 def bootstrap_rng(seed: int, label: str) -> np.random.Generator:
     """The bootstrap's generator for one set of runs (``label``, e.g. the substrate):
     ``SeedSequence(seed, spawn_key=(2, crc32 of label))``, a stream no control draw shares."""
-    key = (STREAM_BOOTSTRAP, zlib.crc32(str(label).encode()))
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
+    return streams.tagged_rng(seed, STREAM_BOOTSTRAP, streams.name_number(label))
 
 
 def run_weights(n_runs: int, n_boot: int, rng) -> np.ndarray:

@@ -7,18 +7,15 @@ Every random number of a run comes from three independent generators keyed by
 
 from __future__ import annotations
 
-import zlib
-
 import numpy as np
+
+from ..streams import run_generators
 
 
 def rng_streams(seed: int, substrate: str, stream: int = 0) -> dict[str, np.random.Generator]:
-    """Independent generators for seeding, noise and division, keyed by (seed, substrate, stream)."""
-    ss = np.random.SeedSequence(entropy=int(seed),
-                                spawn_key=(zlib.crc32(substrate.encode()), int(stream)))
-    seeding, noise, division = ss.spawn(3)
-    return {"seeding": np.random.default_rng(seeding), "noise": np.random.default_rng(noise),
-            "division": np.random.default_rng(division)}
+    """Independent generators for seeding, noise and division, keyed by (seed, substrate, stream)
+    (``leadercells.streams.run_generators``)."""
+    return run_generators(seed, substrate, stream)
 
 
 def ou_update(eta: np.ndarray, dt: float, tau: float, xi: np.ndarray) -> np.ndarray:

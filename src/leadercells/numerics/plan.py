@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import math
 import re
-import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 from ..integrators import SCHEME_NAMES
 from ..params import ConfigError, parse_number, resolve_params
+from ..frames import record_frames
+from ..streams import NUMERICS_NOISE, named_stream
 
 SCHEMES = SCHEME_NAMES
 #: The step shortcuts the study varies (model knobs); the table has one column each.
@@ -25,8 +26,8 @@ SHORTCUT_KEYS = ("border_interval", "border_method", "density_interval", "densit
                  "density_grid", "neighbour_skin", "bending")
 #: Knobs that hold a physical interval in steps: converted on the dt ladders.
 INTERVAL_KEYS = ("border_interval", "density_interval")
-#: spawn key of the numerics noise stream (disjoint from the simulator's (substrate, stream, i)).
-NOISE_STREAM = 1000
+#: the numerics noise stream (disjoint from the simulator's): ``leadercells.streams``
+NOISE_STREAM = NUMERICS_NOISE
 PATHWISE_T0 = 1e12  # h: division off in the pathwise window (fixed cell count)
 MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
                 "n_cells", "detached_pct")
@@ -333,17 +334,12 @@ def stat_stream(s: Setting, plan: Plan) -> int:
     """The random stream of a statistical setting's runs: 0 for the reference, else a number
     from the setting's name, so every setting's ensemble is independent of the others (settings
     at the same dt would otherwise share their noise and division draws)."""
-    return 0 if s == plan.stat_reference else 1 + zlib.crc32(s.name.encode()) % (2 ** 30)
+    return 0 if s == plan.stat_reference else named_stream(s.name)
 
 
 def stat_frames(plan: Plan, dt: float) -> list[float]:
     """Frames of a statistical run: 0, t - piv_interval and t on the dt grid (nearest), hours."""
-    t = plan.measure_time
-    piv = round((t - plan.piv_interval) / dt) * dt
-    frames = [0.0, piv, t]
-    if plan.stat_hours > t + 1e-9:
-        frames.append(plan.stat_hours)
-    return frames
+    return record_frames(plan.stat_hours, plan.measure_time, plan.piv_interval, dt)
 
 
 def validate_study(config: Mapping) -> Plan:

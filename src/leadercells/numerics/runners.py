@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import time
 import warnings
-import zlib
 from typing import Mapping
 
 import numpy as np
@@ -20,7 +19,8 @@ from ..model.noise import coarse_noise
 from ..params import resolve_params
 from ..simulate import NumericalInstability, simulate
 from .errors import pathwise_error, pathwise_error_stats
-from .plan import (NOISE_STREAM, PATHWISE_T0, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
+from ..streams import NUMERICS_NOISE, run_seed_sequence
+from .plan import (PATHWISE_T0, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
                    stat_frames, stat_stream, study_plan)
 from .stability import (amplification, failure_info, linear_bound, linear_growth, linear_rates,
                         stability_bound, stiffest_rate)
@@ -28,8 +28,7 @@ from .stability import (amplification, failure_info, linear_bound, linear_growth
 
 def _noise(plan: Plan, substrate: str, seed: int, n_cells: int) -> np.ndarray:
     """Standard normals on the finest dt for the pathwise window: (K, N, 2)."""
-    ss = np.random.SeedSequence(entropy=int(seed),
-                                spawn_key=(zlib.crc32(substrate.encode()), NOISE_STREAM))
+    ss = run_seed_sequence(seed, substrate, NUMERICS_NOISE)
     k = int(round(plan.window / plan.dt_fine))
     return np.random.default_rng(ss).standard_normal((k, n_cells, 2))
 

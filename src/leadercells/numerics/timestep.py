@@ -25,14 +25,15 @@ Units: h, um.
 
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
 from ..config_checks import check_keys
+from ..frames import record_frames
 from ..params import ConfigError, parse_number, resolve_params
+from ..streams import named_stream
 from .plan import dt_label
 
 if TYPE_CHECKING:
@@ -71,7 +72,7 @@ class TimestepPlan:
 
 def setting_stream(name: str) -> int:
     """The random stream of a setting's runs: each setting its own, the reference too."""
-    return 1 + zlib.crc32(f"timestep:{name}".encode()) % (2 ** 30)
+    return named_stream(f"timestep:{name}")
 
 
 def _overrides(block, where: str) -> dict:
@@ -149,8 +150,7 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
     t = float(analysis["measure_time"])
     over = plan.settings[setting]
     p = resolve_params(config, substrate, over)
-    piv = float(analysis["piv_interval"])
-    frames = sorted({0.0, round((t - piv) / p.dt) * p.dt, t, plan.hours})
+    frames = record_frames(plan.hours, t, analysis["piv_interval"], p.dt)
     rows = []
     for seed in plan.chunk_seeds(chunk):
         ds = simulate(substrate, seed, plan.hours, params=p, record=frames,
@@ -170,7 +170,7 @@ def timestep_verdicts(runs: pd.DataFrame, plan: TimestepPlan) -> pd.DataFrame:
     over the reference's))."""
     import pandas as pd
 
-    from ..measure.stats import anova_bonferroni
+    from ..measure.stats import anova_bonferroni, pooled_sd
 
     cands = [s for s in plan.settings if s != REFERENCE]
     m = len(OBSERVABLES) * len(plan.substrates)
@@ -184,7 +184,7 @@ def timestep_verdicts(runs: pd.DataFrame, plan: TimestepPlan) -> pd.DataFrame:
                 a = pd.to_numeric(ref[obs], errors="coerce").to_numpy(float)
                 b = pd.to_numeric(new[obs], errors="coerce").to_numpy(float)
                 a, b = a[np.isfinite(a)], b[np.isfinite(b)]
-                sd = _pooled_sd(a, b)
+                sd = pooled_sd(a, b)
                 row = {"setting": cand, "substrate": sub, "observable": obs, "n_ref": len(a),
                        "n": len(b), "mean_ref": a.mean() if len(a) else np.nan,
                        "mean": b.mean() if len(b) else np.nan, "sd_pooled": sd,
@@ -227,13 +227,6 @@ def cheapest_passing(verdicts: pd.DataFrame) -> str | None:
     if ok.empty:
         return None
     return str(ok.sort_values("cost_ratio").iloc[0]["setting"])
-
-
-def _pooled_sd(a: np.ndarray, b: np.ndarray) -> float:
-    if len(a) < 2 or len(b) < 2:
-        return np.nan
-    return float(np.sqrt(((len(a) - 1) * a.var(ddof=1) + (len(b) - 1) * b.var(ddof=1))
-                         / (len(a) + len(b) - 2)))
 
 
 def _detectable(na: int, nb: int, sd: float, alpha: float, power: float) -> float:

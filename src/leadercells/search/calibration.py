@@ -48,6 +48,7 @@ import pandas as pd
 from ..experiments import format_level, run_stream, substrates_of
 from ..params import ConfigError
 from ..seeds import study_seeds
+from ..streams import sampler_seed
 from . import margins as mg
 from .evaluate import OBSERVABLES, Progress, Task, make_pool, run_tasks
 from ..config_checks import check_keys, describe
@@ -474,7 +475,7 @@ def make_sampler(config: Mapping, worker: int, k: int, stage: int = 0,
 
     block = _block(config)
     key = [int(block.get("sampler_seed", 0)), int(worker), int(k)] + ([int(stage)] if stage else [])
-    seed = int(np.random.SeedSequence(key).generate_state(1)[0])
+    seed = sampler_seed(*key)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         if block.get("sampler", "tpe") == "cmaes":

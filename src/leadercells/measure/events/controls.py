@@ -15,16 +15,16 @@ Each run draws from its own random streams, keyed by the seed and the run's name
 
 from __future__ import annotations
 
-import zlib
 
 import numpy as np
 import pandas as pd
 
+from ... import streams
 from .detect import children, division_windows, lineage_cell
 from .runfile import RunArrays
 
-#: spawn-key tag of the controls' streams (the bootstrap's is ``measure.stats.STREAM_BOOTSTRAP``)
-STREAM_CONTROLS = 1
+#: spawn-key tag of the controls' streams (``leadercells.streams`` holds every tag)
+STREAM_CONTROLS = streams.CONTROLS
 #: the two control groups beside the events: drawn at random, matched on the confounders
 CONTROL_GROUPS = ("control", "matched")
 #: per-sample covariates at the matching frame (NaN where not defined)
@@ -34,8 +34,8 @@ COVARIATES = ("match_H", "match_radius", "match_density")
 def control_rng(seed: int, run_name: str, group: str) -> np.random.Generator:
     """The generator of one run's ``group`` controls: ``SeedSequence(seed, spawn_key=(1, crc32 of
     the run name, group index))``, a stream of its own for every run and group."""
-    key = (STREAM_CONTROLS, zlib.crc32(run_name.encode()), CONTROL_GROUPS.index(group))
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
+    return streams.tagged_rng(seed, STREAM_CONTROLS, streams.name_number(run_name),
+                              CONTROL_GROUPS.index(group))
 
 
 def nearest(target, pool_values, n: int, rng: np.random.Generator) -> np.ndarray:
