@@ -8,7 +8,8 @@ import pandas as pd
 import pytest
 
 import leadercells as lc
-from leadercells.numerics.timestep import (OBSERVABLES, REFERENCE, cheapest_passing,
+from leadercells.measure.columns import COMPARED as OBSERVABLES
+from leadercells.numerics.timestep import (REFERENCE, cheapest_passing,
                                            timestep_plan, timestep_verdicts)
 
 from conftest import CONFIG

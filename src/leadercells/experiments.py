@@ -22,6 +22,7 @@ from typing import Any, Mapping
 from .params import ConfigError
 from .parameter_sets import parameter_set
 from .seeds import block_seeds, study_seeds
+from .fingerprint import fingerprint, section
 from .frames import record_frames as _frames
 from .levels import format_level
 from .streams import point_stream
@@ -283,15 +284,10 @@ def run_fingerprint(run: Run, config: Mapping) -> dict:
     The model block, the substrate block, the overrides, seed, stream, hours and the recorded
     frames: a config change reruns exactly the runs it touches.
     """
-    return {
-        "model": dict(config.get("model") or {}),
-        "substrate": {run.substrate: dict(config["substrates"][run.substrate])},
-        "overrides": dict(run.overrides),
-        "seed": run.seed,
-        "stream": run.stream,
-        "hours": run.hours,
-        "record": record_frames(run, config),
-    }
+    return fingerprint(model=section(config, "model"),
+                       substrate={run.substrate: section(config, "substrates", run.substrate)},
+                       overrides=dict(run.overrides), seed=run.seed, stream=run.stream,
+                       hours=run.hours, record=record_frames(run, config))
 
 
 def factors(config: Mapping, experiment: str) -> list[str]:

@@ -5,7 +5,7 @@
 import re
 
 from leadercells.numerics import job_fingerprint, study_plan
-from leadercells.numerics.timestep import timestep_plan
+from leadercells.numerics.timestep import timestep_fingerprint, timestep_plan
 
 NUMERICS = "numerics" in config
 NUMERICS_PLAN = study_plan(config) if NUMERICS else None
@@ -179,8 +179,7 @@ rule timestep_runs:
     output:
         rows="results/numerics/timestep/{tset}_{nsub}_{tchunk}.csv",
     params:
-        spec=lambda wc: {"model": config["model"], "substrate": config["substrates"][wc.nsub],
-                         "analysis": config["analysis"], "check": config["numerics"]["timestep"]},
+        spec=lambda wc: timestep_fingerprint(config, wc.nsub),
     wildcard_constraints:
         tset=r"[A-Za-z0-9.+-]+",
         tchunk=r"\d+",

@@ -17,12 +17,13 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
+from ..measure.columns import IN_EVERY_RUN
 from . import style
 from . import reference as refs
 from .reference import EXP_LABEL, NO_VALUES_NOTE
 
-DEFAULT_MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity",
-                        "piv_velocity", "n_cells", "detached_pct")
+#: the panels of an experiment's boxplot sheet (``measure.columns.IN_EVERY_RUN``)
+DEFAULT_MEASUREMENTS = IN_EVERY_RUN
 ALPHA = 0.05
 LEVEL = "_level"
 
@@ -176,7 +177,7 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
                 ha="center", va="center", color=style.NOTE_COLOR)
     ax.set_xlim(-0.6, len(order) - 0.4)
     ax.set_xticks(range(len(order)))
-    ax.set_xticklabels([f"{style.format_level(l, group)}\nn={counts[l]}" for l in order],
+    ax.set_xticklabels([f"{style.level_tick(l, group)}\nn={counts[l]}" for l in order],
                        fontsize=8 if len(order) <= 6 else 7)
     ax.set_xlabel(xlabel or style.group_label(group) + "   (n = seeds per level)")
     ax.set_ylabel(ylabel)

@@ -258,7 +258,7 @@ def figure(maps, spec: MapSpec, events_csv=None):
                 axes[1, 0].set_ylabel("event mean\nv (µm)")
                 axes[2, 0].set_ylabel(("matched " if _control_group(ds) == "matched" else "")
                                       + "control mean\nv (µm)")
-            block.suptitle(f"{style.format_level(substrate, 'substrate')}   "
+            block.suptitle(f"{style.level_tick(substrate, 'substrate')}   "
                            f"({_example_text(ds, spec, substrate)}; u (µm) across, outward up)",
                            x=0.02, ha="left", fontweight="bold", fontsize=9)
             drawn = [im for im in images if im is not None]

@@ -95,7 +95,7 @@ def _panel_a(ax, ax_zoom, ax_key, ds, substrate: str, n_seeds: int, t: float, r_
     ax.set_ylabel("y (µm)")
     seed = ds.attrs.get("seed", "?")
     n_border = int((frame["border_rank"] >= 0).sum())
-    ax.set_title(f"{style.format_level(substrate, 'substrate')}, t = {frame['time']:g} h, "
+    ax.set_title(f"{style.level_tick(substrate, 'substrate')}, t = {frame['time']:g} h, "
                  f"seed {seed} (first of n = {n_seeds} seeds)\n{len(xy)} cells: "
                  f"{int((~frame['born']).sum())} seeded, {int(frame['born'].sum())} born; "
                  f"{int(frame['leader'].sum())} leaders of {n_border} border cells")
@@ -217,7 +217,7 @@ def make(run_paths_by_substrate: dict, out_png, out_pdf, table=None, reference=N
                        (row["angle_mean_deg"], row["angle_sd_deg"]),
                        (paper[s].get("angle_mean_deg"), paper[s].get("angle_sd_deg")),
                        a_bins, "°", len(runs[s]), "angles")
-            title = f"{style.format_level(s, 'substrate')}, t = 0 h"
+            title = f"{style.level_tick(s, 'substrate')}, t = 0 h"
             axes[0, j].set_title(title)
             axes[1, j].set_title(title)
             axes[0, j].set_xlabel("distance to sector neighbour (µm)")

@@ -140,7 +140,7 @@ def tortuosity_panel(ax, table: pd.DataFrame, order: list[str]) -> dict[str, dic
     ticks = []
     for sub in order:
         c = counts[sub]
-        ticks.append(f"{style.format_level(sub, 'substrate')}\nn = {c['n']} ({c['runs']} runs)\n"
+        ticks.append(f"{style.level_tick(sub, 'substrate')}\nn = {c['n']} ({c['runs']} runs)\n"
                      + (f"border-origin {c['border_pct']:.0f} %" if c["n"] else "no events"))
     ax.set_xticks(range(len(order)), ticks)
     ax.set_xlim(-0.6, len(order) - 0.4)
@@ -163,7 +163,7 @@ def figure(onsets_csv, runs):
             ds = _open(first[sub]) if sub in first else None
             seed = int(ds.attrs.get("seed", 0)) if ds is not None else None
             rows = table[(table["substrate"] == sub) & (table["seed"] == seed)]
-            trajectory_panel(ax, ds, rows, f"{style.format_level(sub, 'substrate')}, seed {seed}: "
+            trajectory_panel(ax, ds, rows, f"{style.level_tick(sub, 'substrate')}, seed {seed}: "
                                            f"{len(rows)} leaders, 0-{_end(ds):g} h")
             style.panel_label(ax, label)
         tortuosity_panel(axes[-1], table, order)

@@ -315,7 +315,7 @@ def _panel_limits(ax, stab: pd.DataFrame, lab: Labels) -> None:
     ax.plot([], [], "kD", ms=4, mfc="white", label=f"{lab.hours} runs: stable / + failing")
     ax.plot([], [], "k-", lw=2, label="bound 2/(alpha + 2 beta)")
     ax.plot([], [], "k--", lw=1.2, label="bound of the neighbour graph at the seeding")
-    ax.set_xticks(range(len(subs)), [style.format_level(s, "substrate") for s in subs])
+    ax.set_xticks(range(len(subs)), [style.level_tick(s, "substrate") for s in subs])
     ax.set_yscale("log")
     ax.set_ylabel("time step dt (h)")
     ax.set_xlabel("substrate")

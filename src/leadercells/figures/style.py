@@ -157,8 +157,9 @@ def order_levels(values: Iterable, group: str) -> list[str]:
         return sorted(keys)
 
 
-def format_level(key: str, group: str) -> str:
-    """Tick text for a level: '9.4kPa' -> '9.4 kPa'."""
+def level_tick(key: str, group: str) -> str:
+    """Tick text of a level key (``level_key``): '9.4kPa' -> '9.4 kPa'. A level's own text (file
+    names, run names) is ``leadercells.levels.format_level``."""
     if group == "substrate" and key.endswith("kPa"):
         return key[:-3] + " kPa"
     return key

@@ -265,7 +265,7 @@ def make(run, out_mp4, quantity: str, *, piv_interval: float, piv_grid: float, f
     label = QUANTITIES[quantity][0]
     parts = [label.split(" (")[0]] + (["PIV velocity arrows"] if arrows else []) \
         + (["leaders magenta"] if leaders else [])
-    title = (f"{style.format_level(str(ds.attrs.get('substrate', '?')), 'substrate')}, seed "
+    title = (f"{style.level_tick(str(ds.attrs.get('substrate', '?')), 'substrate')}, seed "
              f"{ds.attrs.get('seed', '?')}: " + ", ".join(parts))
     return render(frames, out_mp4, quantity, cells=cells if leaders else None, arrows=arrows,
                   fps=fps, title=title)

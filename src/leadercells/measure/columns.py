@@ -12,3 +12,12 @@ MORPHOLOGY = ("n_fingers", "finger_mean_depth", "leader_finger_pct", "facet", "p
 #: The morphology columns the sweep statistics test (finger depth and leaders on fingers are
 #: undefined in runs without fingers or leaders).
 TESTED = ("n_fingers", "facet", "psi6", "off_sheet_pct", "border_spacing")
+#: Every 16 h observable of summary.csv (the section-9 measurements, then the morphology): what a
+#: search may read (the sensitivity screen, the calibration's margins).
+OBSERVABLES = MEASUREMENTS + MORPHOLOGY
+#: The measurements with a value in every run (no leader-free or detachment-free NaN): the
+#: boxplots' panels and the numerics study's comparison.
+IN_EVERY_RUN = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
+                "n_cells", "detached_pct")
+#: What the time-step check compares: the measurements in every run and the tested morphology.
+COMPARED = IN_EVERY_RUN + TESTED

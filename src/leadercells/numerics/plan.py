@@ -16,7 +16,9 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 from ..integrators import SCHEME_NAMES
+from ..measure.columns import IN_EVERY_RUN
 from ..params import ConfigError, parse_number, resolve_params
+from ..fingerprint import fingerprint, section
 from ..frames import record_frames
 from ..streams import NUMERICS_NOISE, named_stream
 
@@ -29,8 +31,8 @@ INTERVAL_KEYS = ("border_interval", "density_interval")
 #: the numerics noise stream (disjoint from the simulator's): ``leadercells.streams``
 NOISE_STREAM = NUMERICS_NOISE
 PATHWISE_T0 = 1e12  # h: division off in the pathwise window (fixed cell count)
-MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
-                "n_cells", "detached_pct")
+#: what the statistical part compares by default (``measure.columns.IN_EVERY_RUN``)
+MEASUREMENTS = IN_EVERY_RUN
 
 
 
@@ -314,20 +316,22 @@ def job_fingerprint(config: Mapping, plan: Plan, job: str) -> dict:
     (model, the substrate block, and analysis for the measurements): an edit of the numerics
     block reruns only the jobs it changes.
     """
-    subs = config.get("substrates") or {}
     kind, _, rest = job.partition(":")
     if kind == "pathwise":
         sub, seed = rest.rsplit(":", 1)
-        return {"model": config.get("model"), "substrate": subs.get(sub), "seed": int(seed),
-                "window": plan.window, "noise_dt": plan.dt_fine, "jump_um": plan.jump_um,
-                "settings": [_setting_spec(s) for s in plan.pathwise],
-                "full_scene": plan.full_scene.name, "ladder_reference": plan.ladder_reference.name}
+        return fingerprint(model=section(config, "model"),
+                           substrate=section(config, "substrates", sub), seed=int(seed),
+                           window=plan.window, noise_dt=plan.dt_fine, jump_um=plan.jump_um,
+                           settings=[_setting_spec(s) for s in plan.pathwise],
+                           full_scene=plan.full_scene.name,
+                           ladder_reference=plan.ladder_reference.name)
     j = plan.stat_job(rest)
-    return {"model": config.get("model"), "substrate": subs.get(plan.stat_substrate),
-            "setting": _setting_spec(j.setting), "seeds": list(j.seeds),
-            "stream": stat_stream(j.setting, plan), "hours": plan.stat_hours,
-            "frames": stat_frames(plan, j.setting.dt), "analysis": config.get("analysis"),
-            "measurements": plan.measurements}
+    return fingerprint(model=section(config, "model"),
+                       substrate=section(config, "substrates", plan.stat_substrate),
+                       setting=_setting_spec(j.setting), seeds=list(j.seeds),
+                       stream=stat_stream(j.setting, plan), hours=plan.stat_hours,
+                       frames=stat_frames(plan, j.setting.dt), analysis=section(config, "analysis"),
+                       measurements=plan.measurements)
 
 
 def stat_stream(s: Setting, plan: Plan) -> int:

@@ -6,7 +6,7 @@ timestep`); its verdict sets the `dt` of the experiments that may use it (docs/n
 Design. For each substrate, an ensemble of `seeds` independent 16 h runs at the reference
 setting (the model defaults: exponential integrator, dt = 1 min) and at each candidate (a dt
 with the refresh intervals it needs, as model overrides). Every observable of an experiment's
-summary.csv (`OBSERVABLES`: leader %, area, velocities, cell and detached counts, the
+summary.csv (`measure.columns.COMPARED`: leader %, area, velocities, cell and detached counts, the
 morphology) is compared with the reference by the project's two-sample test
 (`measure.stats.anova_bonferroni`, Student t for two groups), at a family-wise `alpha`
 Bonferroni-corrected over every (observable, substrate) test of the candidate. A candidate
@@ -31,7 +31,9 @@ from typing import TYPE_CHECKING, Mapping
 import numpy as np
 
 from ..config_checks import check_keys
+from ..fingerprint import fingerprint, section
 from ..frames import record_frames
+from ..measure.columns import COMPARED
 from ..params import ConfigError, parse_number, resolve_params
 from ..streams import named_stream
 from .plan import dt_label
@@ -39,10 +41,6 @@ from .plan import dt_label
 if TYPE_CHECKING:
     import pandas as pd
 
-#: What is compared: the measurements of summary.csv with a value in every run.
-OBSERVABLES = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
-               "n_cells", "detached_pct", "n_fingers", "facet", "psi6", "off_sheet_pct",
-               "border_spacing")
 REFERENCE = "reference"
 KEYS = ("substrates", "seeds", "first_seed", "hours", "seeds_per_job", "reference",
         "candidates", "alpha", "power", "effect_sd")
@@ -68,6 +66,15 @@ class TimestepPlan:
 
     def chunk_seeds(self, chunk: int) -> list[int]:
         return self.seeds[chunk * self.seeds_per_job:(chunk + 1) * self.seeds_per_job]
+
+
+def timestep_fingerprint(config: Mapping, substrate: str) -> dict:
+    """What decides a time-step check job on ``substrate`` (the workflow's rerun trigger): the
+    model, the substrate block, the analysis block and the check's block."""
+    return fingerprint(model=section(config, "model"),
+                       substrate=section(config, "substrates", substrate),
+                       analysis=section(config, "analysis"),
+                       check=section(config, "numerics", "timestep"))
 
 
 def setting_stream(name: str) -> int:
@@ -173,14 +180,14 @@ def timestep_verdicts(runs: pd.DataFrame, plan: TimestepPlan) -> pd.DataFrame:
     from ..measure.stats import anova_bonferroni, pooled_sd
 
     cands = [s for s in plan.settings if s != REFERENCE]
-    m = len(OBSERVABLES) * len(plan.substrates)
+    m = len(COMPARED) * len(plan.substrates)
     level = plan.alpha / m
     rows = []
     for cand in cands:
         for sub in plan.substrates:
             part = runs[(runs["substrate"] == sub) & runs["setting"].isin([REFERENCE, cand])]
             ref, new = part[part["setting"] == REFERENCE], part[part["setting"] == cand]
-            for obs in OBSERVABLES:
+            for obs in COMPARED:
                 a = pd.to_numeric(ref[obs], errors="coerce").to_numpy(float)
                 b = pd.to_numeric(new[obs], errors="coerce").to_numpy(float)
                 a, b = a[np.isfinite(a)], b[np.isfinite(b)]

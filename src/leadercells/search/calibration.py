@@ -46,6 +46,8 @@ import numpy as np
 import pandas as pd
 
 from ..experiments import format_level, run_stream, substrates_of
+from ..fingerprint import fingerprint as make_fingerprint
+from ..fingerprint import section
 from ..params import ConfigError
 from ..seeds import study_seeds
 from ..streams import sampler_seed
@@ -393,10 +395,10 @@ def fingerprint(config: Mapping) -> dict:
     """What decides a trial's outcome: the calibration block without its run keys, the model,
     substrates and analysis blocks, the seeds. A stored study of another fingerprint is refused."""
     block = {k: v for k, v in _block(config).items() if k not in _RUN_KEYS}
-    return json.loads(json.dumps({"calibration": block, "model": config.get("model") or {},
-                                  "substrates": config.get("substrates") or {},
-                                  "analysis": config.get("analysis") or {},
-                                  "seeds": list(study_seeds(config, "calibration"))}, default=str))
+    return make_fingerprint(calibration=block, model=section(config, "model"),
+                            substrates=section(config, "substrates"),
+                            analysis=section(config, "analysis"),
+                            seeds=list(study_seeds(config, "calibration")))
 
 
 def storage_path(config: Mapping) -> str:

@@ -18,14 +18,11 @@ from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping, Sequence
 
 from ..experiments import snapshot_times
-from ..measure.columns import MEASUREMENTS, MORPHOLOGY
+from ..measure.columns import OBSERVABLES
 
 __all__ = ["OBSERVABLES", "Progress", "Task", "chunks", "make_pool", "measure_summary", "run_task",
            "run_tasks"]
 
-#: The 16 h observables of summary.csv that the searches read (the section-9 measurements and the
-#: morphology columns).
-OBSERVABLES = tuple(MEASUREMENTS) + tuple(MORPHOLOGY)
 
 
 @dataclass(frozen=True)
