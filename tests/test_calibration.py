@@ -191,7 +191,7 @@ def test_bad_blocks_are_refused_with_the_key_named(config):
         (("loss", "margins", "claim4_top", "value"), "cells", r"calibration\.loss\.margins\.claim4_top\.value"),
         (("loss", "margins", "claim4_top", "wieght"), 2, r"calibration\.loss\.margins\.claim4_top\.wieght: unknown key"),
         (("loss", "cap"), -1, r"calibration\.loss\.cap"),
-        (("parameters", "F0"), {"range": [0, 800]}, r"calibration\.parameters\.F0\.range: not allowed here"),
+        (("parameters", "F0"), {"range": [0, 800]}, r"^calibration\.parameters\.F0\.factor: missing \(required: factor\)$"),
         (("parameters", "U3", "per_substrate"), "yes", r"calibration\.parameters\.U3\.per_substrate"),
         (("constraints", "max_psi6"), "low", r"calibration\.constraints\.max_psi6"),
         (("seeds",), 1, r"calibration\.seeds: expected an integer >= 2"),

@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import leadercells as lc
 from leadercells.measure import events as ev
 
 SPACING = 1 / 12  # h, 5-min frames
@@ -257,15 +258,23 @@ def test_bootstrap_resamples_runs_not_cells():
 
 
 def test_event_config_names_the_bad_key():
-    with pytest.raises(ValueError, match=r"analysis.events.map_radius: expected a number > 0, got -1"):
+    """The schema's words (leadercells.schema), as a ConfigError naming the key: what was
+    expected, what was given; the one cross-key check (deep_interior >= edge_width) in Python."""
+    with pytest.raises(lc.ConfigError,
+                       match=r"^analysis.events.map_radius: expected a number > 0, got -1 \(int\)$"):
         config(map_radius=-1)
-    with pytest.raises(ValueError, match=r"controls_per_event: expected an integer >= 1"):
+    with pytest.raises(lc.ConfigError, match=r"^analysis.events.controls_per_event: expected an "
+                       r"integer >= 1, got 2.5 \(float\)$"):
         config(controls_per_event=2.5)
-    with pytest.raises(ValueError, match=r"onset_lags_min: expected a non-empty list"):
+    with pytest.raises(lc.ConfigError, match=r"^analysis.events.onset_lags_min: expected a "
+                       r"non-empty list, each distinct, got '0' \(str\)$"):
         config(onset_lags_min="0")
-    with pytest.raises(ValueError, match=r"missing key\(s\) \['seed'\]"):
+    with pytest.raises(lc.ConfigError, match=r"^analysis.events.seed: missing \(required: "):
         ev.event_config({"piv_interval": 1, "piv_grid": 1,
                          "events": {k: 1 for k in ev.EVENT_KEYS if k != "seed"}})
+    with pytest.raises(lc.ConfigError, match=r"^analysis.events.deep_interior: expected a distance "
+                       r">= edge_width"):
+        config(deep_interior=1.0, edge_width=2.0)
 
 
 def test_uneven_frames_are_refused():

@@ -221,17 +221,17 @@ def test_hours_shorter_than_the_measurements(config):
 
 
 @pytest.mark.parametrize("changes, match", [
-    ({"seeds": 0}, r"\.seeds: 0 is less than the minimum of 1"),
-    ({"seeds": 2.5}, r"\.seeds: 2.5 is not of type 'integer'"),
-    ({"hours": -1}, r"\.hours: -1 is less than or equal to the minimum of 0"),
-    ({"record": "some"}, r"\.record: 'some' is not one of \['full', 'snapshots'\]"),
-    ({"grid": {"beta": []}}, r"\.grid\.beta: \[\] should be non-empty"),
-    ({"grid": {"beta": 30}}, r"\.grid\.beta: 30 is not of type 'array'"),
-    ({"grid": {"beta": [[1, 2]]}}, r"\.grid\.beta\.0: \[1, 2\] is not of type 'number', 'string'"),
+    ({"seeds": 0}, r"\.seeds: expected an integer >= 1, got 0 \(int\)$"),
+    ({"seeds": 2.5}, r"\.seeds: expected an integer >= 1, got 2\.5 \(float\)$"),
+    ({"hours": -1}, r"\.hours: expected a number > 0, got -1 \(int\)$"),
+    ({"record": "some"}, r"\.record: expected one of full, snapshots, got 'some' \(str\)$"),
+    ({"grid": {"beta": []}}, r"\.grid\.beta: expected a non-empty list, got \[\] \(list\)$"),
+    ({"grid": {"beta": 30}}, r"\.grid\.beta: expected a non-empty list, got 30 \(int\)$"),
+    ({"grid": {"beta": [[1, 2]]}}, r"\.grid\.beta\.0: expected a number or a string or true or false, got \[1, 2\] \(list\)$"),
     ({"grid": {"beta": [30, 30.0]}}, r"\.grid\.beta: levels repeat"),
     ({"set": {"beta": 30}}, r"\.grid\.beta: 'beta' is both in set: and in grid:"),
     ({"substrate": None}, r"\.substrate: missing"),
-    ({"substrate": []}, r"\.substrate: \[\] should be non-empty"),
+    ({"substrate": []}, r"\.substrate: expected a non-empty list, each distinct, got \[\] \(list\)$"),
 ])
 def test_malformed_blocks(config, changes, match):
     bad(config, match, **changes)
@@ -338,14 +338,14 @@ def test_common_random_numbers_share_stream_zero_and_block_the_stats(config):
     run = find_run(cfg, "fmax_sweep", "33kPa_Fmax-1600_seed0")
     assert run_fingerprint(run, cfg) != run_fingerprint(find_run(config, "fmax_sweep", run.name),
                                                         config)           # the option reruns
-    bad(config, r"experiments\.beta_21kPa\.common_random_numbers: 'yes' is not of type 'boolean'",
+    bad(config, r"experiments\.beta_21kPa\.common_random_numbers: expected true or false, got 'yes' \(str\)$",
         common_random_numbers="yes")
 
 
 def test_bad_morphology_analysis_key_is_named(config):
     cfg = copy.deepcopy(config)
     cfg["analysis"]["finger_window"] = -5
-    with pytest.raises(ConfigError, match=r"analysis\.finger_window: -5 is less than or equal to the minimum of 0"):
+    with pytest.raises(ConfigError, match=r"^analysis\.finger_window: expected a number > 0, got -5 \(int\)$"):
         validate_experiments(cfg, schema=SCHEMA)
 
 

@@ -116,7 +116,8 @@ def test_a_second_level_reuses_the_first_levels_runs(config, tmp_path):
 def test_race_blocks_are_checked(config):
     for race, match in (({"keep": [2]}, r"calibration\.race\.seeds: missing"),
                         ({"keep": [2, 3], "seeds": [4, 6]}, "keep must not grow"),
-                        ({"keep": [2], "seeds": [1]}, "at least 2 seeds")):
+                        ({"keep": [2], "seeds": [1]},
+                         r"^calibration\.race\.seeds\.0: expected an integer >= 2, got 1 \(int\)$")):
         cfg = copy.deepcopy(config)
         cfg["calibration"]["race"] = race
         with pytest.raises(ConfigError, match=match):

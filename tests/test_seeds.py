@@ -56,7 +56,11 @@ def test_malformed_ranges_are_refused(config):
     with pytest.raises(ConfigError, match=r"seed_ranges\.search: last \(20\) is below first"):
         validate_seed_ranges(config)
     config["seed_ranges"]["search"] = {"first": 0}
-    with pytest.raises(ConfigError, match=r"seed_ranges\.search: expected a mapping"):
+    with pytest.raises(ConfigError, match=r"^seed_ranges\.search\.last: missing \(required: first, last\)$"):
+        validate_seed_ranges(config)
+    config["seed_ranges"]["search"] = {"first": -1, "last": 5}
+    with pytest.raises(ConfigError, match=r"^seed_ranges\.search\.first: expected an integer >= 0, "
+                       r"got -1 \(int\)$"):
         validate_seed_ranges(config)
 
 

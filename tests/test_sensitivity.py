@@ -105,12 +105,12 @@ def test_design_tasks_chunks_and_indices_on_a_mocked_run(config, monkeypatch):
 def test_bad_blocks_are_refused_with_the_key_named(config):
     for path, value, match in [
         (("ranges", "Fmax"), {"factor": [2.0, 0.5]}, r"sensitivity\.ranges\.Fmax\.factor: expected low < high"),
-        (("ranges", "Fmax"), {"factor": [0.0, 2.0]}, r"sensitivity\.ranges\.Fmax\.factor: expected factors > 0"),
+        (("ranges", "Fmax"), {"factor": [0.0, 2.0]}, r"^sensitivity\.ranges\.Fmax\.factor\.0: expected a number > 0, got 0\.0 \(float\)$"),
         (("ranges", "neighbours"), {"factor": [0.5, 2]}, r"sensitivity\.ranges\.neighbours: not a numeric"),
         (("ranges", "Fmax"), {"factor": [0.5, 2], "range": [0, 1]}, r"sensitivity\.ranges\.Fmax: expected exactly one"),
         (("ranges", "Fmax"), {"factor": [0.5, 2], "per_substrate": True}, r"sensitivity\.ranges\.Fmax\.per_substrate: unknown key"),
         (("observables",), ["leaders"], r"sensitivity\.observables"),
-        (("levels",), 3, r"sensitivity\.levels: expected an even number"),
+        (("levels",), 3, r"^sensitivity\.levels: expected an integer >= 2, a multiple of 2, got 3 \(int\)$"),
         (("hours",), 1.0, r"sensitivity\.hours"),
         (("set",), {"dt": "5/96", "record_interval": "5/96"}, r"sensitivity\.hours: 16.0 h is not a whole multiple of dt"),
         (("set",), {"beta": "fast"}, r"sensitivity\.set \(9\.4kPa\): beta"),

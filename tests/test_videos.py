@@ -40,7 +40,12 @@ def halves(t: float, right: float) -> xr.Dataset:
 
 
 def test_quantities_match_the_config_choices():
-    assert set(videos.QUANTITIES) == set(video_plan.QUANTITY_NAMES)
+    """The schema's quantity enum (the one list a config is checked against) is what the
+    renderer can draw."""
+    from leadercells.schema import sub_schema
+
+    enum = sub_schema("videos")["additionalProperties"]["properties"]["quantity"]["enum"]
+    assert set(videos.QUANTITIES) == set(enum)
 
 
 def test_render_writes_every_frame_at_the_stated_size(tmp_path):
@@ -174,7 +179,8 @@ def test_the_shipped_videos(config):
 
 
 @pytest.mark.parametrize("change, match", [
-    ({"colour": "red"}, r"videos.video1.colour: unknown video key"),
+    ({"colour": "red"}, r"^videos\.video1\.colour: unknown key \(allowed: arrows, fps, leaders, quantity, seed, "
+                         r"substrate\)$"),
     ({"substrate": "50kPa"}, r"videos.video1.substrate: '50kPa' is not run"),
     ({"seed": 6}, r"videos.video1.seed: the substrates experiment runs seeds \[0, 1, 2, 3, 4, 5\]"),
     ({"quantity": "curl"}, r"videos.video1.quantity: expected one of"),

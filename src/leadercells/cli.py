@@ -77,6 +77,7 @@ def _experiment_call(args) -> dict:
     """simulate() arguments of the run of --experiment at --point and --seed."""
     from .command import experiment_run
     from .experiments import record_frames
+    from .schema import PACKAGE_SCHEMA
     from .validation import validate_experiments
 
     given = [f for f, v in (("--hours", args.hours), ("--record", args.record),
@@ -88,7 +89,7 @@ def _experiment_call(args) -> dict:
         raise ConfigError(f"--config: --experiment reads the experiments from a config file; "
                           f"expected {path!r} to exist (give --config)")
     cfg = load_config(path)
-    validate_experiments(cfg)
+    validate_experiments(cfg, schema=PACKAGE_SCHEMA)    # the schema first, as the workflow does
     run = experiment_run(cfg, args.experiment, parse_set(args.point), args.seed, args.substrate)
     return dict(substrate=run.substrate, hours=run.hours, config=path, overrides=run.overrides,
                 record=record_frames(run, cfg), stream=run.stream)

@@ -35,16 +35,15 @@ from typing import Mapping
 
 from .config_checks import check_keys, describe
 from .params import ConfigError
+from .schema import check_block
 from .seeds import study_seeds
 
-__all__ = ["CLAIM_EXPERIMENTS", "ROBUSTNESS_KEYS", "DEFAULTS", "checkout_commit", "grid_subset",
+__all__ = ["CLAIM_EXPERIMENTS", "DEFAULTS", "checkout_commit", "grid_subset",
            "load_overlay", "robustness_blocks", "robustness_experiment", "robustness_experiments",
            "robustness_settings", "robustness_studies", "study_notes", "validate_robustness"]
 
 #: the claims' roles (``measure.claims.ClaimInputs``) -> the experiments they read
 CLAIM_EXPERIMENTS = {"substrates": "substrates", "fmax": "fmax_sweep", "fcable": "fcable_sweep"}
-ROBUSTNESS_KEYS = ("seeds", "first_seed", "set_size", "resampled_sets", "sets_seed", "grid_levels",
-                   "processes", "overlays")
 #: the defaults of the optional keys
 DEFAULTS = {"set_size": 6, "resampled_sets": 200, "sets_seed": 0, "grid_levels": 3, "processes": 2}
 PREFIX = "robustness"
@@ -187,22 +186,9 @@ def validate_robustness(config: Mapping) -> None:
     study = config.get("robustness")
     if study is None:
         return
-    check_keys(study, "robustness", ROBUSTNESS_KEYS, ("seeds",),
-               expected=f"a mapping of {', '.join(ROBUSTNESS_KEYS)}")
-    minimum = {"seeds": 2, "first_seed": 0, "set_size": 2, "resampled_sets": 0, "sets_seed": 0,
-               "grid_levels": 2, "processes": 1}
+    check_block(study, "robustness")       # keys, types and minima: the schema
     s = robustness_settings(config)
-    for key, low in minimum.items():
-        if key not in s:
-            continue
-        v = s[key]
-        if not isinstance(v, int) or isinstance(v, bool) or v < low:
-            raise ConfigError(f"robustness.{key}: expected an integer >= {low}, got {describe(v)}")
-    overlays = s.get("overlays") or {}
-    if not isinstance(overlays, Mapping):
-        raise ConfigError(f"robustness.overlays: expected a mapping of name -> overlay file, got "
-                          f"{describe(overlays)}")
-    for name in overlays:
+    for name in s.get("overlays") or {}:
         load_overlay(config, name)
     if s["set_size"] > s["seeds"]:
         raise ConfigError(f"robustness.set_size: {s['set_size']} seeds per set, but the study has "

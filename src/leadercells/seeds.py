@@ -24,10 +24,10 @@ the variant study's blocks do, starts there). This module reads only the config.
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping
+from typing import Iterable, Mapping
 
-from .config_checks import check_keys, describe
 from .params import ConfigError
+from .schema import check_blocks
 
 __all__ = ["DEFAULT_RANGES", "SEARCH_STUDIES", "VERDICT_STUDIES", "block_seeds", "check_held_out",
            "search_range", "study_seeds", "validate_seed_ranges", "verdict_ranges"]
@@ -52,14 +52,9 @@ def _block(config: Mapping, path: str):
     return out
 
 
-def _range(value: Any, where: str) -> tuple[int, int]:
-    if not isinstance(value, Mapping) or set(value) != {"first", "last"}:
-        raise ConfigError(f"{where}: expected a mapping {{first: <seed>, last: <seed>}}, "
-                          f"got {describe(value)}")
+def _range(value: Mapping, where: str) -> tuple[int, int]:
+    """(first, last) of a range the schema has checked ({first, last}, integers >= 0)."""
     first, last = value["first"], value["last"]
-    for key, v in (("first", first), ("last", last)):
-        if not isinstance(v, int) or isinstance(v, bool) or v < 0:
-            raise ConfigError(f"{where}.{key}: expected an integer >= 0, got {describe(v)}")
     if last < first:
         raise ConfigError(f"{where}: last ({last}) is below first ({first})")
     return first, last
@@ -72,13 +67,7 @@ def _ranges(config: Mapping) -> Mapping:
 
 def verdict_ranges(config: Mapping) -> dict[str, tuple[int, int]]:
     """name -> (first, last) of every verdict range."""
-    block = _ranges(config)
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"seed_ranges: expected a mapping of verdict and search, got {describe(block)}")
-    verdict = block.get("verdict")
-    if not isinstance(verdict, Mapping) or not verdict:
-        raise ConfigError(f"seed_ranges.verdict: expected a non-empty mapping of name -> "
-                          f"{{first, last}}, got {describe(verdict)}")
+    verdict = _ranges(config)["verdict"]
     return {str(k): _range(v, f"seed_ranges.verdict.{k}") for k, v in verdict.items()}
 
 
@@ -120,11 +109,10 @@ def _overlap(a: tuple[int, int], b: tuple[int, int]) -> bool:
 
 
 def validate_seed_ranges(config: Mapping) -> None:
-    """Check the ranges and every study's seeds against them; ConfigError naming the key."""
-    block = config.get("seed_ranges")
-    if block is not None:
-        check_keys(block, "seed_ranges", ("verdict", "search"), ("verdict", "search"),
-                   expected="a mapping of verdict and search")
+    """Check the ranges and every study's seeds against them; ConfigError naming the key. The
+    blocks read (the ranges, the studies' seeds and first_seed) first against the schema."""
+    check_blocks(config, "seed_ranges",
+                 *sorted({s.split(".")[0] for s in SEARCH_STUDIES + tuple(VERDICT_STUDIES)}))
     verdicts = verdict_ranges(config)
     search = search_range(config)
     for name, rng in verdicts.items():
@@ -132,9 +120,6 @@ def validate_seed_ranges(config: Mapping) -> None:
             raise ConfigError(f"seed_ranges.search: seeds {search[0]}-{search[1]} overlap the "
                               f"verdict range seed_ranges.verdict.{name} ({rng[0]}-{rng[1]}); a "
                               "search may not draw from the seeds a verdict is made on")
-    if "experiments" not in verdicts:
-        raise ConfigError("seed_ranges.verdict.experiments: missing (the range of the "
-                          "experiments: blocks, which the claims table reads)")
     lo, hi = verdicts["experiments"]
     for name, exp in (config.get("experiments") or {}).items():
         if not isinstance(exp, Mapping) or not isinstance(exp.get("seeds"), int):
@@ -148,12 +133,7 @@ def validate_seed_ranges(config: Mapping) -> None:
         if not isinstance(sb, Mapping) or "seeds" not in sb:
             continue
         (lo, hi), key_range = _study_range(config, study)
-        first = sb.get("first_seed", lo)
-        if not isinstance(first, int) or isinstance(first, bool) or first < 0:
-            raise ConfigError(f"{study}.first_seed: expected an integer >= 0, got {describe(first)}")
-        n = sb["seeds"]
-        if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-            raise ConfigError(f"{study}.seeds: expected an integer >= 1, got {describe(n)}")
+        first, n = sb.get("first_seed", lo), sb["seeds"]
         last = first + n - 1
         if first < lo or last > hi:
             key = "first_seed" if "first_seed" in sb else "seeds"

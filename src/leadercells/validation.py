@@ -13,14 +13,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Mapping
 
-import yaml
-
 from .experiments import (_SAFE_LEVEL, RESERVED_NAMES, _grid_points, format_level,
                           substrates_of)
 from .params import MODEL_KEYS, ConfigError, resolve_params
+from .schema import SCHEMA_IN_CHECKOUT
+from .schema import check_schema as _check_schema
 
-#: where the schema sits in a checkout, relative to the folder of config/config.yaml's folder
-SCHEMA_IN_CHECKOUT = Path("workflow") / "schemas" / "config.schema.yaml"
 
 
 def schema_for(config_path: str | Path) -> Path:
@@ -33,32 +31,10 @@ def schema_for(config_path: str | Path) -> Path:
     return path
 
 
-def _where(error) -> str:
-    return ".".join(str(p) for p in error.absolute_path)
-
-
 def check_schema(config: Mapping, schema: str | Path) -> None:
-    """The config's structure against the JSON schema at ``schema``: ConfigError for the most
-    relevant error, as `key.path: what is wrong` (an unknown key and a missing one by name)."""
-    import jsonschema
-
-    spec = yaml.safe_load(Path(schema).read_text())
-    validator = jsonschema.Draft202012Validator(spec)
-    error = jsonschema.exceptions.best_match(validator.iter_errors(dict(config)))
-    if error is None:
-        return
-    where = _where(error)
-    prefix = f"{where}." if where else ""
-    if error.validator in ("additionalProperties", "unevaluatedProperties"):
-        allowed = sorted((error.schema.get("properties") or {}))
-        extra = sorted(set(error.instance) - set(allowed))
-        raise ConfigError(f"{prefix}{extra[0] if extra else '?'}: unknown key"
-                          + (f" (allowed: {', '.join(allowed)})" if allowed else ""))
-    if error.validator == "required":
-        missing = [k for k in error.validator_value if k not in error.instance]
-        raise ConfigError(f"{prefix}{missing[0]}: missing (required: "
-                          f"{', '.join(error.validator_value)})")
-    raise ConfigError(f"{where or 'config'}: {error.message}")
+    """The config's structure against the JSON schema at ``schema`` (``leadercells.schema``):
+    ConfigError for the most relevant error, as `key.path: what is wrong`."""
+    _check_schema(config, schema)
 
 
 def _check_names(exp: str, block: Mapping, substrates: Mapping, measure_time: float) -> None:

@@ -9,19 +9,15 @@ false). This module reads the config only; it does not import matplotlib.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 from ..experiments import experiment_runs
 from ..params import ConfigError
+from ..schema import check_block
 
 EXPERIMENT = "substrates"
-#: the field-frame variables a video can show (leadercells.figures.videos.QUANTITIES)
-QUANTITY_NAMES = ("vorticity", "divergence", "order", "density_rel", "speed")
-KEYS = ("substrate", "quantity", "seed", "fps", "arrows", "leaders")
 DEFAULT_FPS = 12
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 
 
 @dataclass(frozen=True)
@@ -39,28 +35,15 @@ class Video:
     leaders: bool
 
 
-def _integer(where: str, value, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise ConfigError(f"{where}: expected an integer >= {minimum}, got {value!r}")
-    return value
-
-
-def _flag(where: str, value) -> bool:
-    if not isinstance(value, bool):
-        raise ConfigError(f"{where}: expected true or false, got {value!r}")
-    return value
-
-
 def video_plan(config: Mapping) -> dict[str, Video]:
     """{name: Video} for every entry of the config's ``videos:`` block ({} without one, and {}
     if the config has no ``substrates`` experiment).
 
-    Raises ConfigError naming the key on an unknown key, a missing substrate or quantity, a
-    substrate or seed that the ``substrates`` experiment does not run, or a bad fps/flag.
+    Raises ConfigError naming the key: the block against its part of the schema (keys, the
+    quantity, fps, flags), then a substrate or seed that the ``substrates`` experiment does not run.
     """
     block = config.get("videos") or {}
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"videos: expected a mapping of video name -> settings, got {block!r}")
+    check_block(block, "videos")
     if EXPERIMENT not in (config.get("experiments") or {}):
         # like the figures, planned only with the experiment they need (a config that replaces
         # the experiments still carries the default videos: block)
@@ -69,26 +52,13 @@ def video_plan(config: Mapping) -> dict[str, Video]:
     plan = {}
     for name, spec in block.items():
         where = f"videos.{name}"
-        if not _NAME.match(str(name)):
-            raise ConfigError(f"{where}: the video name must match {_NAME.pattern}")
-        if not isinstance(spec, Mapping):
-            raise ConfigError(f"{where}: expected a mapping of {', '.join(KEYS)}, got {spec!r}")
-        unknown = sorted(set(spec) - set(KEYS))
-        if unknown:
-            raise ConfigError(f"{where}.{unknown[0]}: unknown video key (allowed: {', '.join(KEYS)})")
-        for key in ("substrate", "quantity"):
-            if key not in spec:
-                raise ConfigError(f"{where}.{key}: missing (required: substrate, quantity)")
         substrate, quantity = str(spec["substrate"]), spec["quantity"]
         seeds = sorted(r.seed for r in runs if r.substrate == substrate)
         if not seeds:
             have = sorted({r.substrate for r in runs})
             raise ConfigError(f"{where}.substrate: {substrate!r} is not run by the {EXPERIMENT} "
                               f"experiment (it runs {have})")
-        if quantity not in QUANTITY_NAMES:
-            raise ConfigError(f"{where}.quantity: expected one of {list(QUANTITY_NAMES)}, "
-                              f"got {quantity!r}")
-        seed = _integer(f"{where}.seed", spec.get("seed", seeds[0]), 0)
+        seed = spec.get("seed", seeds[0])
         if seed not in seeds:
             raise ConfigError(f"{where}.seed: the {EXPERIMENT} experiment runs seeds {seeds} of "
                               f"{substrate}, got {seed}")
@@ -96,7 +66,6 @@ def video_plan(config: Mapping) -> dict[str, Video]:
         plan[str(name)] = Video(
             name=str(name), path=f"results/videos/{name}.mp4", run=run.path, substrate=substrate,
             seed=seed, quantity=quantity,
-            fps=_integer(f"{where}.fps", spec.get("fps", DEFAULT_FPS), 1),
-            arrows=_flag(f"{where}.arrows", spec.get("arrows", False)),
-            leaders=_flag(f"{where}.leaders", spec.get("leaders", False)))
+            fps=spec.get("fps", DEFAULT_FPS), arrows=spec.get("arrows", False),
+            leaders=spec.get("leaders", False))
     return plan

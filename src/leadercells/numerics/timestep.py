@@ -30,11 +30,11 @@ from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
-from ..config_checks import check_keys
 from ..fingerprint import fingerprint, section
 from ..frames import record_frames
 from ..measure.columns import COMPARED
-from ..params import ConfigError, parse_number, resolve_params
+from ..params import ConfigError, resolve_params
+from ..schema import check_block
 from ..streams import named_stream
 from .plan import dt_label
 
@@ -42,8 +42,6 @@ if TYPE_CHECKING:
     import pandas as pd
 
 REFERENCE = "reference"
-KEYS = ("substrates", "seeds", "first_seed", "hours", "seeds_per_job", "reference",
-        "candidates", "alpha", "power", "effect_sd")
 
 
 @dataclass(frozen=True)
@@ -82,24 +80,14 @@ def setting_stream(name: str) -> int:
     return named_stream(f"timestep:{name}")
 
 
-def _overrides(block, where: str) -> dict:
-    if block is None:
-        return {}
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"{where}: expected a mapping of model parameter -> value, got {block!r}")
-    return dict(block)
-
-
 def timestep_plan(config: Mapping) -> TimestepPlan | None:
     """The `numerics.timestep` block as a plan (None without one); ConfigError naming the key."""
     block = (config.get("numerics") or {}).get("timestep")
     if block is None:
         return None
     where = "numerics.timestep"
-    check_keys(block, where, KEYS)
-    subs = block.get("substrates")
-    if not isinstance(subs, list) or not subs:
-        raise ConfigError(f"{where}.substrates: expected a non-empty list, got {subs!r}")
+    check_block(block, "numerics", "timestep")   # keys, types, minima: the schema
+    subs = block["substrates"]
     for s in subs:
         if s not in (config.get("substrates") or {}):
             raise ConfigError(f"{where}.substrates: {s!r} is not under substrates:")
@@ -107,21 +95,16 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
 
     n, per = block.get("seeds"), block.get("seeds_per_job", 6)
     first = block.get("first_seed", study_seeds(config, "numerics.timestep").start)
-    for key, v, lo in (("seeds", n, 2), ("first_seed", first, 0), ("seeds_per_job", per, 1)):
-        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-            raise ConfigError(f"{where}.{key}: expected an integer >= {lo}, got {v!r}")
-    hours = parse_number(block.get("hours", 16.0), f"{where}.hours")
+    hours = float(block.get("hours", 16.0))
     measure_time = float(config["analysis"]["measure_time"])
     if hours < measure_time:
         raise ConfigError(f"{where}.hours: {hours} h is shorter than analysis.measure_time")
-    cands = block.get("candidates")
-    if not isinstance(cands, Mapping) or not cands:
-        raise ConfigError(f"{where}.candidates: expected a mapping name -> model overrides")
-    settings = {REFERENCE: _overrides(block.get("reference"), f"{where}.reference")}
+    cands = block["candidates"]
+    settings = {REFERENCE: dict(block.get("reference") or {})}
     for name, over in cands.items():
         if name == REFERENCE:
             raise ConfigError(f"{where}.candidates.{name}: the name is taken by the reference")
-        settings[str(name)] = _overrides(over, f"{where}.candidates.{name}")
+        settings[str(name)] = dict(over)
     for name, over in settings.items():
         where_s = f"{where}.{'reference' if name == REFERENCE else 'candidates.' + name}"
         for s in subs:
@@ -135,11 +118,8 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
                 if abs(k - round(k)) > 1e-6 * max(1.0, k):
                     raise ConfigError(f"{where_s}: dt = {dt_label(p.dt)} h does not divide {what}"
                                       f" = {t:g} h")
-    alpha = parse_number(block.get("alpha", 0.05), f"{where}.alpha")
-    power = parse_number(block.get("power", 0.8), f"{where}.power")
-    effect = parse_number(block.get("effect_sd", 1.0), f"{where}.effect_sd")
-    if not (0 < alpha < 1 and 0 < power < 1 and effect > 0):
-        raise ConfigError(f"{where}: expected 0 < alpha < 1, 0 < power < 1, effect_sd > 0")
+    alpha, power = float(block.get("alpha", 0.05)), float(block.get("power", 0.8))
+    effect = float(block.get("effect_sd", 1.0))
     return TimestepPlan(list(subs), list(range(first, first + n)), hours, per, settings,
                         alpha, power, effect)
 

@@ -49,6 +49,7 @@ from ..experiments import format_level, run_stream, substrates_of
 from ..fingerprint import fingerprint as make_fingerprint
 from ..fingerprint import section
 from ..params import ConfigError
+from ..schema import check_block
 from ..seeds import study_seeds
 from ..streams import sampler_seed
 from . import margins as mg
@@ -56,22 +57,14 @@ from .evaluate import OBSERVABLES, Progress, Task, make_pool, run_tasks
 from ..config_checks import check_keys, describe
 from .space import Dimension, check_run, dimensions, substrate_values, table2_values
 
-__all__ = ["CALIBRATION_KEYS", "best_overlay", "best_trial", "calibration_dimensions",
+__all__ = ["best_overlay", "best_trial", "calibration_dimensions",
            "evaluate_trial", "open_study", "run_worker", "trial_result", "trial_tasks",
            "trial_values", "trials_table", "validate_calibration"]
 
-CALIBRATION_KEYS = ("seeds", "first_seed", "hours", "trials", "workers", "threads", "sampler",
-                    "objective", "startup_trials", "population", "sampler_seed", "storage",
-                    "study_name", "set", "scenes", "parameters", "loss", "constraints",
-                    "cma_sigma", "stages", "race")
 LOSS_KEYS = ("margins", "cap", "tolerance", "distance_weight", "alpha", "floor")
-STAGE_KEYS = ("name", "parameters", "trials")
-SAMPLERS = ("tpe", "nsga2", "cmaes")
-OBJECTIVES = ("weighted", "front", "held")
 MARGIN_KEYS = {"highest": ("top",), "order": ("order",), "similar": ("pair",), "flat": ("x",),
                "slope": ("x",)}
 MARGIN_OPTIONAL = ("weight", "cap", "tolerance")
-CONSTRAINT_KEYS = ("min_fingers", "max_off_sheet_pct", "max_psi6", "max_facet", "area_range")
 #: Keys that do not change what a trial computes: changing them keeps the stored study.
 _RUN_KEYS = ("trials", "workers", "threads", "storage", "race")
 #: CMA-ES's initial step in ln-factor units: one value x1.3 or /1.3
@@ -104,81 +97,37 @@ def _number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def _int(block, key, least, default=None):
-    v = block.get(key, default)
-    if not isinstance(v, int) or isinstance(v, bool) or v < least:
-        raise ConfigError(f"calibration.{key}: expected an integer >= {least}, got {describe(v)}")
-    return v
-
-
 def validate_calibration(config: Mapping) -> None:
     """Check the `calibration:` block; ConfigError naming the key. Every scene condition is
     resolved with every parameter at both ends of its range, before any job."""
     block = config.get("calibration")
     if block is None:
         return
-    check_keys(block, "calibration", CALIBRATION_KEYS,
-               ("seeds", "hours", "trials", "scenes", "parameters", "loss", "constraints"))
-    _int(block, "seeds", 2)                  # a pooled sd needs two runs per condition
-    _int(block, "trials", 1)
-    _int(block, "workers", 1, 1)
-    _int(block, "threads", 1, 1)
-    _int(block, "startup_trials", 0, 10)
-    _int(block, "population", 2, 20)
-    _int(block, "sampler_seed", 0, 0)
-    for key, allowed, default in (("sampler", SAMPLERS, "tpe"),
-                                  ("objective", OBJECTIVES, "weighted")):
-        if block.get(key, default) not in allowed:
-            raise ConfigError(f"calibration.{key}: expected one of {', '.join(allowed)}, got "
-                              f"{describe(block.get(key))}")
-    for key in ("storage", "study_name"):
-        if key in block and (not isinstance(block[key], str) or not block[key]):
-            raise ConfigError(f"calibration.{key}: expected a non-empty string, got {describe(block[key])}")
+    check_block(block, "calibration")      # keys, types, minima, enums: the schema
     hours = block["hours"]
-    if not _number(hours) or hours < float(config["analysis"]["measure_time"]):
+    if hours < float(config["analysis"]["measure_time"]):
         raise ConfigError(f"calibration.hours: expected a number >= analysis.measure_time, got "
                           f"{describe(hours)}")
     fixed = block.get("set") or {}
-    if not isinstance(fixed, Mapping):
-        raise ConfigError(f"calibration.set: expected a mapping of parameter -> value, got {describe(fixed)}")
     scenes = block["scenes"]
-    if not isinstance(scenes, Mapping) or not scenes:
-        raise ConfigError(f"calibration.scenes: expected a non-empty mapping of scene -> "
-                          f"{{substrate, set, grid}}, got {describe(scenes)}")
     known = config.get("substrates") or {}
     for name, sc in scenes.items():
-        if not isinstance(sc, Mapping) or "substrate" not in sc:
-            raise ConfigError(f"calibration.scenes.{name}: expected a mapping with substrate:, got "
-                              f"{describe(sc)}")
-        check_keys(sc, f"calibration.scenes.{name}", ("substrate", "set", "grid"))
         for s in substrates_of(sc):
             if s not in known:
                 raise ConfigError(f"calibration.scenes.{name}.substrate: {s!r} is not under "
                                   f"substrates: ({', '.join(known)})")
-        for key, levels in (sc.get("grid") or {}).items():
-            if not isinstance(levels, list) or len(levels) < 2 or not all(_number(v) for v in levels):
-                raise ConfigError(f"calibration.scenes.{name}.grid.{key}: expected a list of at "
-                                  f"least two numbers, got {describe(levels)}")
     _validate_loss(block, scenes)
     if block.get("sampler") == "cmaes" and block.get("objective", "weighted") == "front":
         raise ConfigError("calibration.objective: the cmaes sampler takes one objective "
                           "(weighted or held), got front")
-    sigma = block.get("cma_sigma", CMA_SIGMA)
-    if not _number(sigma) or not sigma > 0:
-        raise ConfigError(f"calibration.cma_sigma: expected a number > 0, got {describe(sigma)}")
     _validate_stages(block)
     from .racing import validate_race
 
     validate_race(config)
-    cons = block["constraints"]
-    check_keys(cons, "calibration.constraints", CONSTRAINT_KEYS, CONSTRAINT_KEYS)
-    for key in cons:
-        v = cons[key]
-        ok = (isinstance(v, list) and len(v) == 2 and all(_number(u) for u in v) and v[0] < v[1]) \
-            if key == "area_range" else _number(v)
-        if not ok:
-            raise ConfigError(f"calibration.constraints.{key}: expected "
-                              f"{'[low, high]' if key == 'area_range' else 'a number'}, got {describe(v)}")
+    low, high = block["constraints"]["area_range"]
+    if not low < high:
+        raise ConfigError(f"calibration.constraints.area_range: expected [low, high] with low < "
+                          f"high, got {describe([low, high])}")
     dims = calibration_dimensions(config)
     for name, sc in scenes.items():
         for sub in substrates_of(sc):
@@ -195,16 +144,10 @@ def _validate_stages(block: Mapping) -> None:
     stages = block.get("stages")
     if stages is None:
         return
-    if not isinstance(stages, list) or not stages:
-        raise ConfigError(f"calibration.stages: expected a non-empty list of {{name, parameters, "
-                          f"trials}}, got {describe(stages)}")
     names, total = set(), 0
-    for i, st in enumerate(stages):
+    for i, st in enumerate(stages):             # the stages' structure: the schema
         w = f"calibration.stages[{i}]"
-        if not isinstance(st, Mapping):
-            raise ConfigError(f"{w}: expected a mapping {{name, parameters, trials}}, got {describe(st)}")
-        check_keys(st, w, STAGE_KEYS, STAGE_KEYS)
-        if not isinstance(st["name"], str) or not st["name"] or st["name"] in names:
+        if st["name"] in names:
             raise ConfigError(f"{w}.name: expected a new non-empty name, got {describe(st['name'])}")
         names.add(st["name"])
         ps = st["parameters"]
@@ -212,10 +155,7 @@ def _validate_stages(block: Mapping) -> None:
         if ps != "all" and (not isinstance(ps, list) or not ps or any(p not in known for p in ps)):
             raise ConfigError(f"{w}.parameters: expected 'all' or a list of calibration.parameters "
                               f"({', '.join(known)}), got {describe(ps)}")
-        t = st["trials"]
-        if not isinstance(t, int) or isinstance(t, bool) or t < 1:
-            raise ConfigError(f"{w}.trials: expected an integer >= 1, got {describe(t)}")
-        total += t
+        total += st["trials"]
     if total != block["trials"]:
         raise ConfigError(f"calibration.trials: expected the sum of the stages' trials ({total}), "
                           f"got {block['trials']}")

@@ -27,14 +27,13 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ..config_checks import check_keys, describe
 from ..params import ConfigError
+from ..schema import check_block
 from ..seeds import search_range, study_seeds
 
 __all__ = ["candidates", "journal_path", "lost_claims", "race", "race_plan", "race_seeds",
            "race_winner", "validate_race"]
 
-RACE_KEYS = ("keep", "seeds")
 #: the columns a level's candidates are ranked by, smallest first
 RANK = ["loss", "distance", "trial"]
 
@@ -48,24 +47,14 @@ def validate_race(config: Mapping) -> None:
     block = _block(config)
     if block is None:
         return
-    check_keys(block, "calibration.race", RACE_KEYS, RACE_KEYS)
-    lists = {}
-    for key in RACE_KEYS:
-        v = block[key]
-        if not isinstance(v, list) or not v or not all(
-                isinstance(u, int) and not isinstance(u, bool) and u >= 1 for u in v):
-            raise ConfigError(f"calibration.race.{key}: expected a non-empty list of integers "
-                              f">= 1, got {describe(v)}")
-        lists[key] = v
-    keep, seeds = lists["keep"], lists["seeds"]
+    check_block(block, "calibration", "race")    # keys, lists of integers: the schema
+    keep, seeds = block["keep"], block["seeds"]
     if len(keep) != len(seeds):
         raise ConfigError(f"calibration.race: keep and seeds need one entry per level, got "
                           f"{len(keep)} and {len(seeds)}")
     if any(b > a for a, b in zip(keep, keep[1:])) or any(b < a for a, b in zip(seeds, seeds[1:])):
         raise ConfigError(f"calibration.race: keep must not grow and seeds must not shrink from "
                           f"level to level, got keep {keep}, seeds {seeds}")
-    if seeds[0] < 2:
-        raise ConfigError("calibration.race.seeds: a level needs at least 2 seeds (a pooled sd)")
     last = race_seeds(config, seeds[-1])[-1]
     lo, hi = search_range(config)
     if last > hi:

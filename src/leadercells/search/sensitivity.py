@@ -23,18 +23,16 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ..config_checks import check_keys, describe
+from ..config_checks import describe
 from ..params import ConfigError
+from ..schema import check_block
 from ..seeds import study_seeds
 from .evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
 from .space import Dimension, check_run, dimensions, substrate_values, table2_values
 
-__all__ = ["SENSITIVITY_KEYS", "design_table", "indices", "morris_indices", "run_chunk",
+__all__ = ["design_table", "indices", "morris_indices", "run_chunk",
            "screen_dimensions", "tasks", "validate_sensitivity"]
 
-SENSITIVITY_KEYS = ("substrates", "seeds", "first_seed", "hours", "trajectories", "levels",
-                    "chunks", "design_seed", "bootstrap", "confidence", "set", "observables",
-                    "ranges")
 INDEX_COLUMNS = ["parameter", "observable", "substrate", "mu", "mu_star", "sigma", "mu_star_low",
                  "mu_star_high", "n_trajectories", "n_runs"]
 
@@ -50,37 +48,17 @@ def validate_sensitivity(config: Mapping) -> None:
     block = config.get("sensitivity")
     if block is None:
         return
-    check_keys(block, "sensitivity", SENSITIVITY_KEYS,
-               ("substrates", "seeds", "hours", "trajectories", "ranges"))
+    check_block(block, "sensitivity")      # keys, types, minima, the observables: the schema
     subs = block["substrates"]
     known = config.get("substrates") or {}
-    if not isinstance(subs, list) or not subs or any(s not in known for s in subs):
+    if any(s not in known for s in subs):
         raise ConfigError(f"sensitivity.substrates: expected a list of substrates of substrates: "
                           f"({', '.join(known)}), got {describe(subs)}")
-    for key, least in (("seeds", 1), ("trajectories", 2), ("levels", 2), ("chunks", 1),
-                       ("bootstrap", 1), ("design_seed", 0)):
-        v = block.get(key, least)
-        if not isinstance(v, int) or isinstance(v, bool) or v < least:
-            raise ConfigError(f"sensitivity.{key}: expected an integer >= {least}, got {describe(v)}")
-    if block.get("levels", 4) % 2:
-        raise ConfigError(f"sensitivity.levels: expected an even number (Morris grid), got "
-                          f"{block['levels']}")
-    conf = block.get("confidence", 0.95)
-    if not isinstance(conf, (int, float)) or isinstance(conf, bool) or not 0 < conf < 1:
-        raise ConfigError(f"sensitivity.confidence: expected a number in (0, 1), got {describe(conf)}")
     hours = block["hours"]
-    if not isinstance(hours, (int, float)) or isinstance(hours, bool) or \
-            hours < float(config["analysis"]["measure_time"]):
+    if hours < float(config["analysis"]["measure_time"]):
         raise ConfigError(f"sensitivity.hours: expected a number >= analysis.measure_time, got "
                           f"{describe(hours)}")
-    obs = block.get("observables", list(OBSERVABLES))
-    if not isinstance(obs, list) or not obs or any(o not in OBSERVABLES for o in obs):
-        raise ConfigError(f"sensitivity.observables: expected a list of summary columns "
-                          f"({', '.join(OBSERVABLES)}), got {describe(obs)}")
     fixed = block.get("set") or {}
-    if not isinstance(fixed, Mapping):
-        raise ConfigError(f"sensitivity.set: expected a mapping of parameter -> value, got "
-                          f"{describe(fixed)}")
     dims = screen_dimensions(config)
     for sub in subs:
         try:

@@ -16,7 +16,6 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
-from ..config_checks import describe
 from ..params import FIELDS, MODEL_KEYS, ConfigError, resolve_params
 
 __all__ = ["Dimension", "check_run", "dimensions", "substrate_values", "table2_values"]
@@ -42,33 +41,24 @@ class Dimension:
     high: float
 
 
-def _pair(value: Any, where: str, positive: bool) -> tuple[float, float]:
-    ok = (isinstance(value, list) and len(value) == 2
-          and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
-    if not ok:
-        raise ConfigError(f"{where}: expected [low, high] (two numbers), got {describe(value)}")
+def _pair(value: Any, where: str) -> tuple[float, float]:
+    """[low, high] of a range the schema has checked (two numbers, factors > 0): low < high."""
     lo, hi = float(value[0]), float(value[1])
     if not lo < hi:
         raise ConfigError(f"{where}: expected low < high, got {value}")
-    if positive and lo <= 0:
-        raise ConfigError(f"{where}: expected factors > 0, got {value}")
     return lo, hi
 
 
 def dimensions(ranges: Mapping, substrates: Sequence[str], where: str,
                per_substrate_allowed: bool = False, kinds: Sequence[str] = ("factor", "range")
                ) -> list[Dimension]:
-    """The dimensions of a `ranges:` block; ConfigError naming `where.<parameter>.<key>`."""
-    if not isinstance(ranges, Mapping) or not ranges:
-        raise ConfigError(f"{where}: expected a non-empty mapping of parameter -> range, got "
-                          f"{describe(ranges)}")
+    """The dimensions of a `ranges:` block (its structure checked by the schema first);
+    ConfigError naming `where.<parameter>.<key>`."""
     out = []
     for param, spec in ranges.items():
         w = f"{where}.{param}"
         if param not in MODEL_KEYS or FIELDS[param].type not in ("float", float):
             raise ConfigError(f"{w}: not a numeric model parameter (see leadercells.params.MODEL_KEYS)")
-        if not isinstance(spec, Mapping):
-            raise ConfigError(f"{w}: expected a mapping with factor: or range:, got {describe(spec)}")
         for key in spec:
             if key not in RANGE_KEYS or (key == "per_substrate" and not per_substrate_allowed):
                 allowed = [k for k in RANGE_KEYS if per_substrate_allowed or k != "per_substrate"]
@@ -79,13 +69,10 @@ def dimensions(ranges: Mapping, substrates: Sequence[str], where: str,
         kind = given[0]
         if kind not in kinds:
             raise ConfigError(f"{w}.{kind}: not allowed here (allowed: {', '.join(kinds)})")
-        lo, hi = _pair(spec[kind], f"{w}.{kind}", positive=kind == "factor")
+        lo, hi = _pair(spec[kind], f"{w}.{kind}")
         if kind == "factor":
             lo, hi = math.log(lo), math.log(hi)
-        per = spec.get("per_substrate", False)
-        if not isinstance(per, bool):
-            raise ConfigError(f"{w}.per_substrate: expected true or false, got {describe(per)}")
-        if per:
+        if spec.get("per_substrate", False):
             out += [Dimension(f"{param}@{s}", param, s, kind, lo, hi) for s in substrates]
         else:
             out.append(Dimension(param, param, None, kind, lo, hi))
