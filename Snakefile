@@ -19,6 +19,16 @@ from leadercells.studies.sensitivity import validate_sensitivity
 from leadercells.planning.seeds import validate_seed_ranges
 from leadercells.planning.validation import validate_experiments
 from leadercells.studies.variants import validate_variants
+from leadercells.planning.experiments import expand_experiments
+from leadercells.studies.numerics import validate_numerics
+from leadercells.config.parameter_sets import validate_parameter_sets
+from leadercells.studies.robustness.study import validate_robustness
+from leadercells.planning.schema import check_schema
+from leadercells.studies.calibration.study import validate_calibration
+from leadercells.studies.sensitivity import validate_sensitivity
+from leadercells.planning.seeds import validate_seed_ranges
+from leadercells.planning.validation import validate_experiments
+from leadercells.studies.variants import validate_variants
 
 min_version("9.0")
 
@@ -27,10 +37,12 @@ configfile: "config/config.yaml"
 
 
 # Structure and types first, by the schema alone (stops on an unknown experiment key before any
-# job), then what only the package knows (leadercells.planning.validation): parameter names
-# (leadercells.config.params.MODEL_KEYS), per-substrate types, substrates, hours, file-name levels.
-validate(config, "workflow/schemas/config.schema.yaml")
+# job; leadercells.planning.schema words the error: key, expected, given), then what only the package
+# knows (leadercells.planning.validation): parameter names (leadercells.config.params.MODEL_KEYS), per-substrate
+# types, substrates, hours, file-name levels, the held-out seed ranges.
 try:
+    check_schema(config, "workflow/schemas/config.schema.yaml")
+    validate(config, "workflow/schemas/config.schema.yaml")
     validate_seed_ranges(config)  # verdict seeds held out from every search (leadercells.planning.seeds)
     validate_parameter_sets(config)
     validate_experiments(config)

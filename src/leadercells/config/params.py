@@ -302,13 +302,3 @@ def parse_set(items: list[str] | None) -> dict:
         out[key] = coerce(key, value)
     return out
 
-
-def format_level(value: Any) -> str:
-    """A level as it appears in a file name: 2100.0 -> '2100', 0.5 -> '0.5', True -> 'true'."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        if value.is_integer() and abs(value) < 1e15:
-            return str(int(value))
-        return repr(value)
-    return str(value)

@@ -16,12 +16,15 @@ from __future__ import annotations
 
 import itertools
 import re
-import zlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
-from ..config.params import ConfigError, format_level
+from ..config.params import ConfigError
 from .seeds import block_seeds
+from .fingerprint import fingerprint, section
+from ..core.frames import record_frames as _frames
+from ..config.levels import format_level
+from ..model.streams import point_stream
 
 __all__ = [
     "EXPERIMENT_KEYS",
@@ -147,8 +150,7 @@ def run_stream(point: Mapping, common: bool = False) -> int:
     """
     if common or not point:
         return 0
-    text = ",".join(f"{k}={format_level(point[k])}" for k in sorted(point))
-    return zlib.crc32(text.encode())
+    return point_stream([(k, format_level(v)) for k, v in point.items()])
 
 
 def stats_block(config: Mapping, experiment: str) -> str | None:
@@ -238,11 +240,7 @@ def snapshot_times(config: Mapping, hours: float) -> list[float]:
     [0, measure_time - piv_interval, measure_time], and `hours` if the run goes on longer.
     """
     analysis = config["analysis"]
-    t = float(analysis["measure_time"])
-    times = [0.0, t - float(analysis["piv_interval"]), t]
-    if hours > t:
-        times.append(float(hours))
-    return times
+    return _frames(hours, analysis["measure_time"], analysis["piv_interval"])
 
 
 def record_frames(run: Run, config: Mapping) -> str | list[float]:
@@ -256,15 +254,10 @@ def run_fingerprint(run: Run, config: Mapping) -> dict:
     The model block, the substrate block, the overrides, seed, stream, hours and the recorded
     frames: a config change reruns exactly the runs it touches.
     """
-    return {
-        "model": dict(config.get("model") or {}),
-        "substrate": {run.substrate: dict(config["substrates"][run.substrate])},
-        "overrides": dict(run.overrides),
-        "seed": run.seed,
-        "stream": run.stream,
-        "hours": run.hours,
-        "record": record_frames(run, config),
-    }
+    return fingerprint(model=section(config, "model"),
+                       substrate={run.substrate: section(config, "substrates", run.substrate)},
+                       overrides=dict(run.overrides), seed=run.seed, stream=run.stream,
+                       hours=run.hours, record=record_frames(run, config))
 
 
 def factors(config: Mapping, experiment: str) -> list[str]:

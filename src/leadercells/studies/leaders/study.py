@@ -35,6 +35,7 @@ from ...measure.events import event_config
 from .precursors import FEATURES, GROUPS, label_column
 from .prediction import paired_difference, run_weights, score_summary
 from ...config.params import ConfigError
+from ...model import streams
 
 LEADER_KEYS = ("horizons_min", "history", "radius", "folds", "bootstrap", "confidence", "seed",
                "processes", "reliability_bins", "boosting")
@@ -236,7 +237,7 @@ def study_cell(table: pd.DataFrame, substrate: str, horizon: float, s: dict) -> 
     scores, run_idx, fold = out_of_fold(t, label, MODELS, s["folds"], s["boosting"], s["seed"])
     R = int(run_idx.max() + 1)
     y = t[label].to_numpy(float)
-    rng = np.random.default_rng(np.random.SeedSequence(s["seed"], spawn_key=(7, int(horizon))))
+    rng = streams.tagged_rng(s["seed"], streams.LEADERS, int(horizon))
     weights = run_weights(R, s["bootstrap"], rng)
     base = {"substrate": substrate, "horizon_min": horizon, "n_samples": len(t),
             "n_positive": int(y.sum()), "n_onsets": n_onsets(t, label), "n_runs": R, "n_folds": int(fold.max() + 1)}

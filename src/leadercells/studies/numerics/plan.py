@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import math
 import re
-import zlib
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 from ...core.integrators import SCHEME_NAMES
 from ...config.params import ConfigError, parse_number, resolve_params
+from ...measure.columns import IN_EVERY_RUN
+from ...planning.fingerprint import fingerprint, section
+from ...core.frames import record_frames
+from ...model.streams import NUMERICS_NOISE, named_stream
 
 SCHEMES = SCHEME_NAMES
 #: The step shortcuts the study varies (model knobs); the table has one column each.
@@ -25,11 +28,11 @@ SHORTCUT_KEYS = ("border_interval", "border_method", "density_interval", "densit
                  "density_grid", "neighbour_skin", "bending")
 #: Knobs that hold a physical interval in steps: converted on the dt ladders.
 INTERVAL_KEYS = ("border_interval", "density_interval")
-#: spawn key of the numerics noise stream (disjoint from the simulator's (substrate, stream, i)).
-NOISE_STREAM = 1000
+#: the numerics noise stream (disjoint from the simulator's): ``leadercells.model.streams``
+NOISE_STREAM = NUMERICS_NOISE
 PATHWISE_T0 = 1e12  # h: division off in the pathwise window (fixed cell count)
-MEASUREMENTS = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
-                "n_cells", "detached_pct")
+#: what the statistical part compares by default (``measure.columns.IN_EVERY_RUN``)
+MEASUREMENTS = IN_EVERY_RUN
 
 
 
@@ -313,37 +316,34 @@ def job_fingerprint(config: Mapping, plan: Plan, job: str) -> dict:
     (model, the substrate block, and analysis for the measurements): an edit of the numerics
     block reruns only the jobs it changes.
     """
-    subs = config.get("substrates") or {}
     kind, _, rest = job.partition(":")
     if kind == "pathwise":
         sub, seed = rest.rsplit(":", 1)
-        return {"model": config.get("model"), "substrate": subs.get(sub), "seed": int(seed),
-                "window": plan.window, "noise_dt": plan.dt_fine, "jump_um": plan.jump_um,
-                "settings": [_setting_spec(s) for s in plan.pathwise],
-                "full_scene": plan.full_scene.name, "ladder_reference": plan.ladder_reference.name}
+        return fingerprint(model=section(config, "model"),
+                           substrate=section(config, "substrates", sub), seed=int(seed),
+                           window=plan.window, noise_dt=plan.dt_fine, jump_um=plan.jump_um,
+                           settings=[_setting_spec(s) for s in plan.pathwise],
+                           full_scene=plan.full_scene.name,
+                           ladder_reference=plan.ladder_reference.name)
     j = plan.stat_job(rest)
-    return {"model": config.get("model"), "substrate": subs.get(plan.stat_substrate),
-            "setting": _setting_spec(j.setting), "seeds": list(j.seeds),
-            "stream": stat_stream(j.setting, plan), "hours": plan.stat_hours,
-            "frames": stat_frames(plan, j.setting.dt), "analysis": config.get("analysis"),
-            "measurements": plan.measurements}
+    return fingerprint(model=section(config, "model"),
+                       substrate=section(config, "substrates", plan.stat_substrate),
+                       setting=_setting_spec(j.setting), seeds=list(j.seeds),
+                       stream=stat_stream(j.setting, plan), hours=plan.stat_hours,
+                       frames=stat_frames(plan, j.setting.dt), analysis=section(config, "analysis"),
+                       measurements=plan.measurements)
 
 
 def stat_stream(s: Setting, plan: Plan) -> int:
     """The random stream of a statistical setting's runs: 0 for the reference, else a number
     from the setting's name, so every setting's ensemble is independent of the others (settings
     at the same dt would otherwise share their noise and division draws)."""
-    return 0 if s == plan.stat_reference else 1 + zlib.crc32(s.name.encode()) % (2 ** 30)
+    return 0 if s == plan.stat_reference else named_stream(s.name)
 
 
 def stat_frames(plan: Plan, dt: float) -> list[float]:
     """Frames of a statistical run: 0, t - piv_interval and t on the dt grid (nearest), hours."""
-    t = plan.measure_time
-    piv = round((t - plan.piv_interval) / dt) * dt
-    frames = [0.0, piv, t]
-    if plan.stat_hours > t + 1e-9:
-        frames.append(plan.stat_hours)
-    return frames
+    return record_frames(plan.stat_hours, plan.measure_time, plan.piv_interval, dt)
 
 
 def validate_study(config: Mapping) -> Plan:

@@ -6,7 +6,7 @@ timestep`); its verdict sets the `dt` of the experiments that may use it (docs/n
 Design. For each substrate, an ensemble of `seeds` independent 16 h runs at the reference
 setting (the model defaults: exponential integrator, dt = 1 min) and at each candidate (a dt
 with the refresh intervals it needs, as model overrides). Every observable of an experiment's
-summary.csv (`OBSERVABLES`: leader %, area, velocities, cell and detached counts, the
+summary.csv (`measure.columns.COMPARED`: leader %, area, velocities, cell and detached counts, the
 morphology) is compared with the reference by the project's two-sample test
 (`leadercells.stats.anova_bonferroni`, Student t for two groups), at a family-wise `alpha`
 Bonferroni-corrected over every (observable, substrate) test of the candidate. A candidate
@@ -25,26 +25,23 @@ Units: h, um.
 
 from __future__ import annotations
 
-import zlib
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
-from ...config.checks import check_keys
-from ...config.params import ConfigError, parse_number, resolve_params
+from ...config.params import ConfigError, resolve_params
+from ...planning.fingerprint import fingerprint, section
+from ...core.frames import record_frames
+from ...measure.columns import COMPARED
+from ...planning.schema import check_block
+from ...model.streams import named_stream
 from .plan import dt_label
 
 if TYPE_CHECKING:
     import pandas as pd
 
-#: What is compared: the measurements of summary.csv with a value in every run.
-OBSERVABLES = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
-               "n_cells", "detached_pct", "n_fingers", "facet", "psi6", "off_sheet_pct",
-               "border_spacing")
 REFERENCE = "reference"
-KEYS = ("substrates", "seeds", "first_seed", "hours", "seeds_per_job", "reference",
-        "candidates", "alpha", "power", "effect_sd")
 
 
 @dataclass(frozen=True)
@@ -69,17 +66,18 @@ class TimestepPlan:
         return self.seeds[chunk * self.seeds_per_job:(chunk + 1) * self.seeds_per_job]
 
 
+def timestep_fingerprint(config: Mapping, substrate: str) -> dict:
+    """What decides a time-step check job on ``substrate`` (the workflow's rerun trigger): the
+    model, the substrate block, the analysis block and the check's block."""
+    return fingerprint(model=section(config, "model"),
+                       substrate=section(config, "substrates", substrate),
+                       analysis=section(config, "analysis"),
+                       check=section(config, "numerics", "timestep"))
+
+
 def setting_stream(name: str) -> int:
     """The random stream of a setting's runs: each setting its own, the reference too."""
-    return 1 + zlib.crc32(f"timestep:{name}".encode()) % (2 ** 30)
-
-
-def _overrides(block, where: str) -> dict:
-    if block is None:
-        return {}
-    if not isinstance(block, Mapping):
-        raise ConfigError(f"{where}: expected a mapping of model parameter -> value, got {block!r}")
-    return dict(block)
+    return named_stream(f"timestep:{name}")
 
 
 def timestep_plan(config: Mapping) -> TimestepPlan | None:
@@ -88,10 +86,8 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
     if block is None:
         return None
     where = "numerics.timestep"
-    check_keys(block, where, KEYS)
-    subs = block.get("substrates")
-    if not isinstance(subs, list) or not subs:
-        raise ConfigError(f"{where}.substrates: expected a non-empty list, got {subs!r}")
+    check_block(block, "numerics", "timestep")   # keys, types, minima: the schema
+    subs = block["substrates"]
     for s in subs:
         if s not in (config.get("substrates") or {}):
             raise ConfigError(f"{where}.substrates: {s!r} is not under substrates:")
@@ -99,21 +95,16 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
 
     n, per = block.get("seeds"), block.get("seeds_per_job", 6)
     first = block.get("first_seed", study_seeds(config, "numerics.timestep").start)
-    for key, v, lo in (("seeds", n, 2), ("first_seed", first, 0), ("seeds_per_job", per, 1)):
-        if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-            raise ConfigError(f"{where}.{key}: expected an integer >= {lo}, got {v!r}")
-    hours = parse_number(block.get("hours", 16.0), f"{where}.hours")
+    hours = float(block.get("hours", 16.0))
     measure_time = float(config["analysis"]["measure_time"])
     if hours < measure_time:
         raise ConfigError(f"{where}.hours: {hours} h is shorter than analysis.measure_time")
-    cands = block.get("candidates")
-    if not isinstance(cands, Mapping) or not cands:
-        raise ConfigError(f"{where}.candidates: expected a mapping name -> model overrides")
-    settings = {REFERENCE: _overrides(block.get("reference"), f"{where}.reference")}
+    cands = block["candidates"]
+    settings = {REFERENCE: dict(block.get("reference") or {})}
     for name, over in cands.items():
         if name == REFERENCE:
             raise ConfigError(f"{where}.candidates.{name}: the name is taken by the reference")
-        settings[str(name)] = _overrides(over, f"{where}.candidates.{name}")
+        settings[str(name)] = dict(over)
     for name, over in settings.items():
         where_s = f"{where}.{'reference' if name == REFERENCE else 'candidates.' + name}"
         for s in subs:
@@ -127,11 +118,8 @@ def timestep_plan(config: Mapping) -> TimestepPlan | None:
                 if abs(k - round(k)) > 1e-6 * max(1.0, k):
                     raise ConfigError(f"{where_s}: dt = {dt_label(p.dt)} h does not divide {what}"
                                       f" = {t:g} h")
-    alpha = parse_number(block.get("alpha", 0.05), f"{where}.alpha")
-    power = parse_number(block.get("power", 0.8), f"{where}.power")
-    effect = parse_number(block.get("effect_sd", 1.0), f"{where}.effect_sd")
-    if not (0 < alpha < 1 and 0 < power < 1 and effect > 0):
-        raise ConfigError(f"{where}: expected 0 < alpha < 1, 0 < power < 1, effect_sd > 0")
+    alpha, power = float(block.get("alpha", 0.05)), float(block.get("power", 0.8))
+    effect = float(block.get("effect_sd", 1.0))
     return TimestepPlan(list(subs), list(range(first, first + n)), hours, per, settings,
                         alpha, power, effect)
 
@@ -149,8 +137,7 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
     t = float(analysis["measure_time"])
     over = plan.settings[setting]
     p = resolve_params(config, substrate, over)
-    piv = float(analysis["piv_interval"])
-    frames = sorted({0.0, round((t - piv) / p.dt) * p.dt, t, plan.hours})
+    frames = record_frames(plan.hours, t, analysis["piv_interval"], p.dt)
     rows = []
     for seed in plan.chunk_seeds(chunk):
         ds = simulate(substrate, seed, plan.hours, params=p, record=frames,
@@ -170,21 +157,21 @@ def timestep_verdicts(runs: pd.DataFrame, plan: TimestepPlan) -> pd.DataFrame:
     over the reference's))."""
     import pandas as pd
 
-    from ...stats import anova_bonferroni
+    from ...stats import anova_bonferroni, pooled_sd
 
     cands = [s for s in plan.settings if s != REFERENCE]
-    m = len(OBSERVABLES) * len(plan.substrates)
+    m = len(COMPARED) * len(plan.substrates)
     level = plan.alpha / m
     rows = []
     for cand in cands:
         for sub in plan.substrates:
             part = runs[(runs["substrate"] == sub) & runs["setting"].isin([REFERENCE, cand])]
             ref, new = part[part["setting"] == REFERENCE], part[part["setting"] == cand]
-            for obs in OBSERVABLES:
+            for obs in COMPARED:
                 a = pd.to_numeric(ref[obs], errors="coerce").to_numpy(float)
                 b = pd.to_numeric(new[obs], errors="coerce").to_numpy(float)
                 a, b = a[np.isfinite(a)], b[np.isfinite(b)]
-                sd = _pooled_sd(a, b)
+                sd = pooled_sd(a, b)
                 row = {"setting": cand, "substrate": sub, "observable": obs, "n_ref": len(a),
                        "n": len(b), "mean_ref": a.mean() if len(a) else np.nan,
                        "mean": b.mean() if len(b) else np.nan, "sd_pooled": sd,
@@ -227,13 +214,6 @@ def cheapest_passing(verdicts: pd.DataFrame) -> str | None:
     if ok.empty:
         return None
     return str(ok.sort_values("cost_ratio").iloc[0]["setting"])
-
-
-def _pooled_sd(a: np.ndarray, b: np.ndarray) -> float:
-    if len(a) < 2 or len(b) < 2:
-        return np.nan
-    return float(np.sqrt(((len(a) - 1) * a.var(ddof=1) + (len(b) - 1) * b.var(ddof=1))
-                         / (len(a) + len(b) - 2)))
 
 
 def _detectable(na: int, nb: int, sd: float, alpha: float, power: float) -> float:
