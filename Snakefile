@@ -14,7 +14,6 @@ from leadercells.experiments import expand_experiments
 from leadercells.numerics import validate_numerics
 from leadercells.parameter_sets import validate_parameter_sets
 from leadercells.robustness import validate_robustness
-from leadercells.schema import check_schema
 from leadercells.search.calibration import validate_calibration
 from leadercells.search.sensitivity import validate_sensitivity
 from leadercells.seeds import validate_seed_ranges
@@ -28,12 +27,10 @@ configfile: "config/config.yaml"
 
 
 # Structure and types first, by the schema alone (stops on an unknown experiment key before any
-# job; leadercells.schema words the error: key, expected, given), then what only the package
-# knows (leadercells.validation): parameter names (leadercells.params.MODEL_KEYS), per-substrate
-# types, substrates, hours, file-name levels, the held-out seed ranges.
+# job), then what only the package knows (leadercells.validation): parameter names
+# (leadercells.params.MODEL_KEYS), per-substrate types, substrates, hours, file-name levels.
+validate(config, "workflow/schemas/config.schema.yaml")
 try:
-    check_schema(config, "workflow/schemas/config.schema.yaml")
-    validate(config, "workflow/schemas/config.schema.yaml")
     validate_seed_ranges(config)  # verdict seeds held out from every search (leadercells.seeds)
     validate_parameter_sets(config)
     validate_experiments(config)
