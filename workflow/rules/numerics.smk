@@ -5,8 +5,6 @@
 import re
 
 from leadercells.studies.numerics import job_fingerprint, study_plan
-from leadercells.studies.numerics.timestep import timestep_plan
-from leadercells.studies.numerics import job_fingerprint, study_plan
 from leadercells.studies.numerics.timestep import timestep_fingerprint, timestep_plan
 
 NUMERICS = "numerics" in config
