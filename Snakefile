@@ -14,7 +14,7 @@ from leadercells.planning.experiments import expand_experiments
 from leadercells.studies.numerics import validate_numerics
 from leadercells.config.parameter_sets import validate_parameter_sets
 from leadercells.studies.robustness.study import validate_robustness
-from leadercells.studies.calibration.study import validate_calibration
+from leadercells.studies.calibration.validation import validate_calibration
 from leadercells.studies.sensitivity import validate_sensitivity
 from leadercells.planning.seeds import validate_seed_ranges
 from leadercells.planning.validation import validate_experiments

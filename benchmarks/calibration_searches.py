@@ -26,6 +26,8 @@ import pandas as pd
 import yaml
 
 from leadercells.studies.calibration import study as cal
+from leadercells.studies.calibration import tables as cal_tables
+from leadercells.studies.calibration import validation as cal_validation
 
 
 def plan_config(config: dict, plan: str, trials: int, out: Path) -> dict:
@@ -46,7 +48,7 @@ def plan_config(config: dict, plan: str, trials: int, out: Path) -> dict:
         block.update(sampler="tpe")
     else:
         raise SystemExit(f"unknown plan {plan!r} (staged, joint, tpe)")
-    cal.validate_calibration(cfg)
+    cal_validation.validate_calibration(cfg)
     return cfg
 
 
@@ -79,7 +81,7 @@ def main() -> None:
         t0 = time.perf_counter()
         cal.run_worker(cfg, processes=args.processes)
         wall = time.perf_counter() - t0
-        table = cal.trials_table(cal.stage_studies(cfg))
+        table = cal_tables.trials_table(cal.stage_studies(cfg))
         table.to_csv(out / plan / "trials.csv", index=False)
         rows.append(summarise(plan, table, wall))
         print(pd.DataFrame(rows).to_string(index=False), flush=True)

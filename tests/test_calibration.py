@@ -16,6 +16,9 @@ from leadercells.planning.experiments import experiment_runs
 from leadercells.planning.validation import validate_experiments
 from leadercells.config.params import resolve_params
 from leadercells.studies.calibration import study as cal
+from leadercells.studies.calibration import tables as cal_tables
+from leadercells.studies.calibration import trial as cal_trial
+from leadercells.studies.calibration import validation as cal_validation
 
 from conftest import CONFIG
 
@@ -49,7 +52,7 @@ def bowl(config, x):
 
 
 def complete(cfg) -> pd.DataFrame:
-    t = cal.trials_table(cal.open_study(cfg))
+    t = cal_tables.trials_table(cal.open_study(cfg))
     return t[t["state"] == "COMPLETE"].reset_index(drop=True)
 
 
@@ -59,7 +62,7 @@ def test_tpe_finds_the_optimum_of_a_constrained_bowl(config, tmp_path):
     t = complete(cfg)
     assert len(t) == 60
     assert t.loc[0, "x_Fmax"] == 0.0 and t.loc[0, "x_U3"] == 0.0        # trial 0 is Table 2
-    best = cal.best_trial(t)
+    best = cal_tables.best_trial(t)
     assert best["feasible"]
     assert best["x_Fmax"] + best["x_U3"] <= 0.4
     assert best["loss"] == pytest.approx(0.18, abs=0.02)
@@ -88,14 +91,14 @@ def test_killed_and_resumed_ends_as_straight_through(config, tmp_path, sampler):
 
     with pytest.raises(Killed):
         cal.run_worker(resumed, evaluate=dies_at_the_seventh)
-    states = cal.trials_table(cal.open_study(resumed))["state"].tolist()
+    states = cal_tables.trials_table(cal.open_study(resumed))["state"].tolist()
     assert states == ["COMPLETE"] * 6 + ["RUNNING"]
     assert cal.run_worker(resumed, evaluate=bowl) == 6       # the killed trial, then five more
     a, b = complete(straight), complete(resumed)
     cols = ["x_Fmax", "x_U3", "loss", "feasible"]
     pd.testing.assert_frame_equal(a[cols], b[cols], check_dtype=False)
-    assert cal.trials_table(cal.open_study(resumed))["state"].tolist() == ["COMPLETE"] * 12  # re-run, not failed
-    assert cal.best_trial(a)["loss"] == cal.best_trial(b)["loss"]
+    assert cal_tables.trials_table(cal.open_study(resumed))["state"].tolist() == ["COMPLETE"] * 12  # re-run, not failed
+    assert cal_tables.best_trial(a)["loss"] == cal_tables.best_trial(b)["loss"]
 
 
 def test_a_trial_running_on_another_worker_is_left_alone(config, tmp_path):
@@ -104,7 +107,7 @@ def test_a_trial_running_on_another_worker_is_left_alone(config, tmp_path):
     other = study.ask(cal._distributions(cfg))
     other.set_user_attr("worker", 1)
     assert cal.run_worker(cfg, worker=0, evaluate=bowl) == 2      # 2 + the one worker 1 runs
-    states = cal.trials_table(cal.open_study(cfg)).set_index("trial")["state"]
+    states = cal_tables.trials_table(cal.open_study(cfg)).set_index("trial")["state"]
     assert states[other.number] == "RUNNING"
 
 
@@ -136,7 +139,7 @@ def test_trial_result_on_hand_built_tables(config):
                             "status": "ok" if v != 9 else "unstable"}
                            for lv, vs in ((100, [1, 2, 3]), (900, [3, 4, 5])) for v in vs])
     values = {"21kPa": {"Fmax": 3800.0}, "33kPa": {"Fmax": 1900.0}}
-    res = cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
+    res = cal_trial.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
     assert res["margins"]["claim1_top"] == pytest.approx(1.5)      # 21 vs 9.4: 1.5 sd
     assert res["margins"]["claim6_flat"] == pytest.approx(1.0 - 2.0)   # level means 2 and 4, sd 1
     assert res["terms"] == pytest.approx({"claim1_top": 0.0, "claim6_flat": 2.0})
@@ -147,7 +150,7 @@ def test_trial_result_on_hand_built_tables(config):
     # objective held: lower bounds at alpha 0.05 (t(0.95, 4) = 2.132, se sqrt(2/3)); 'top' holds
     # by 1.5 - 1.741 < 0? no: it fails; the flat sweep's equivalence fails too
     cfg["calibration"]["objective"] = "held"
-    held = cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
+    held = cal_trial.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)
     t = 2.131847 * math.sqrt(2 / 3)
     assert held["margins"]["claim1_top"] == pytest.approx(1.5 - t, abs=1e-5)
     assert held["estimates"]["claim1_top"] == pytest.approx(1.5)
@@ -157,7 +160,7 @@ def test_trial_result_on_hand_built_tables(config):
     assert held["tie"] == pytest.approx(tie, abs=1e-5)
     assert held["objective"] == pytest.approx([2 + 0.999 * (2 - tie) / (2 * 11)], abs=1e-5)
     subs.loc[0, "status"] = "unstable"
-    assert not cal.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)["feasible"]
+    assert not cal_trial.trial_result(cfg, {"substrates": subs, "fcable": fcable}, values)["feasible"]
 
 
 def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
@@ -168,10 +171,10 @@ def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
         "substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]},
         "fmax": {"substrate": "33kPa", "grid": {"Fmax": [1600.0, 2500.0]}},
         "fcable": {"substrate": "33kPa", "grid": {"Fcable": [100.0, 900.0]}}}
-    values = cal.trial_values(cfg, {d: 0.0 for d in cal.dimension_names(cfg)})
+    values = cal_trial.trial_values(cfg, {d: 0.0 for d in cal_trial.dimension_names(cfg)})
     assert values["21kPa"]["Fmax"] == 1900.0 and values["9.4kPa"]["beta"] == 30.0
     values["33kPa"] = {**values["33kPa"], "Fmax": 1234.0, "Fcable": 555.0}
-    tasks = cal.trial_tasks(cfg, values)
+    tasks = cal_trial.trial_tasks(cfg, values)
     assert len(tasks) == (3 + 2 + 2) * 3
     fmax = [t for t in tasks if t.labels["scene"] == "fmax"]
     assert {t.overrides["Fmax"] for t in fmax} == {1600.0, 2500.0}          # the grid wins
@@ -179,7 +182,7 @@ def test_trial_tasks_keep_common_random_numbers_and_scene_precedence(config):
     assert all(t.overrides["dt"] == "1/30" for t in tasks)                  # the block's set on top
     assert {t.seed for t in tasks} == {10000, 10001, 10002}
     # a level's stream is a function of the grid point: the same in every trial
-    again = cal.trial_tasks(cfg, cal.trial_values(cfg, {d: 0.3 for d in cal.dimension_names(cfg)}))
+    again = cal_trial.trial_tasks(cfg, cal_trial.trial_values(cfg, {d: 0.3 for d in cal_trial.dimension_names(cfg)}))
     assert [t.stream for t in again] == [t.stream for t in tasks]
     assert len({t.stream for t in fmax}) == 2
 
@@ -220,19 +223,19 @@ def test_bad_blocks_are_refused_with_the_key_named(config):
             block = block[k]
         block[path[-1]] = value
         with pytest.raises(ConfigError, match=match):
-            cal.validate_calibration(cfg)
+            cal_validation.validate_calibration(cfg)
     cfg = copy.deepcopy(config)                       # a part whose scene does not sweep its key
     cfg["calibration"]["scenes"]["fcable"] = {"substrate": "33kPa", "grid": {"Fmax": [100.0, 900.0]}}
     cfg["calibration"]["loss"]["claims"].append("claim6_flat")
     n = len(cfg["calibration"]["loss"]["claims"]) - 1
     with pytest.raises(ConfigError, match=rf"calibration\.loss\.claims\[{n}\]: claim6_flat sweeps Fcable, "
                                           r"which is not a grid key of calibration\.scenes\.fcable \(Fmax\)"):
-        cal.validate_calibration(cfg)
+        cal_validation.validate_calibration(cfg)
     cfg = copy.deepcopy(config)
     del cfg["calibration"]["constraints"]["max_facet"]
     with pytest.raises(ConfigError, match=r"calibration\.constraints\.max_facet: missing"):
-        cal.validate_calibration(cfg)
-    cal.validate_calibration(config)
+        cal_validation.validate_calibration(cfg)
+    cal_validation.validate_calibration(config)
 
 
 def test_best_overlay_merges_into_the_default_pipeline(config):
@@ -240,13 +243,13 @@ def test_best_overlay_merges_into_the_default_pipeline(config):
                       "best_reason": "x", "x_Fmax@33kPa": 0.1, "Fmax@33kPa": 2100.0,
                       "Fcable@33kPa": 650.0, "Fcable@21kPa": 700.0, "beta@9.4kPa": 33.0,
                       "margin_claim1_top": 0.2})
-    overlay = cal.best_overlay(config, best)
+    overlay = cal_tables.best_overlay(config, best)
     assert overlay["substrates"] == {"33kPa": {"Fmax": 2100.0, "Fcable": 650.0},
                                      "21kPa": {"Fcable": 700.0}, "9.4kPa": {"beta": 33.0}}
     # the sweeps run at the calibrated 33 kPa value of what they hold fixed, as the scenes did
     assert overlay["experiments"] == {"fmax_sweep": {"set": {"Fcable": 650.0}},
                                       "fcable_sweep": {"set": {"Fmax": 2100.0}}}
-    text = cal.overlay_text(config, best, overlay)
+    text = cal_tables.overlay_text(config, best, overlay)
     assert text.startswith("# The calibrated parameter set")
     merged = copy.deepcopy(config)
     for sub, vals in yaml.safe_load(text)["substrates"].items():
@@ -317,7 +320,7 @@ def test_cma_es_steps_from_table2_in_ln_units(config, tmp_path):
                 "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
 
     cal.run_worker(cfg, evaluate=flat)
-    t = cal.trials_table(cal.stage_studies(cfg))
+    t = cal_tables.trials_table(cal.stage_studies(cfg))
     assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
     gen = t.iloc[1:9]                                          # the first generation (popsize 9)
     fcable = gen[[c for c in gen if c.startswith("x_Fcable@")]].to_numpy()
@@ -349,8 +352,8 @@ def test_staged_cma_es_killed_midway_resumes_with_the_same_trials(config, tmp_pa
     with pytest.raises(Killed):
         cal.run_worker(resumed, evaluate=dies_at_the_ninth)
     assert cal.run_worker(resumed, evaluate=bowl) == 6
-    a = cal.trials_table(cal.stage_studies(straight))
-    b = cal.trials_table(cal.stage_studies(resumed))
+    a = cal_tables.trials_table(cal.stage_studies(straight))
+    b = cal_tables.trials_table(cal.stage_studies(resumed))
     a, b = (t[t["state"] == "COMPLETE"].reset_index(drop=True) for t in (a, b))
     cols = ["stage", "x_Fmax", "x_U3", "loss"]
     pd.testing.assert_frame_equal(a[cols], b[cols], check_dtype=False)
@@ -374,7 +377,7 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
     cfg["calibration"].update(storage=str(tmp_path / "study.journal"), trials=9, sampler="cmaes",
                               start=str(start),
                               stages=[{"name": "border", "parameters": ["Fmax", "Fcable"], "trials": 9}])
-    x0 = cal.start_point(cfg)
+    x0 = cal_trial.start_point(cfg)
     assert x0["Fmax@21kPa"] == pytest.approx(math.log(2.0))
     assert all(v == 0 for k, v in x0.items() if k != "Fmax@21kPa")
 
@@ -383,7 +386,7 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
                 "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
 
     cal.run_worker(cfg, evaluate=flat)
-    t = cal.trials_table(cal.stage_studies(cfg))
+    t = cal_tables.trials_table(cal.stage_studies(cfg))
     assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
     assert t.loc[1, "start"] and t.loc[1, "x_Fmax@21kPa"] == pytest.approx(math.log(2.0))
     gen = t.iloc[2:9]["x_Fmax@21kPa"]
@@ -394,7 +397,7 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
     cfg["calibration"].update(storage=str(tmp_path / "other.journal"), stages=[
         {"name": "s33", "parameters": ["Fmax"], "substrates": ["33kPa"], "trials": 9}])
     cal.run_worker(cfg, evaluate=flat)
-    t = cal.trials_table(cal.stage_studies(cfg))
+    t = cal_tables.trials_table(cal.stage_studies(cfg))
     assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
     assert np.allclose(t.loc[1:, "x_Fmax@21kPa"], math.log(2.0))
     assert (t.loc[2:, "x_Fmax@33kPa"] != 0).all()
@@ -402,10 +405,10 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
     start.write_text(yaml.safe_dump({"substrates": {"21kPa": {"Fmax": 10.0 * fmax21}}}))
     with pytest.raises(ConfigError, match=r"calibration.start .*21kPa.Fmax .* outside "
                                           r"calibration.parameters.Fmax.factor"):
-        cal.validate_calibration(cfg)
+        cal_validation.validate_calibration(cfg)
     cfg["calibration"]["start"] = str(tmp_path / "missing.yaml")
     with pytest.raises(ConfigError, match="calibration.start .*cannot read it"):
-        cal.validate_calibration(cfg)
+        cal_validation.validate_calibration(cfg)
 
 
 def test_the_run_cache_reruns_only_the_moved_substrate(config, monkeypatch):
@@ -427,16 +430,16 @@ def test_the_run_cache_reruns_only_the_moved_substrate(config, monkeypatch):
                                                        "piv_velocity", "n_cells")}})
         return rows
 
-    monkeypatch.setattr(cal, "run_tasks", fake_run_tasks)
-    x0 = {d: 0.0 for d in cal.dimension_names(cfg)}
+    monkeypatch.setattr(cal_trial, "run_tasks", fake_run_tasks)
+    x0 = {d: 0.0 for d in cal_trial.dimension_names(cfg)}
     x1 = {**x0, "Fmax@21kPa": 0.3}
     cache: dict = {}
-    first = cal.evaluate_trial(cfg, x0, cache=cache)
+    first = cal_trial.evaluate_trial(cfg, x0, cache=cache)
     assert first["n_simulated"] == first["n_runs"] == 6 and len(ran) == 6
-    moved = cal.evaluate_trial(cfg, x1, cache=cache)
+    moved = cal_trial.evaluate_trial(cfg, x1, cache=cache)
     assert moved["n_runs"] == 6 and moved["n_simulated"] == 2 and len(ran) == 8
     assert {t.substrate for t in ran[6:]} == {"21kPa"}
-    plain = cal.evaluate_trial(cfg, x1)
+    plain = cal_trial.evaluate_trial(cfg, x1)
     for key in ("loss", "held", "tie", "feasible", "margins", "estimates", "constraints"):
         assert moved[key] == plain[key], key
     assert moved["wall_s"] == 2.0 and plain["wall_s"] == 6.0
@@ -446,10 +449,10 @@ def test_a_stage_of_one_substrate_searches_its_dimensions_only(config):
     cfg = copy.deepcopy(config)
     cfg["calibration"]["stages"] = [{"name": "s21", "parameters": "all", "substrates": ["21kPa"],
                                      "trials": cfg["calibration"]["trials"]}]
-    cal.validate_calibration(cfg)
+    cal_validation.validate_calibration(cfg)
     (stage,) = cal.stage_plan(cfg)
     assert stage["dims"] and all(d.endswith("@21kPa") for d in stage["dims"])
     assert len(stage["dims"]) == len(cfg["calibration"]["parameters"])
     cfg["calibration"]["stages"][0]["substrates"] = ["50kPa"]
     with pytest.raises(ConfigError, match=r"calibration\.stages\[0\]\.substrates"):
-        cal.validate_calibration(cfg)
+        cal_validation.validate_calibration(cfg)

@@ -15,7 +15,8 @@ from leadercells import ConfigError
 from leadercells.claims import definitions
 from leadercells.claims.definitions import ClaimPart
 from leadercells.studies.calibration import racing
-from leadercells.studies.calibration import study as cal
+from leadercells.studies.calibration import tables as cal_tables
+from leadercells.studies.calibration import validation as cal_validation
 
 from conftest import CONFIG
 
@@ -44,7 +45,7 @@ def config(tmp_path, monkeypatch):
     for p in PARTS:
         monkeypatch.setitem(definitions.PARTS, p.name, p)
     block["loss"]["claims"] = [p.name for p in PARTS]
-    cal.validate_calibration(cfg)
+    cal_validation.validate_calibration(cfg)
     return cfg
 
 
@@ -93,7 +94,7 @@ def test_the_race_finds_the_planted_best_and_names_what_it_gives_up(config, tmp_
     # Table 2 holds the velocity claim; the winner gives it up, and that is named
     assert racing.lost_claims(races, 2) == ["velocity"]
     assert racing.lost_claims(races, 0) == []
-    best = cal.best_trial(search_table(), races)
+    best = cal_tables.best_trial(search_table(), races)
     assert int(best["trial"]) == 2 and best["lost_vs_table2"] == "velocity"
     assert best["race_n_seeds"] == 12
 
@@ -129,7 +130,7 @@ def test_race_blocks_are_checked(config):
         cfg = copy.deepcopy(config)
         cfg["calibration"]["race"] = race
         with pytest.raises(ConfigError, match=match):
-            cal.validate_calibration(cfg)
+            cal_validation.validate_calibration(cfg)
 
 
 def test_a_stages_start_trial_is_not_a_second_candidate():

@@ -12,7 +12,7 @@ from leadercells.studies.numerics.timestep import timestep_plan
 from leadercells.studies.robustness.study import DEFAULTS as ROBUSTNESS_DEFAULTS
 from leadercells.studies.robustness.study import validate_robustness
 from leadercells.planning.schema import check_block, check_schema, expected, sub_schema
-from leadercells.studies.calibration.study import validate_calibration
+from leadercells.studies.calibration.validation import validate_calibration
 from leadercells.studies.sensitivity import validate_sensitivity
 from leadercells.planning.seeds import validate_seed_ranges
 

@@ -12,7 +12,7 @@ from leadercells.planning.experiments import (
 from leadercells.studies.robustness.study import CLAIM_EXPERIMENTS, robustness_experiment, robustness_experiments
 from leadercells.claims.definitions import SANITY_DEFAULTS
 from leadercells.studies.calibration.study import fingerprint as calibration_fingerprint
-from leadercells.studies.calibration.study import scene_substrates as calibration_substrates
+from leadercells.studies.calibration.trial import scene_substrates as calibration_substrates
 from leadercells.planning.seeds import study_seeds
 from leadercells.studies.variants import scene_names, variant_experiment, variant_experiments, variant_names
 

@@ -1,7 +1,7 @@
 """Rule calibration_frames: 16 h frames of Table 2 and of the calibrated set per substrate."""
 import yaml
 
-from leadercells.studies.calibration.study import frame_runs
+from leadercells.studies.calibration.tables import frame_runs
 from leadercells.figures.variants import frames
 from wfutil import logged
 

@@ -2,8 +2,9 @@
 the race's winner) and moves.csv."""
 import pandas as pd
 
-from leadercells.studies.calibration.study import (best_overlay, best_trial, moves, overlay_text,
-                                            stage_studies, trials_table, with_race)
+from leadercells.studies.calibration.study import stage_studies
+from leadercells.studies.calibration.tables import (best_overlay, best_trial, moves, overlay_text,
+                                                    trials_table, with_race)
 from leadercells.studies.calibration.conflicts import conflicts
 from wfutil import atomic, logged, write_csv
 

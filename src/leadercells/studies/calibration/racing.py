@@ -144,7 +144,7 @@ def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
     run(config, tasks) -> the tasks' summary rows (default: `evaluate.run_tasks` on `processes`
     processes or `pool`); journal: the run journal (default `journal_path`).
     """
-    from .study import trial_result, trial_tasks
+    from .trial import trial_result, trial_tasks
     from ..search.evaluate import run_tasks
 
     plan = race_plan(config)
