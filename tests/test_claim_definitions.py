@@ -148,8 +148,7 @@ def test_the_verdicts_read_the_definitions(monkeypatch):
     assert w[0].all() and not w[1].any() and len(w[0]) == 2
 
 
-def sanity_table(means, n=3, seed=0):
-    rng = np.random.default_rng(seed)
+def sanity_table(means, n=3):
     return pd.DataFrame([{"substrate": s, "seed": k,
                           **{c: m[i] + 1e-3 * (k - 1) for c, m in means.items()}}
                          for i, s in enumerate(SUBS) for k in range(n)])

@@ -203,7 +203,7 @@ def test_heldout_block_pairs_verdicts_and_reads_similar_parts_as_equivalence():
     lines = md.splitlines()
     assert lines[2] == "| 1 | no (80 %) | no (100 %) | partly (90 %) | no (100 %) |"    # matched by claim
     # identical 9.4 and 33 kPa runs: d = 0, the equivalence bound 1 - t(0.95, 46) sqrt(2/24) > 0
-    sim = next(l for l in lines if l.startswith("| claim1_similar"))
+    sim = next(line for line in lines if line.startswith("| claim1_similar"))
     assert "+0.52 held" in sim and sim.count("held") == 2
-    top = next(l for l in lines if l.startswith("| claim1_top"))
+    top = next(line for line in lines if line.startswith("| claim1_top"))
     assert "not held" in top.split("|")[4] and " held" in top.split("|")[6]

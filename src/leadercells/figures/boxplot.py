@@ -177,7 +177,7 @@ def draw_panel(ax, df: pd.DataFrame, stats_df: pd.DataFrame | None, group: str,
                 ha="center", va="center", color=style.NOTE_COLOR)
     ax.set_xlim(-0.6, len(order) - 0.4)
     ax.set_xticks(range(len(order)))
-    ax.set_xticklabels([f"{style.level_tick(l, group)}\nn={counts[l]}" for l in order],
+    ax.set_xticklabels([f"{style.level_tick(lv, group)}\nn={counts[lv]}" for lv in order],
                        fontsize=8 if len(order) <= 6 else 7)
     ax.set_xlabel(xlabel or style.group_label(group) + "   (n = seeds per level)")
     ax.set_ylabel(ylabel)
