@@ -1,45 +1,47 @@
-# The calibrated parameter set (leadercells.search.calibration; docs/reproduction.md).
-# Trial 59 of study 'calibration': the best of the race's last level (3 candidates on 24 new seeds 10003-10026, ranked by claims held, then summed margins).
-# search: 5 of 10 claim margins held, loss 5.141, log distance 1.43 on seeds 10000-10002 (search range).
-# race: 6 held, loss 15.31 on seeds 10003-10026; held by Table 2 and given up: claim5_flat.
+# The calibrated parameter set (leadercells.search.calibration; docs/reproduction.md, "The calibration").
+# Trial 119 of study 'calibration' (stage substrate9): the best of the race's last level (3 candidates
+# and Table 2 on 24 new seeds 10004-10027, ranked by claim margins held, then summed margins).
+# search: 4 of 5 claim margins held, loss 1.051, log distance 1.557 on seeds 10000-10003 (search range).
+# race: 4 held (claim 3's radial order by its means, not its bound), loss 1.025; feasible on the means.
 # Use: snakemake --cores 2 --configfile config/calibrated.yaml (merged into config/config.yaml); judged on
 # the held-out seeds by snakemake --cores 2 robustness_calibrated (robustness.overlays.calibrated).
-# Shipped copy of results/calibration/best.yaml of the study run on 2026-12-23 (80 trials, race of 5 + 3).
+# Shipped copy of results/calibration/best.yaml of the study run on 2026-12-23 (200 trials from
+# config/calibration_start.yaml, race of 6 + 3).
 substrates:
   9.4kPa:
-    Fmax: 1734.0077170865611
-    Fcable: 124.16126102025633
-    U1: 3.0
-    U3: 0.6
-    A3: 10.0
-    beta: 23.26646039150164
-    sigma0: 104.34033217554368
-    sigma1: 203.51383974992177
-    T0: 28.482279623613792
+    Fmax: 1320.0368591648717
+    Fcable: 243.12577459246026
+    U1: 3.3713360630993083
+    U3: 0.573054922029394
+    A3: 12.092123633415895
+    beta: 30.85821298926884
+    sigma0: 142.18151532028722
+    sigma1: 94.96757647734644
+    T0: 26.785088916620484
   21kPa:
-    Fmax: 1962.9795423940718
-    Fcable: 422.26340157878593
-    U1: 3.0
-    U3: 2.0
-    A3: 10.0
-    beta: 33.670596001664805
-    sigma0: 380.2981634608761
-    sigma1: 327.22755330873713
-    T0: 17.554768536591915
+    Fmax: 2182.479006785053
+    Fcable: 467.82403293208114
+    U1: 3.4995384033716634
+    U3: 1.3781502891380735
+    A3: 8.60958483105111
+    beta: 24.98772985864454
+    sigma0: 228.274552668755
+    sigma1: 410.717992316236
+    T0: 22.90977294824575
   33kPa:
-    Fmax: 1940.1927551769434
-    Fcable: 1255.6825238880103
-    U1: 3.0
-    U3: 0.6
-    A3: 10.0
-    beta: 50.03715865926065
-    sigma0: 486.9992056111317
-    sigma1: 543.0673987201209
-    T0: 24.909611495539373
+    Fmax: 1794.759240542198
+    Fcable: 597.1830456789894
+    U1: 4.351651863626963
+    U3: 0.5449525682183493
+    A3: 7.65780179750613
+    beta: 38.766775500391795
+    sigma0: 435.9584497131201
+    sigma1: 456.0304263486616
+    T0: 27.05622619592369
 experiments:
   fmax_sweep:
     set:
-      Fcable: 1255.6825238880103
+      Fcable: 597.1830456789894
   fcable_sweep:
     set:
-      Fmax: 1940.1927551769434
+      Fmax: 1794.759240542198

@@ -28,7 +28,7 @@ def config():
 def cheap(config, tmp_path, trials, **extra):
     """The shipped config with a 2-dimension calibration stored under tmp_path."""
     cfg = copy.deepcopy(config)
-    for key in ("stages", "race"):
+    for key in ("stages", "race", "start"):
         cfg["calibration"].pop(key, None)
     cfg["calibration"].update(**{"trials": trials, "storage": str(tmp_path / "study.journal"),
                                  "objective": "weighted", "sampler": "tpe", "startup_trials": 8,
@@ -301,6 +301,7 @@ def test_cma_es_steps_from_table2_in_ln_units(config, tmp_path):
     dimension to [0, 1]: the sampler divides by the widest ln range), around x0 = Table 2."""
     cfg = copy.deepcopy(config)
     cfg["calibration"].pop("race")
+    cfg["calibration"].pop("start", None)                       # from Table 2
     cfg["calibration"].update(storage=str(tmp_path / "study.journal"), trials=9, sampler="cmaes",
                               stages=[{"name": "border", "parameters": ["Fmax", "Fcable"], "trials": 9}])
 

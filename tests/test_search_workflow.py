@@ -26,6 +26,7 @@ def tiny_search_config() -> dict:
     cfg["sensitivity"]["ranges"] = search["sensitivity"]["ranges"]
     cfg["calibration"]["parameters"] = search["calibration"]["parameters"]
     cfg["calibration"]["loss"]["margins"] = search["calibration"]["loss"]["margins"]
+    cfg["calibration"].pop("start", None)         # from Table 2 (the start is unit-tested)
     return cfg
 
 

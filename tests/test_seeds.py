@@ -64,7 +64,8 @@ def test_experiments_keep_seeds_0_to_n_and_searches_draw_from_the_search_range(c
     assert [r.seed for r in experiment_runs(config, "substrates") if r.substrate == "21kPa"] == \
         list(range(6))
     assert list(study_seeds(config, "variants")) == [10000, 10001, 10002]
-    assert list(study_seeds(config, "calibration")) == [10000, 10001, 10002]
+    n = config["calibration"]["seeds"]
+    assert list(study_seeds(config, "calibration")) == list(range(10000, 10000 + n))
     runs = experiment_runs(config, variant_experiment("default", "substrates"))
     assert sorted({r.seed for r in runs}) == [10000, 10001, 10002]
     assert runs[0].name == "9.4kPa_seed10000"

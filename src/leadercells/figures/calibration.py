@@ -157,6 +157,15 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
             ax.set_title(f"Claim 1 against claim 6 (point estimates, {seeds} seeds): "
                          f"{both} of {len(done)} trials hold both", fontsize=8)
             ax.legend(fontsize=6)
+        else:
+            missing = [c.removeprefix("estimate_") for c in (x, y) if c not in done]
+            ax.axis("off")
+            ax.text(0.5, 0.5, "Claim 1 against claim 6: not drawn.\n"
+                    f"This search weighs no margin {' or '.join(missing)}\n"
+                    "(calibration.loss.margins), so its trials carry no such estimate;\n"
+                    "docs/reproduction.md, \"Which claims conflict\", gives the plane\n"
+                    "of a search that weighed claims 1-6.",
+                    ha="center", va="center", fontsize=8, transform=ax.transAxes)
 
         ax = axes[3]
         if races is not None and len(races):
