@@ -162,7 +162,7 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
             ax.axis("off")
             ax.text(0.5, 0.5, "Claim 1 against claim 6: not drawn.\n"
                     f"This search weighs no margin {' or '.join(missing)}\n"
-                    "(calibration.loss.margins), so its trials carry no such estimate;\n"
+                    "(calibration.loss), so its trials carry no such estimate;\n"
                     "docs/reproduction.md, \"Which claims conflict\", gives the plane\n"
                     "of a search that weighed claims 1-6.",
                     ha="center", va="center", fontsize=8, transform=ax.transAxes)
