@@ -31,7 +31,7 @@ def config():
 def cheap(config, tmp_path, trials, **extra):
     """The shipped config with a 2-dimension calibration stored under tmp_path."""
     cfg = copy.deepcopy(config)
-    for key in ("stages", "race"):
+    for key in ("stages", "race", "start"):
         cfg["calibration"].pop(key, None)
     cfg["calibration"].update(**{"trials": trials, "storage": str(tmp_path / "study.journal"),
                                  "objective": "weighted", "sampler": "tpe", "startup_trials": 8,

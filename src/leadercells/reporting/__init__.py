@@ -31,14 +31,16 @@ from typing import Mapping
 import pandas as pd
 
 from .tables import (SIX_SEEDS_HEAD, SIX_SEEDS_NOTE, SUBSTRATES, balance_markdown,
-                     claims_detail_markdown, claims_markdown, claims_short_markdown,
+                     claims_detail_markdown, claims_heldout_short_markdown, claims_markdown,
+                     claims_short_markdown,
                      claims_side_by_side_markdown, heldout_margins, heldout_markdown,
                      matched_markdown, moves_markdown, robustness_detail_markdown,
                      robustness_markdown, summary_markdown, variants_markdown)
 
 #: the tables (``tables``) and the documents' blocks (this module), as their readers name them
 __all__ = ["MARK", "SECTIONS", "SUBSTRATES", "balance_markdown", "blocks", "claims_detail_markdown",
-           "claims_markdown", "claims_short_markdown", "claims_side_by_side_markdown",
+           "claims_heldout_short_markdown", "claims_markdown",
+           "claims_short_markdown", "claims_side_by_side_markdown",
            "heldout_margins", "heldout_markdown", "main", "matched_markdown", "moves_markdown",
            "robustness_detail_markdown", "robustness_markdown", "sections", "stale",
            "summary_markdown", "tables_markdown", "update", "variants_markdown",
@@ -49,11 +51,15 @@ MARK = re.compile(r"^<!-- begin generated: (?P<name>[\w-]+)[^\n]*-->\n(?P<body>.
 
 
 def _heldout(t, config):
+    """Every claim part of claims 1-6 (not only those the calibration weighs: the held-out seeds
+    judge all of them), read with the calibration's tolerance and alpha."""
+    from ..claims.definitions import PARTS
+
     block = (config or {}).get("calibration") or {}
     loss = block.get("loss") or {}
     names = ("substrates", "fmax", "fcable")
     return heldout_markdown(t[0], t[1], dict(zip(names, t[2:5])), dict(zip(names, t[5:8])),
-                            loss.get("claims") or [], float(loss.get("tolerance", 1.0)),
+                            list(PARTS), float(loss.get("tolerance", 1.0)),
                             float(loss.get("alpha", 0.05)))
 
 
@@ -63,6 +69,8 @@ SECTIONS = {
     "summary": (("substrates/summary.csv",), lambda t: summary_markdown(t[0])),
     "claims": (("reproduction/claims.csv",), lambda t: claims_markdown(t[0])),
     "claims-short": (("reproduction/claims.csv",), lambda t: claims_short_markdown(t[0])),
+    "claims-heldout-short": (("reproduction/robustness.csv", "reproduction/robustness_calibrated.csv"),
+                             lambda t: claims_heldout_short_markdown(t[0], t[1])),
     "claims-detail": (("reproduction/claims.csv",), lambda t: claims_detail_markdown(t[0])),
     "matched-controls": (("figures/events.csv",), lambda t: matched_markdown(t[0])),
     "control-balance": (("events/samples.csv.gz",), lambda t: balance_markdown(t[0])),

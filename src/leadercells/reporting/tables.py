@@ -84,6 +84,24 @@ def claims_short_markdown(table: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def claims_heldout_short_markdown(rob: pd.DataFrame, rob_cal: pd.DataFrame) -> str:
+    """The README's held-out claims table (results/reproduction/robustness.csv and
+    robustness_calibrated.csv): per claim, Table 2's and the calibrated set's verdicts, as worded
+    and strict, on the robustness study's held-out seeds (docs/reproduction.md has the shares,
+    the margins and the means)."""
+    cal = rob_cal.set_index("claim")
+    lines = ["| claim | Table 2: as worded | strict | calibrated: as worded | strict |",
+             "|---|---|---|---|---|"]
+    for _, r in rob.iterrows():
+        c = cal.loc[r["claim"]] if r["claim"] in cal.index else None
+        other = f"{c['verdict']} | {c['verdict_strict']}" if c is not None else "- | -"
+        lines.append(f"| {r['claim']} | {r['verdict']} | {r['verdict_strict']} | {other} |")
+    r0 = rob.iloc[0]
+    lines += ["", f"Seeds {r0['seeds']} ({int(r0['n_seeds'])} per condition), held out from every "
+              "search."]
+    return "\n".join(lines)
+
+
 def robustness_markdown(rob: pd.DataFrame) -> str:
     """The robustness table (results/reproduction/robustness.csv): per claim, the verdicts on all
     the study's seeds, the share of six-seed sets giving each, how many disjoint sets give it,
