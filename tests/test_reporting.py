@@ -54,7 +54,8 @@ def test_every_document_has_its_generated_blocks():
     assert {"summary", "claims", "claims-short", "claims-detail", "matched-controls",
             "control-balance", "robustness", "robustness-detail", "heldout-calibrated",
             "calibration-moves"} <= names
-    assert set(R.blocks((ROOT / "README.md").read_text())) == {"claims-short"}   # the short one
+    # the short ones: the default run, and both sets on the held-out seeds
+    assert set(R.blocks((ROOT / "README.md").read_text())) == {"claims-short", "claims-heldout-short"}
     assert names <= set(R.SECTIONS)
 
 
@@ -141,6 +142,20 @@ def test_short_claims_table_is_one_row_per_claim_with_both_verdicts():
     assert md[0] == "| claim | as worded | strict |" and len(md) == 2 + 3
     assert md[2:] == ["| 1. a | partly | not reproduced |", "| 2. b; c | reproduced | reproduced |",
                       "| 11. d | not testable | not testable |"]
+
+
+def test_heldout_short_table_pairs_each_claims_verdicts_for_both_sets():
+    rob = pd.DataFrame({"claim": [1, 2, 3], "seeds": "1000-1023", "n_seeds": 24,
+                        "verdict": ["not reproduced", "partly", "reproduced"],
+                        "verdict_strict": ["not reproduced", "partly", "partly"]})
+    cal = pd.DataFrame({"claim": [2, 1], "verdict": ["reproduced", "partly"],
+                        "verdict_strict": ["partly", "not reproduced"]})
+    md = R.claims_heldout_short_markdown(rob, cal).splitlines()
+    assert md[0] == "| claim | Table 2: as worded | strict | calibrated: as worded | strict |"
+    assert md[2:5] == ["| 1 | not reproduced | not reproduced | partly | not reproduced |",
+                       "| 2 | partly | partly | reproduced | partly |",
+                       "| 3 | reproduced | partly | - | - |"]
+    assert md[-1] == "Seeds 1000-1023 (24 per condition), held out from every search."
 
 
 def test_a_claims_block_with_six_seed_shares_is_judged_on_the_rest_by_a_run_without_them():
