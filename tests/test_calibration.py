@@ -41,6 +41,12 @@ def cheap(config, tmp_path, trials, **extra):
     return cfg
 
 
+def flat(config, x):
+    """Every point scores the same: the sampler alone decides where trials go."""
+    return {"objective": [1.0], "constraints": {"c": -1.0}, "margins": {}, "terms": {},
+            "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
+
+
 def bowl(config, x):
     """(a - 0.5)^2 + (b - 0.5)^2 subject to a + b <= 0.4: optimum a = b = 0.2, value 0.18."""
     a, b = x["Fmax"], x["U3"]
@@ -315,10 +321,6 @@ def test_cma_es_steps_from_table2_in_ln_units(config, tmp_path):
     cfg["calibration"].update(storage=str(tmp_path / "study.journal"), trials=9, sampler="cmaes",
                               stages=[{"name": "border", "parameters": ["Fmax", "Fcable"], "trials": 9}])
 
-    def flat(config, x):
-        return {"objective": [1.0], "constraints": {"c": -1.0}, "margins": {}, "terms": {},
-                "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
-
     cal.run_worker(cfg, evaluate=flat)
     t = cal_tables.trials_table(cal.stage_studies(cfg))
     assert t.loc[0, "table2"] and (t.filter(like="x_").iloc[0] == 0).all()
@@ -380,10 +382,6 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
     x0 = cal_trial.start_point(cfg)
     assert x0["Fmax@21kPa"] == pytest.approx(math.log(2.0))
     assert all(v == 0 for k, v in x0.items() if k != "Fmax@21kPa")
-
-    def flat(config, x):
-        return {"objective": [1.0], "constraints": {"c": -1.0}, "margins": {}, "terms": {},
-                "loss": 1.0, "claims_loss": 1.0, "distance": 0.0, "feasible": True}
 
     cal.run_worker(cfg, evaluate=flat)
     t = cal_tables.trials_table(cal.stage_studies(cfg))
