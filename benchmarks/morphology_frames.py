@@ -27,9 +27,9 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import pandas as pd  # noqa: E402
 
 import leadercells as lc  # noqa: E402
-from leadercells.planning.experiments import snapshot_times  # noqa: E402
 from leadercells.measure.morphology import MORPHOLOGY, morphology_of_run  # noqa: E402
 from leadercells.measure.observables import frame  # noqa: E402
+from leadercells.planning.experiments import snapshot_times  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHOWN = MORPHOLOGY + ("leader_pct_border",)

@@ -38,8 +38,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from test_cluster import (PROFILE, SITE, compared_files, submitted,  # noqa: E402
-                          through_slurm, workflow_config)
+from test_cluster import PROFILE, SITE, compared_files, submitted, through_slurm, workflow_config  # noqa: E402
 from test_workflow import snakemake, workdir  # noqa: E402
 
 

@@ -10,17 +10,16 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 
 from leadercells import ConfigError
+from leadercells.config.params import resolve_params
 from leadercells.planning.experiments import experiment_runs
 from leadercells.planning.validation import validate_experiments
-from leadercells.config.params import resolve_params
 from leadercells.studies.calibration import study as cal
 from leadercells.studies.calibration import tables as cal_tables
 from leadercells.studies.calibration import trial as cal_trial
 from leadercells.studies.calibration import validation as cal_validation
-
-from conftest import CONFIG
 
 
 @pytest.fixture
@@ -277,8 +276,8 @@ def test_the_shipped_calibrated_overlay_is_a_valid_config_of_calibrated_values()
     workflow makes at start, moves only what the study calibrates, within the study's ranges,
     and leaves the verdict seeds alone."""
     import jsonschema
-
     from test_workflow import _merge
+
     from leadercells.planning.seeds import validate_seed_ranges
     from leadercells.planning.validation import validate_experiments as validate_all
 

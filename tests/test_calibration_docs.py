@@ -8,11 +8,10 @@ import math
 import re
 
 import yaml
+from conftest import CONFIG, ROOT
 from scipy.stats import t as student
 
 from leadercells.reporting import MARK
-
-from conftest import CONFIG, ROOT
 
 DOC = ROOT / "docs" / "reproduction.md"
 NUMBER = re.compile(r"(?<![\w.])[-+]?\d+\.\d+(?![\w.])|(?<![\w.])\d+(?:\.\d+)? ?%|(?<![\w.-])\d+(?= runs)")

@@ -5,10 +5,9 @@ checkout holds the study's results; and its header is the generated one (not han
 
 import pytest
 import yaml
+from conftest import ROOT
 
 from leadercells.studies.calibration.shipped import overlay_body
-
-from conftest import ROOT
 
 SHIPPED = ROOT / "config" / "calibrated.yaml"
 STUDY = ROOT / "results" / "calibration" / "calibrated.yaml"

@@ -9,15 +9,20 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 
 from leadercells.claims import definitions as D
-from leadercells.claims.inputs import ALPHA, ClaimInputs, claim_inputs, claims_alpha, claims_bootstrap
-from leadercells.claims import verdicts as C
 from leadercells.claims import margins as mg
-from leadercells.studies.search.evaluate import OBSERVABLES
+from leadercells.claims import verdicts as C
+from leadercells.claims.inputs import (
+    ALPHA,
+    ClaimInputs,
+    claim_inputs,
+    claims_alpha,
+    claims_bootstrap,
+)
 from leadercells.claims.variant_scores import sanity
-
-from conftest import CONFIG
+from leadercells.studies.search.evaluate import OBSERVABLES
 
 SUBS = ("9.4kPa", "21kPa", "33kPa")
 

@@ -4,8 +4,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from leadercells.claims import verdicts as C
 from leadercells import stats
+from leadercells.claims import verdicts as C
 from leadercells.claims.variant_scores import sanity, variant_scores
 
 SUBS = C.SUBSTRATES

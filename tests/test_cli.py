@@ -4,12 +4,11 @@ import subprocess
 import sys
 
 import pytest
+from conftest import CONFIG
 
 import leadercells as lc
 from leadercells.cli import main
 from leadercells.config.params import resolve_params
-
-from conftest import CONFIG
 
 
 def run_cli(*args):
@@ -131,8 +130,9 @@ def test_the_command_names_every_parameter_that_differs_from_the_shipped_ones(tm
         assert part in command
     assert "--config" not in command and "--stream" not in command
     # what the command resolves to is the run's parameters
-    from leadercells.config.params import parse_set
     import shlex
+
+    from leadercells.config.params import parse_set
     argv = shlex.split(command)
     sets = parse_set([argv[i + 1] for i, a in enumerate(argv) if a == "--set"])
     assert resolve_params(None, "33kPa", sets).to_json() == ds.attrs["params"]
@@ -142,7 +142,9 @@ def test_a_grid_run_of_the_pipeline_is_reproduced_by_experiment_point_and_seed(t
     """The workflow's simulate script and `--experiment fmax_sweep --point Fmax=2100 --seed 1`
     write the same bytes, without anyone giving the stream; so does the command the file records."""
     import shlex
+
     import yaml
+
     from leadercells.core.command import run_file
     from leadercells.planning.experiments import find_run, record_frames
 
@@ -194,7 +196,7 @@ def test_record_snapshots_is_accepted(tmp_path):
                  "16", "--record", "snapshots", "--set", "n_cells=40", "--set", "diameter=110",
                  "--quiet"]) == 0
     ds = lc.io.read_dataset(out)
-    from leadercells.planning.experiments import snapshot_times
     from leadercells.config.params import default_config
+    from leadercells.planning.experiments import snapshot_times
     assert list(ds["time"].values) == pytest.approx(snapshot_times(default_config(), 16.0))
     assert ds.attrs["record"] == "snapshots"

@@ -27,7 +27,6 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
 from test_search_workflow import tiny_search_config
 from test_workflow import ROOT, planned_jobs, snakemake, tiny_config, workdir
 

@@ -2,12 +2,11 @@
 
 import numpy as np
 import pytest
+from conftest import CONFIG
 
 import leadercells as lc
 from leadercells.model.density import grid_density, pair_density
 from leadercells.model.seeding import seed_monolayer
-
-from conftest import CONFIG
 
 
 def test_pair_density_of_a_uniform_lattice_is_its_number_density():

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from leadercells.config.params import SUBSTRATE_KEYS, MODEL_KEYS, default_config
+from leadercells.config.params import MODEL_KEYS, SUBSTRATE_KEYS, default_config
 
 ROOT = Path(__file__).resolve().parents[1]
 MODEL_DOC = (ROOT / "docs" / "model.md").read_text()

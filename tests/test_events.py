@@ -304,7 +304,6 @@ def test_representative_is_the_event_closest_to_the_mean_with_every_lag():
 
 def test_shipped_event_config_and_schema_agree():
     import yaml
-
     from conftest import CONFIG, ROOT
 
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())

@@ -25,7 +25,7 @@ from leadercells.planning.experiments import (
     snapshot_times,
     stats_block,
 )
-from leadercells.planning.validation import validate_experiments  # noqa: E402
+from leadercells.planning.validation import validate_experiments
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -354,8 +354,8 @@ def test_scheme_names_are_written_once():
     the integrators of leadercells.core.integrators.SCHEMES."""
     from leadercells.config import params
     from leadercells.core import integrators
-    from leadercells.studies import numerics
     from leadercells.figures import numerics as fig
+    from leadercells.studies import numerics
 
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     names = list(integrators.SCHEMES)

@@ -17,14 +17,17 @@ import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
+from conftest import hex_disc
 from PIL import Image
 
 from leadercells.figures import boxplot, fig1, fig2, fig3, fig4
 from leadercells.measure import TABLE1_COLUMNS, neighbour_stats, table1
-from leadercells.measure.reference import (ReferenceValueError, default_reference,
-                                           load_reference, validate_reference)
-
-from conftest import hex_disc
+from leadercells.measure.reference import (
+    ReferenceValueError,
+    default_reference,
+    load_reference,
+    validate_reference,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 SUBSTRATES = ["9.4kPa", "21kPa", "33kPa"]
@@ -215,6 +218,7 @@ def test_fig2_fig3_fig4(tmp_path):
 
 def test_figures_state_the_time_step_the_runs_took(tmp_path, monkeypatch):
     import matplotlib.figure
+
     from leadercells.figures import style
 
     fmax = make_summary("fmax_sweep", "Fmax", [1600.0, 2500.0])

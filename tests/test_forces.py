@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from conftest import CONFIG, ellipse
 
 import leadercells as lc
 from leadercells.model import forces
@@ -9,8 +10,6 @@ from leadercells.model.border import border_geometry, detect_border
 from leadercells.model.density import pair_density
 from leadercells.model.neighbours import find_neighbours
 from leadercells.model.noise import ou_update
-
-from conftest import CONFIG, ellipse
 
 
 def params(substrate="33kPa", **over):
@@ -207,8 +206,8 @@ def test_symmetric_edges_sum_like_the_padded_relation(frame):
     """The step's symmetric Neighbourhood (undirected edges, each pair term computed once and
     acting on both cells) gives the same Eq 2 and alignment sums as the same relation listed
     both ways in a padded array, and a brute-force double loop."""
-    from leadercells.model.neighbours import neighbour_search, sector_frame_vectors, symmetrise
     from leadercells import geometry as g
+    from leadercells.model.neighbours import neighbour_search, sector_frame_vectors, symmetrise
     p, x = monolayer(2)
     p = p.replace(sector_frame=frame)
     rng = np.random.default_rng(9)

@@ -2,10 +2,9 @@
 
 import numpy as np
 import pytest
+from conftest import brute_sector_neighbours, ellipse, hex_disc
 
 from leadercells import geometry as g
-
-from conftest import brute_sector_neighbours, ellipse, hex_disc
 
 
 def disc_with_ring(radius, d):

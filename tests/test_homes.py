@@ -7,24 +7,32 @@ import math
 
 import numpy as np
 import pytest
+from conftest import CONFIG
 
 import leadercells as lc
-from leadercells.model import streams
-from leadercells.planning.experiments import (experiment_runs, record_frames as run_record_frames,
-                                     run_fingerprint, run_stream, snapshot_times)
-from leadercells.planning.fingerprint import fingerprint, section
-from leadercells.core.frames import record_frames
 from leadercells.config.levels import format_level
+from leadercells.core.frames import record_frames
 from leadercells.measure import columns
 from leadercells.measure.events.controls import control_rng
-from leadercells.studies.robustness.analysis import seed_sets
-from leadercells.stats import bootstrap_rng, pooled_sd
+from leadercells.model import streams
 from leadercells.model.noise import rng_streams
+from leadercells.planning.experiments import (
+    experiment_runs,
+    run_fingerprint,
+    run_stream,
+    snapshot_times,
+)
+from leadercells.planning.experiments import record_frames as run_record_frames
+from leadercells.planning.fingerprint import fingerprint, section
+from leadercells.stats import bootstrap_rng, pooled_sd
 from leadercells.studies.numerics import plan as numerics_plan
 from leadercells.studies.numerics.plan import dt_label, stat_frames, stat_stream, study_plan
-from leadercells.studies.numerics.timestep import setting_stream, timestep_fingerprint, timestep_plan
-
-from conftest import CONFIG
+from leadercells.studies.numerics.timestep import (
+    setting_stream,
+    timestep_fingerprint,
+    timestep_plan,
+)
+from leadercells.studies.robustness.analysis import seed_sets
 
 
 @pytest.fixture(scope="module")

@@ -6,11 +6,16 @@ import pandas as pd
 import pytest
 from sklearn.metrics import average_precision_score, roc_auc_score
 
-from leadercells.studies.leaders.study import DEFAULTS, MODELS, leader_settings, study_cell
-from leadercells.studies.leaders.precursors import FEATURES, label_column
-from leadercells.studies.leaders.prediction import (pair_counts, pooled_auc, run_weights, score_summary,
-                                            weighted_ap)
 from leadercells.config.params import ConfigError
+from leadercells.studies.leaders.precursors import FEATURES, label_column
+from leadercells.studies.leaders.prediction import (
+    pair_counts,
+    pooled_auc,
+    run_weights,
+    score_summary,
+    weighted_ap,
+)
+from leadercells.studies.leaders.study import DEFAULTS, MODELS, leader_settings, study_cell
 
 SETTINGS = {**DEFAULTS, "horizons_min": [120.0], "bootstrap": 400,
             "boosting": {**DEFAULTS["boosting"], "max_iter": 30}}

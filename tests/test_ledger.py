@@ -8,12 +8,11 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG, ROOT
+from test_workflow import snakemake, workdir
 
 from leadercells import ConfigError
 from leadercells.planning import ledger
-
-from conftest import CONFIG, ROOT
-from test_workflow import snakemake, workdir
 
 
 def test_a_look_appends_one_row_and_a_final_look_is_refused_a_second_time(tmp_path):

@@ -5,12 +5,11 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import brute_sector_neighbours, hex_disc
 
 from leadercells import geometry
 from leadercells.measure import observables as obs
 from leadercells.measure import seeding_stats as ss
-
-from conftest import brute_sector_neighbours, hex_disc
 
 
 def circle(radius, n, centre=(0.0, 0.0), phase=0.0):

@@ -9,12 +9,11 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 
 import leadercells as lc
-from leadercells.studies import numerics as nm
 from leadercells.model.noise import coarse_noise
-
-from conftest import CONFIG
+from leadercells.studies import numerics as nm
 
 
 def config_with_numerics():

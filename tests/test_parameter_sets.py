@@ -4,15 +4,13 @@ import copy
 
 import pytest
 import yaml
+from conftest import CONFIG
 
 from leadercells import ConfigError
-from leadercells.planning.experiments import experiment_runs
-from leadercells.studies.variants import variant_experiment
 from leadercells.config.parameter_sets import parameter_set, validate_parameter_sets
 from leadercells.config.params import resolve_params
-from leadercells.studies.variants import validate_variants
-
-from conftest import CONFIG
+from leadercells.planning.experiments import experiment_runs
+from leadercells.studies.variants import validate_variants, variant_experiment
 
 #: Table 2's ref 12 column as the issue lists it
 PARENT = {"U0": 2650, "A0": 8, "U1": 30, "A1": 2, "U2": 2, "A2": 25, "U3": 1, "A3": 26,

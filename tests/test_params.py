@@ -8,11 +8,10 @@ from fractions import Fraction
 
 import pytest
 import yaml
+from conftest import CONFIG
 
 import leadercells as lc
 from leadercells.config.params import default_config, load_config, parse_number, parse_set
-
-from conftest import CONFIG
 
 
 def test_packaged_defaults_are_the_workflow_config_blocks():

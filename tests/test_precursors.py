@@ -6,12 +6,23 @@ import pandas as pd
 import pytest
 
 import leadercells as lc
-from leadercells.measure.events import leader_onsets, run_arrays
-from leadercells.studies.leaders.precursors import (FEATURES, ancestor_columns, backward_velocity,
-                                            disc_field_means, earlier, future_any, label_column,
-                                            lineage_any, loop_spacing, normal_angle,
-                                            run_precursors, stretch_starts, time_on_border)
 from leadercells.config.params import Params
+from leadercells.measure.events import leader_onsets, run_arrays
+from leadercells.studies.leaders.precursors import (
+    FEATURES,
+    ancestor_columns,
+    backward_velocity,
+    disc_field_means,
+    earlier,
+    future_any,
+    label_column,
+    lineage_any,
+    loop_spacing,
+    normal_angle,
+    run_precursors,
+    stretch_starts,
+    time_on_border,
+)
 
 CFG = {"horizons_min": [30, 60, 120], "history": 1.0, "radius": 100.0, "map_grid": 10.0,
        "piv_interval": 1 / 6, "piv_grid": 16.0, "behind_width": 40.0, "behind_depth": 80.0,

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 from scipy.stats import t as student
 
 from leadercells import ConfigError
@@ -23,8 +24,6 @@ from leadercells.studies.calibration import curse, racing, summaries
 from leadercells.studies.calibration import tables as cal_tables
 from leadercells.studies.calibration import validation as cal_validation
 from leadercells.studies.calibration.trial import trial_tasks
-
-from conftest import CONFIG
 
 #: candidate -> true mean of each measurement on 21 kPa (the other substrates have mean 0)
 COLUMNS = ("leader_pct_border", "n_cells", "radial_velocity")

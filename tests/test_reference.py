@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 import leadercells as lc
+from leadercells.core.step import Caches, StepNoise, step
+from leadercells.model.neighbours import neighbour_search, sector_frame_vectors
 from leadercells.model.noise import rng_streams
 from leadercells.model.seeding import seed_monolayer
 from leadercells.studies.numerics.reference import plain_neighbours, reference_step
-from leadercells.core.step import Caches, StepNoise, step
-from leadercells.model.neighbours import neighbour_search, sector_frame_vectors
 
 
 def run(stepper, p, substrate, seed, n_steps):

@@ -9,19 +9,22 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 
-from leadercells import ConfigError
-from leadercells.planning.experiments import experiment_runs, stats_block
+from leadercells import ConfigError, stats
 from leadercells.claims import verdicts as C
+from leadercells.measure.seeding_stats import seeding_runs, table1, table1_from_seeding
+from leadercells.planning.experiments import experiment_runs, stats_block
+from leadercells.planning.seeds import study_seeds, validate_seed_ranges
 from leadercells.studies.robustness import analysis as R
 from leadercells.studies.robustness import settling
-from leadercells import stats
-from leadercells.measure.seeding_stats import seeding_runs, table1, table1_from_seeding
-from leadercells.studies.robustness.study import (grid_subset, robustness_blocks, robustness_experiments,
-                                    study_notes, validate_robustness)
-from leadercells.planning.seeds import study_seeds, validate_seed_ranges
-
-from conftest import CONFIG
+from leadercells.studies.robustness.study import (
+    grid_subset,
+    robustness_blocks,
+    robustness_experiments,
+    study_notes,
+    validate_robustness,
+)
 
 
 @pytest.fixture

@@ -5,18 +5,17 @@ was expected and what was given; the checks that span blocks stay in Python."""
 import copy
 
 import pytest
+from conftest import CONFIG
 
 import leadercells as lc
 from leadercells.figures.video_plan import video_plan
+from leadercells.planning.schema import check_block, check_schema, expected, sub_schema
+from leadercells.planning.seeds import validate_seed_ranges
+from leadercells.studies.calibration.validation import validate_calibration
 from leadercells.studies.numerics.timestep import timestep_plan
 from leadercells.studies.robustness.study import DEFAULTS as ROBUSTNESS_DEFAULTS
 from leadercells.studies.robustness.study import validate_robustness
-from leadercells.planning.schema import check_block, check_schema, expected, sub_schema
-from leadercells.studies.calibration.validation import validate_calibration
 from leadercells.studies.sensitivity import validate_sensitivity
-from leadercells.planning.seeds import validate_seed_ranges
-
-from conftest import CONFIG
 
 
 @pytest.fixture

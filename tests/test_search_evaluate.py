@@ -6,13 +6,12 @@ import copy
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 
 import leadercells as lc
-from leadercells.planning.experiments import snapshot_times
 from leadercells.measure.summary import measure_summary
+from leadercells.planning.experiments import snapshot_times
 from leadercells.studies.search.evaluate import Task, run_task, run_tasks
-
-from conftest import CONFIG
 
 
 @pytest.fixture

@@ -10,7 +10,6 @@ import copy
 import pandas as pd
 import pytest
 import yaml
-
 from test_workflow import ROOT, _merge, planned_jobs, snakemake, tiny_config, workdir
 
 SEARCH = ROOT / "tests" / "data" / "tiny_search.yaml"

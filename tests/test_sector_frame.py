@@ -8,12 +8,12 @@ import pytest
 
 import leadercells as lc
 from leadercells import geometry as g
+from leadercells.config.params import ConfigError, Params
 from leadercells.model import border as border_mod
 from leadercells.model import forces
 from leadercells.model.density import local_density
 from leadercells.model.division import divide
 from leadercells.model.neighbours import find_neighbours, sector_frame_angles
-from leadercells.config.params import ConfigError, Params
 
 # exact density and full triangulation: the lab-grid density would break rotation invariance
 P = Params(n_cells=150, diameter=213.0, density_method="pairs", border_method="full").replace(sector_frame="lab")  # the lab frame; the tests set the others

@@ -5,15 +5,19 @@ import copy
 
 import pytest
 import yaml
+from conftest import CONFIG
 
 from leadercells import ConfigError
 from leadercells.planning.experiments import experiment_runs
-from leadercells.studies.variants import variant_experiment
-from leadercells.planning.seeds import (block_seeds, check_held_out, search_range, study_seeds,
-                               validate_seed_ranges, verdict_ranges)
-from leadercells.studies.variants import validate_variants
-
-from conftest import CONFIG
+from leadercells.planning.seeds import (
+    block_seeds,
+    check_held_out,
+    search_range,
+    study_seeds,
+    validate_seed_ranges,
+    verdict_ranges,
+)
+from leadercells.studies.variants import validate_variants, variant_experiment
 
 
 @pytest.fixture

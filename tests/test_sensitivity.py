@@ -9,13 +9,12 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from conftest import CONFIG
 
 from leadercells import ConfigError
 from leadercells.studies import sensitivity
 from leadercells.studies.search import evaluate
 from leadercells.studies.search.space import dimensions
-
-from conftest import CONFIG
 
 
 @pytest.fixture

@@ -2,14 +2,12 @@
 
 import numpy as np
 import pytest
+from conftest import CONFIG, brute_sector_neighbours, hex_patch, quiet_overrides, state_at
 
 import leadercells as lc
 from leadercells import geometry
 from leadercells.model import forces
 from leadercells.model.division import divide, dividing_cells, division_time
-
-from conftest import CONFIG, brute_sector_neighbours, hex_patch, quiet_overrides, state_at
-
 
 
 @pytest.mark.parametrize("u1_sign", [-1, 1])

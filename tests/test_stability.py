@@ -6,13 +6,10 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import CONFIG, hex_patch, quiet_overrides, state_at
 
 import leadercells as lc
 from leadercells.studies.numerics import stiffest_rate
-
-from conftest import CONFIG, hex_patch, quiet_overrides, state_at
-
-
 
 
 def run(dt, integrator, hours=1.5, substrate="33kPa", initial=None, **over):

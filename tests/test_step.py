@@ -4,14 +4,13 @@ steps."""
 import copy
 
 import numpy as np
+from conftest import CONFIG
 
 import leadercells as lc
-from leadercells.model.noise import rng_streams
-from leadercells.model.seeding import seed_monolayer
 from leadercells.config.params import resolve_params
 from leadercells.core.step import Caches, StepNoise, step
-
-from conftest import CONFIG
+from leadercells.model.noise import rng_streams
+from leadercells.model.seeding import seed_monolayer
 
 # a small disc that divides often, sectors at random angles: every stream is drawn from
 OVER = dict(n_cells=120, diameter=190.0, T0=1.0, sector_frame="random")

@@ -6,13 +6,16 @@ import copy
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import CONFIG
 
 import leadercells as lc
 from leadercells.measure.columns import COMPARED as OBSERVABLES
-from leadercells.studies.numerics.timestep import (REFERENCE, cheapest_passing,
-                                           timestep_plan, timestep_verdicts)
-
-from conftest import CONFIG
+from leadercells.studies.numerics.timestep import (
+    REFERENCE,
+    cheapest_passing,
+    timestep_plan,
+    timestep_verdicts,
+)
 
 
 def config_with(block):

@@ -3,13 +3,11 @@ import copy
 
 import pytest
 import yaml
+from conftest import CONFIG
 
 from leadercells import ConfigError
 from leadercells.planning.experiments import experiment_runs, find_run, run_meta
-from leadercells.studies.variants import variant_experiment
-from leadercells.studies.variants import validate_variants, variant_experiments
-
-from conftest import CONFIG
+from leadercells.studies.variants import validate_variants, variant_experiment, variant_experiments
 
 
 @pytest.fixture

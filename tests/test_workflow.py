@@ -23,9 +23,9 @@ if not callable(getattr(leadercells, "simulate", None)):
     pytest.skip("leadercells.simulate (the simulator API of docs/api.md) is not there yet",
                 allow_module_level=True)
 
-from leadercells.planning.experiments import expand_experiments, meta_columns  # noqa: E402
 from leadercells.measure.morphology import MORPHOLOGY, TESTED  # noqa: E402
 from leadercells.measure.observables import MEASUREMENTS  # noqa: E402
+from leadercells.planning.experiments import expand_experiments, meta_columns  # noqa: E402
 
 
 def workdir(tmp_path: Path, config: dict | None = None) -> Path:
@@ -249,8 +249,14 @@ def test_tiny_workflow_end_to_end(tmp_path):
     # The event analyses of the substrate runs (docs/events.md).
     import xarray as xr
 
-    from leadercells.measure.events import (DIVISION_COLUMNS, EVENT_TABLE_COLUMNS, ONSET_COLUMNS,
-                                            PER_RUN_COLUMNS, QUANTITY_COLUMNS, event_table)
+    from leadercells.measure.events import (
+        DIVISION_COLUMNS,
+        EVENT_TABLE_COLUMNS,
+        ONSET_COLUMNS,
+        PER_RUN_COLUMNS,
+        QUANTITY_COLUMNS,
+        event_table,
+    )
 
     onsets = pd.read_csv(work / "results" / "events" / "leader_onsets.csv")
     divisions = pd.read_csv(work / "results" / "events" / "divisions.csv")

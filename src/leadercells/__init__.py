@@ -8,12 +8,12 @@
 measurements with `leadercells.measure`.
 """
 
-from .version import __version__
-from .errors import ConfigError, NumericalInstability, RunFileError  # noqa: E402
-from .config.params import Params, load_config, parse_set, resolve_params  # noqa: E402
-from .core.simulate import simulate  # noqa: E402
 # the studies' derived experiment blocks, registered with planning (leadercells.blocks)
-from . import blocks  # noqa: E402,F401
+from . import blocks  # noqa: F401
+from .config.params import Params, load_config, parse_set, resolve_params
+from .core.simulate import simulate
+from .errors import ConfigError, NumericalInstability, RunFileError
+from .version import __version__
 
 __all__ = ["ConfigError", "NumericalInstability", "Params", "RunFileError", "io", "load_config",
            "parse_set", "resolve_params", "restart", "simulate", "__version__"]

@@ -1,10 +1,10 @@
 """Rule boxplot: box plots of one experiment's measurements (section 9 and morphology) over its
 groups."""
 import pandas as pd
+from wfutil import logged
 
 from leadercells.figures.boxplot import DEFAULT_MEASUREMENTS, experiment_boxplot
 from leadercells.measure.morphology import TESTED
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     summary = pd.read_csv(snakemake.input.summary)

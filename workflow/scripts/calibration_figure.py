@@ -2,9 +2,9 @@
 held objective claims held per trial, held against distance, claim 1 against claim 6, the race;
 otherwise loss history and front; the parameter moves in both."""
 import pandas as pd
+from wfutil import logged
 
 from leadercells.figures.calibration import held_figure, history
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     block = snakemake.config["calibration"]

@@ -1,9 +1,9 @@
 """Rule calibration_frames: 16 h frames of Table 2 and of the calibrated set per substrate."""
 import yaml
-
-from leadercells.studies.calibration.tables import frame_runs
-from leadercells.figures.variants import frames
 from wfutil import logged
+
+from leadercells.figures.variants import frames
+from leadercells.studies.calibration.tables import frame_runs
 
 with logged(snakemake.log[0]):
     config = snakemake.config

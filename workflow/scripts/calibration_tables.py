@@ -3,16 +3,22 @@ the race's winner), calibrated.yaml (best.yaml under a generated header: the shi
 config/calibrated.yaml), moves.csv and curse.csv (the winner's curse of the selected candidates:
 leadercells.studies.calibration.curse, from the race's journal)."""
 import pandas as pd
-
-from leadercells.studies.calibration.study import stage_studies
-from leadercells.studies.calibration.tables import (best_overlay, best_trial, moves, overlay_text,
-                                                    trials_table, with_race)
-from leadercells.studies.calibration.conflicts import conflicts
-from leadercells.studies.calibration.shipped import shipped_text
-from leadercells.studies.calibration.curse import curse_table
-from leadercells.studies.calibration.summaries import race_means
-from leadercells.studies.calibration.racing import journal_path, read_journal
 from wfutil import atomic, logged, write_csv
+
+from leadercells.studies.calibration.conflicts import conflicts
+from leadercells.studies.calibration.curse import curse_table
+from leadercells.studies.calibration.racing import journal_path, read_journal
+from leadercells.studies.calibration.shipped import shipped_text
+from leadercells.studies.calibration.study import stage_studies
+from leadercells.studies.calibration.summaries import race_means
+from leadercells.studies.calibration.tables import (
+    best_overlay,
+    best_trial,
+    moves,
+    overlay_text,
+    trials_table,
+    with_race,
+)
 
 with logged(snakemake.log[0]):
     config = snakemake.config

@@ -1,7 +1,8 @@
 """Rule calibration_worker: one optuna worker, trials into the shared storage until every stage's
 study holds its trials complete (leadercells.studies.calibration.study.run_worker)."""
-from leadercells.studies.calibration.study import run_worker, stage_studies
 from wfutil import atomic, logged
+
+from leadercells.studies.calibration.study import run_worker, stage_studies
 
 with logged(snakemake.log[0]):
     config = snakemake.config

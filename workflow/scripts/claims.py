@@ -1,11 +1,11 @@
 """Rule claims: the paper's claims 1-11 on the default pipeline's tables (claims.verdicts.evaluate)."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 from leadercells.claims.inputs import claim_inputs
 from leadercells.claims.verdicts import evaluate
-from leadercells.studies.robustness.analysis import six_seed_columns
 from leadercells.planning.seeds import check_held_out
-from wfutil import logged, write_csv
+from leadercells.studies.robustness.analysis import six_seed_columns
 
 with logged(snakemake.log[0]):
     t = {k: pd.read_csv(v) for k, v in snakemake.input.items()}

@@ -1,7 +1,8 @@
 """Rule docs_tables: the README's and docs' result tables from this run (leadercells.reporting)."""
+from wfutil import logged
+
 from leadercells.core.io import atomic_write
 from leadercells.reporting import tables_markdown
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     text = tables_markdown("results")

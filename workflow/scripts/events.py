@@ -1,7 +1,8 @@
 """Rule events: leader onsets, divisions and their maps over the substrate runs (docs/events.md)."""
+from wfutil import logged, write_csv
+
 from leadercells.core.io import write_dataset
 from leadercells.measure.events import analyse_files, event_config
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     cfg = event_config(snakemake.params.analysis)

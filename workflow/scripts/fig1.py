@@ -1,6 +1,7 @@
 """Rule fig1: Fig 1 (monolayer at 16 h, seeding statistics) from the substrate runs and Table 1."""
-from leadercells.figures import fig1
 from wfutil import logged
+
+from leadercells.figures import fig1
 
 with logged(snakemake.log[0]):
     inp, out = snakemake.input, snakemake.output

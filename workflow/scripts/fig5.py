@@ -1,6 +1,7 @@
 """Rule fig5: leader trajectories and tortuosity per substrate, from the onset table and runs."""
-from leadercells.figures import fig5
 from wfutil import atomic, logged
+
+from leadercells.figures import fig5
 
 with logged(snakemake.log[0]):
     with atomic(snakemake.output.png, snakemake.output.pdf) as (png, pdf):

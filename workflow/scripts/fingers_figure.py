@@ -4,9 +4,10 @@ parameter sets (figures.fingers.distributions), and a frame of each with its pro
 import os
 import re
 
+from wfutil import logged
+
 import leadercells as lc
 from leadercells.figures import fingers
-from wfutil import logged
 
 NAME = re.compile(r"(?P<fset>[a-z0-9]+)_(?P<substrate>[^_]+)_seed(?P<seed>\d+)\.nc$")
 

@@ -6,13 +6,17 @@ import re
 
 import numpy as np
 import pandas as pd
+from wfutil import logged, write_csv
 
 import leadercells as lc
-from leadercells.measure.finger_run import (correlation_curve, finger_lifetimes, fingers_of_run,
-                                            protrusion_rows)
+from leadercells.measure.finger_run import (
+    correlation_curve,
+    finger_lifetimes,
+    fingers_of_run,
+    protrusion_rows,
+)
 from leadercells.measure.morphology import morphology_of_run
 from leadercells.measure.observables import frame_times
-from wfutil import logged, write_csv
 
 NAME = re.compile(r"(?P<fset>[a-z0-9]+)_(?P<substrate>[^_]+)_seed(?P<seed>\d+)\.nc$")
 

@@ -1,11 +1,11 @@
 """Rule fingers_run: one 24 h run of a parameter set (Table 2, the calibrated set, the parent
 model), recorded every 0.5 h and at the PIV frames of 16 and 24 h, written whole or not at all."""
 import yaml
+from wfutil import logged
 
 import leadercells as lc
 from leadercells.config.parameter_sets import parameter_set
 from leadercells.core.command import is_machine_attr, run_file
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     config, wc = snakemake.config, snakemake.wildcards

@@ -1,11 +1,11 @@
 """Rule leader_ceiling: p_hat against the original outcome beside the study's models on the same
 rows (leadercells.studies.leaders.ceiling)."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 from leadercells.core.io import read_dataset
 from leadercells.studies.leaders.ceiling import ceiling_table, eta_model_scores, model_scores_at
 from leadercells.studies.leaders.replays import eta_columns
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     s = dict(snakemake.params.settings)

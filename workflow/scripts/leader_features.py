@@ -1,6 +1,7 @@
 """Rule leader_features: the precursors of every border cell at every frame (studies.leaders.precursors)."""
-from leadercells.studies.leaders.precursors import precursors_files
 from wfutil import logged, write_csv
+
+from leadercells.studies.leaders.precursors import precursors_files
 
 with logged(snakemake.log[0]):
     table = precursors_files(list(snakemake.input.runs), list(snakemake.params.names),

@@ -1,6 +1,7 @@
 """Rule leader_figure: results/figures/<folder>.png (figures.leaders)."""
-from leadercells.figures.leaders import leaders_figure
 from wfutil import logged
+
+from leadercells.figures.leaders import leaders_figure
 
 with logged(snakemake.log[0]):
     leaders_figure(snakemake.input.scores, snakemake.input.added, snakemake.input.reliability,

@@ -1,9 +1,10 @@
 """Rule leader_interventions: arms from replayed frames with common random numbers, and their
 paired effects with intervals over runs (leadercells.studies.leaders.interventions); the arms'
 time courses and spill-over onto untreated cells (studies.leaders.intervention_traces)."""
+from wfutil import atomic, logged
+
 from leadercells.studies.leaders.intervention_traces import trace_files
 from leadercells.studies.leaders.interventions import effect_table, intervention_files
-from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):
     cfg = dict(snakemake.params.cfg)

@@ -1,9 +1,10 @@
 """Rule leader_interventions_figure: results/figures/<folder>_interventions.png
 (figures.leader_interventions; the picture from studies.leaders.intervention_picture)."""
+from wfutil import logged
+
 from leadercells.core.io import read_dataset
 from leadercells.figures.leader_interventions import interventions_figure
 from leadercells.studies.leaders.intervention_picture import picture_data
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     p = snakemake.params

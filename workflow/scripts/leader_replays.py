@@ -1,7 +1,8 @@
 """Rule leader_replays: K replicas from frames of every run, p_hat per border cell
 (leadercells.studies.leaders.replays)."""
-from leadercells.studies.leaders.replays import replay_files
 from wfutil import logged, write_csv
+
+from leadercells.studies.leaders.replays import replay_files
 
 with logged(snakemake.log[0]):
     cfg = dict(snakemake.params.replays)

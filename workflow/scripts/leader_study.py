@@ -4,11 +4,11 @@ held-out ledger (leadercells.planning.ledger)."""
 from pathlib import Path
 
 import pandas as pd
+from wfutil import atomic, logged
 
 from leadercells.planning import ledger
 from leadercells.planning.seeds import study_seeds
 from leadercells.studies.leaders.study import run_study
-from wfutil import atomic, logged
 
 with logged(snakemake.log[0]):
     table = pd.read_csv(snakemake.input.features)

@@ -1,6 +1,7 @@
 """Rules numerics_speed_accuracy, numerics_stability: leadercells.figures.numerics.<figure>."""
-from leadercells.figures import numerics
 from wfutil import logged
+
+from leadercells.figures import numerics
 
 with logged(snakemake.log[0]):
     draw = getattr(numerics, snakemake.params.figure)

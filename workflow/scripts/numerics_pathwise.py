@@ -1,8 +1,9 @@
 """Rule numerics_pathwise: every pathwise setting on one (substrate, seed); rows and failure traces."""
 import json
 
-from leadercells.studies.numerics.runners import run_pathwise_group
 from wfutil import atomic, logged, write_csv
+
+from leadercells.studies.numerics.runners import run_pathwise_group
 
 with logged(snakemake.log[0]):
     wc = snakemake.wildcards

@@ -1,9 +1,10 @@
 """Rule numerics_statistical: the seeds of one statistical setting, simulated and measured."""
 import json
 
+from wfutil import atomic, logged, write_csv
+
 from leadercells.studies.numerics import study_plan
 from leadercells.studies.numerics.runners import run_statistical_job
-from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):
     plan = study_plan(snakemake.config)

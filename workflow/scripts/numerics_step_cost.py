@@ -1,7 +1,8 @@
 """Rule numerics_step_cost: leadercells.studies.numerics.cost (as benchmarks/step_cost.py) with the
 configured sizes, on the workflow's config, into a text file."""
-from leadercells.studies.numerics.cost import step_cost_report
 from wfutil import atomic, logged
+
+from leadercells.studies.numerics.cost import step_cost_report
 
 with logged(snakemake.log[0]):
     opts = snakemake.params.options

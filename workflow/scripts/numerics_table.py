@@ -3,9 +3,9 @@ setting, with the Pareto flag), orders.csv (observed orders), stability.csv, tra
 import json
 
 import pandas as pd
+from wfutil import atomic, logged, write_csv
 
 from leadercells.studies.numerics import build_tables, study_plan
-from wfutil import atomic, logged, write_csv
 
 with logged(snakemake.log[0]):
     plan = study_plan(snakemake.config)

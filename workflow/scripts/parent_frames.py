@@ -1,8 +1,9 @@
 """Rule parent_frames: the parent model's 16 h frames beside the default's."""
+from wfutil import logged
+
+from leadercells.figures.variants import frames
 from leadercells.planning.experiments import experiment_runs
 from leadercells.studies.variants import variant_experiment
-from leadercells.figures.variants import frames
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     config, seed = snakemake.config, int(snakemake.params.seed)

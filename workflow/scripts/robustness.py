@@ -4,14 +4,14 @@ the held-out ledger (leadercells.planning.ledger; a final look re-checked there 
 from pathlib import Path
 
 import pandas as pd
+from wfutil import logged, write_csv
 
-from leadercells.measure.reference import as_reference
 from leadercells.claims.inputs import claim_inputs
-from leadercells.studies.robustness.analysis import run_study
+from leadercells.measure.reference import as_reference
 from leadercells.planning import ledger
 from leadercells.planning.seeds import check_held_out, study_seeds
+from leadercells.studies.robustness.analysis import run_study
 from leadercells.studies.robustness.study import PREFIX, checkout_commit, load_overlay
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     config, p = snakemake.config, snakemake.params

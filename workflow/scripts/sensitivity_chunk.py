@@ -1,8 +1,8 @@
 """Rule sensitivity_chunk: one chunk of the screen's runs, simulated and measured in process."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 from leadercells.studies.sensitivity import run_chunk
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     config = snakemake.config

@@ -1,6 +1,7 @@
 """Rule sensitivity_design: the Morris design of the screen (leadercells.studies.sensitivity)."""
-from leadercells.studies.sensitivity import design_table
 from wfutil import logged, write_csv
+
+from leadercells.studies.sensitivity import design_table
 
 with logged(snakemake.log[0]):
     design = design_table(snakemake.config)

@@ -1,8 +1,8 @@
 """Rule sensitivity_figure: the screen's heat map (leadercells.figures.sensitivity)."""
 import pandas as pd
+from wfutil import logged
 
 from leadercells.figures.sensitivity import heatmap
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     heatmap(pd.read_csv(snakemake.input.indices), pd.read_csv(snakemake.input.runs),

@@ -1,8 +1,8 @@
 """Rule sensitivity_indices: Morris indices per parameter, observable and substrate."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 from leadercells.studies.sensitivity import indices
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     design = pd.read_csv(snakemake.input.design)

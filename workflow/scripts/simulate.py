@@ -1,10 +1,11 @@
 """Rule simulate_*: run every seed of one grid point of an experiment in this process and write
 each run file (docs/netcdf.md), whole or not at all."""
+from wfutil import logged
+
 import leadercells as lc
 from leadercells.core.checkpoint import side_file_path
 from leadercells.core.command import is_machine_attr, run_file
 from leadercells.planning.experiments import point_runs, record_frames
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     config = snakemake.config

@@ -2,11 +2,11 @@
 blocked by seed when the experiment uses common random numbers, with the smallest detectable
 difference of every test that is not significant."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 from leadercells.measure.morphology import TESTED
 from leadercells.measure.observables import MEASUREMENTS
 from leadercells.stats import stats_table
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     summary = pd.read_csv(snakemake.input.summary)

@@ -1,11 +1,11 @@
 """Rule summary: measure each run of one experiment at analysis.measure_time, one row per run
 (the section-9 observables, then the morphology: fingers, facets, lattice order, cohesion)."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 import leadercells as lc
-from leadercells.planning.experiments import experiment_runs, run_meta
 from leadercells.measure.summary import measure_summary
-from wfutil import logged, write_csv
+from leadercells.planning.experiments import experiment_runs, run_meta
 
 with logged(snakemake.log[0]):
     config, analysis = snakemake.config, snakemake.params.analysis

@@ -1,7 +1,8 @@
 """Rule table1: Table 1 (the model's seeding at 0 h beside the paper's) from the substrate runs."""
-from leadercells.measure.reference import as_reference
-from leadercells.measure import table1
 from wfutil import logged, write_csv
+
+from leadercells.measure import table1
+from leadercells.measure.reference import as_reference
 
 with logged(snakemake.log[0]):
     paper = as_reference(snakemake.input.reference)["seeding"]

@@ -1,9 +1,9 @@
 """Rule timestep_check: every candidate against the reference (leadercells.studies.numerics.timestep)."""
 import pandas as pd
+from wfutil import logged, write_csv
 
 from leadercells.figures.numerics import timestep_figure
 from leadercells.studies.numerics.timestep import cheapest_passing, timestep_plan, timestep_verdicts
-from wfutil import logged, write_csv
 
 with logged(snakemake.log[0]):
     plan = timestep_plan(snakemake.config)

@@ -1,6 +1,7 @@
 """Rule timestep_runs: the runs of one job of the time-step check, measured (one row each)."""
-from leadercells.studies.numerics.timestep import run_timestep_job, timestep_plan
 from wfutil import logged, write_csv
+
+from leadercells.studies.numerics.timestep import run_timestep_job, timestep_plan
 
 with logged(snakemake.log[0]):
     plan = timestep_plan(snakemake.config)

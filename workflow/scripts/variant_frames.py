@@ -1,10 +1,10 @@
 """Rule variant_frames: 16 h frames of the best choices (by scores.csv) beside the default."""
 import pandas as pd
+from wfutil import logged
 
+from leadercells.figures.variants import frames
 from leadercells.planning.experiments import experiment_runs
 from leadercells.studies.variants import variant_experiment
-from leadercells.figures.variants import frames
-from wfutil import logged
 
 with logged(snakemake.log[0]):
     config = snakemake.config

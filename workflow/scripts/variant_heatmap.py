@@ -1,6 +1,7 @@
 """Rule variant_heatmap: choices against claims, morphology beside."""
-from leadercells.figures.variants import heatmap
 from wfutil import logged
+
+from leadercells.figures.variants import heatmap
 
 with logged(snakemake.log[0]):
     heatmap(snakemake.input.scores, dict(snakemake.params.limits), snakemake.output.png,

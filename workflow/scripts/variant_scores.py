@@ -1,11 +1,10 @@
 """Rule variant_scores: claims 1-6 and 11 and the sanity checks, one row per choice."""
 import pandas as pd
-
-from leadercells.planning.experiments import stats_block
-from leadercells.studies.variants import variant_experiment
-from leadercells.claims.variant_scores import variant_scores
-from leadercells.studies.variants import scene_names, variant_names
 from wfutil import logged, write_csv
+
+from leadercells.claims.variant_scores import variant_scores
+from leadercells.planning.experiments import stats_block
+from leadercells.studies.variants import scene_names, variant_experiment, variant_names
 
 with logged(snakemake.log[0]):
     config = snakemake.config

@@ -1,6 +1,7 @@
 """Rule video: one supplementary video (config `videos:`) from one run of the substrates experiment."""
-from leadercells.figures import videos
 from wfutil import atomic, logged
+
+from leadercells.figures import videos
 
 with logged(snakemake.log[0]):
     video = snakemake.params.video

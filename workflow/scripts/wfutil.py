@@ -9,8 +9,8 @@ import os
 import sys
 import traceback
 
-from leadercells.core.io import RunFileError, atomic, write_csv  # noqa: F401 (atomic, write_csv re-exported for the scripts)
 from leadercells.config.params import ConfigError
+from leadercells.core.io import RunFileError, atomic, write_csv  # noqa: F401 (atomic, write_csv re-exported for the scripts)
 
 #: Failures whose message says everything (which file or key, what is wrong): the job reports
 #: them as one line, in its log and on the terminal, without a traceback.

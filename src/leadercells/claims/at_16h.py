@@ -11,8 +11,20 @@ import pandas as pd
 
 from .. import stats
 from .definitions import claim_part, parts_of
-from .evidence import (STRICT, SUBSTRATES, WORDED, _claim_row, _constant_or_absent, _describe, _kpa,
-                       _pairs_part, _part, _Tests, _untestable, _values)
+from .evidence import (
+    STRICT,
+    SUBSTRATES,
+    WORDED,
+    _claim_row,
+    _constant_or_absent,
+    _describe,
+    _kpa,
+    _pairs_part,
+    _part,
+    _Tests,
+    _untestable,
+    _values,
+)
 
 
 def _top_and_similar(claim, inp, what):

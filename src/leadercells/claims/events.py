@@ -4,15 +4,26 @@ tables."""
 
 from __future__ import annotations
 
-
 import numpy as np
 import pandas as pd
 
 from .. import stats
 from ..measure.events.aggregate import event_table
-from .evidence import (EVENT_QUANTITIES, REPORTED, STRICT, SUBSTRATES, UNMATCHED, WORDED,
-                       _claim_row, _constant_or_absent, _describe, _pairs_part, _part, _Tests,
-                       _untestable)
+from .evidence import (
+    EVENT_QUANTITIES,
+    REPORTED,
+    STRICT,
+    SUBSTRATES,
+    UNMATCHED,
+    WORDED,
+    _claim_row,
+    _constant_or_absent,
+    _describe,
+    _pairs_part,
+    _part,
+    _Tests,
+    _untestable,
+)
 
 
 def claim_7(inp):

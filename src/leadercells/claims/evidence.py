@@ -5,14 +5,13 @@ decided from (``_part``: one evidence row; ``verdict``: a reading's verdict from
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
 from .. import stats
-
 
 REPRODUCED, PARTLY, NOT, NOT_TESTABLE = "reproduced", "partly", "not reproduced", "not testable"
 WORDED, STRICT, UNMATCHED = "as worded", "strict", "unmatched"
@@ -172,7 +171,7 @@ class _Tests:
 REPORTED = "reported"      # evidence rows that do not decide a verdict (one pair of a strict part)
 
 
-def _pairs_part(claim, part, what, t: "_Tests", pairs, alpha, substrate="") -> list[dict]:
+def _pairs_part(claim, part, what, t: _Tests, pairs, alpha, substrate="") -> list[dict]:
     """A strict part that holds if every (a, b) of ``pairs`` has a above b at the Bonferroni level,
     with one ``reported`` evidence row per pair (its stats row, p and detectable difference)."""
     rows = []

@@ -8,8 +8,8 @@ The significance level of the claims is config ``analysis.alpha`` (``claims_alph
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import pandas as pd
 

@@ -36,7 +36,7 @@ change's standard error. `held_loss` counts the margins that clear 0 and ranks b
 from __future__ import annotations
 
 import math
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd

@@ -8,7 +8,7 @@ not testable (no leader on any substrate, say) scores 0, as a claim not reproduc
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import pandas as pd
 

@@ -27,15 +27,31 @@ verdicts' words and the parts they are decided from in ``evidence``.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import pandas as pd
 
 from .at_16h import claim_1, claim_2, claim_3, claim_4, claim_5, claim_6
 from .events import _events, claim_7, claim_8, claim_9, claim_10
-from .evidence import (CLAIM_COLUMNS, EVIDENCE_COLUMNS, NOT, NOT_TESTABLE, PAPER, PARTLY, REPORTED,
-                       REPRODUCED, STRICT, SUBSTRATES, UNMATCHED, WORDED, Verdicts, _claim_row,
-                       _part, _untestable, verdict)
+from .evidence import (
+    CLAIM_COLUMNS,
+    EVIDENCE_COLUMNS,
+    NOT,
+    NOT_TESTABLE,
+    PAPER,
+    PARTLY,
+    REPORTED,
+    REPRODUCED,
+    STRICT,
+    SUBSTRATES,
+    UNMATCHED,
+    WORDED,
+    Verdicts,
+    _claim_row,
+    _part,
+    _untestable,
+    verdict,
+)
 from .inputs import ClaimInputs
 
 #: the verdicts' words and tables (``evidence``) with the entry point, as the claims table's

@@ -13,7 +13,7 @@ any model knobs, which win over both (`leadercells.studies.variants.variant_bloc
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from .checks import describe
 from .params import MODEL_KEYS, ConfigError, coerce

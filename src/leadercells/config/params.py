@@ -13,15 +13,15 @@ import functools
 import json
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from pathlib import Path
 from importlib import resources
-from typing import Any, Mapping
+from pathlib import Path
+from typing import Any
 
 import yaml
 
-from ..errors import ConfigError  # noqa: F401 (re-exported: leadercells.config.params.ConfigError)
-
+from ..errors import ConfigError
 
 # --- numbers as a user types them --------------------------------------------------------------
 
@@ -143,7 +143,7 @@ class Params:
     def to_json(self) -> str:
         return json.dumps(dataclasses.asdict(self), sort_keys=True)
 
-    def replace(self, **changes) -> "Params":
+    def replace(self, **changes) -> Params:
         return resolve_overrides(self, changes)
 
 

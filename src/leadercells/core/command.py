@@ -16,10 +16,11 @@ The run of an experiment by its grid point and seed (``leadercells simulate --ex
 from __future__ import annotations
 
 import shlex
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
-from ..config.params import MODEL_KEYS, Params, default_config, resolve_params
 from ..config.levels import format_level
+from ..config.params import MODEL_KEYS, Params, default_config, resolve_params
 
 #: attributes that measure the machine, not the run (not written to run files)
 MACHINE_ATTRS = ("wall_time_s", "steps_per_s")

@@ -12,7 +12,7 @@ a run whose dt exceeds it (the linear stability theory beyond that is `numerics.
 from __future__ import annotations
 
 import warnings
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import xarray as xr
 
-from ..errors import RunFileError  # noqa: F401 (re-exported: leadercells.core.io.RunFileError)
+from ..errors import RunFileError
 
 if TYPE_CHECKING:
     import pandas as pd

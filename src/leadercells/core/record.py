@@ -9,14 +9,13 @@ Anyone who produces this Dataset can use the measurements. Units: um, h.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..version import __version__
 from ..config.params import Params
 from ..model.state import State
+from ..version import __version__
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -39,14 +38,14 @@ class Recorder:
     checkpoints: list = field(default_factory=list)
 
     @classmethod
-    def continuing(cls, parent: np.ndarray, birth: np.ndarray) -> "Recorder":
+    def continuing(cls, parent: np.ndarray, birth: np.ndarray) -> Recorder:
         """An empty recorder whose lineage starts with that of ids 0 .. len(parent) - 1 (a run
         restarted from a checkpoint: parent (N,) mother ids, birth (N,) h, in id order)."""
         return cls(lineage_parent=[np.asarray(parent, dtype=np.int64)],
                    lineage_birth=[np.asarray(birth, dtype=float)])
 
     @classmethod
-    def from_dataset(cls, ds) -> "Recorder":
+    def from_dataset(cls, ds) -> Recorder:
         """The recorder that made the run Dataset ``ds`` (its frames, summaries, lineage and
         checkpoints), to go on recording into: `to_dataset` of it gives ``ds``'s variables."""
         from .checkpoint import checkpoint_times, read_checkpoint
@@ -131,7 +130,7 @@ class Recorder:
                                       {"units": units, "long_name": long})
         cnt = lambda k, long: (("summary_time",), summ[:, k].astype(np.int32),  # noqa: E731
                                {"units": "1", "long_name": long})
-        import xarray as xr   # here, not at import: `import leadercells` stays light
+        import xarray as xr  # here, not at import: `import leadercells` stays light
 
         ds = xr.Dataset(
             {

@@ -15,7 +15,8 @@ import hashlib
 import json
 import os
 import shlex
-from typing import TYPE_CHECKING, Sequence
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 

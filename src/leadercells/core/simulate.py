@@ -9,15 +9,16 @@ import copy
 import os
 import sys
 import time as _time
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .command import simulate_command
-from ..errors import ConfigError, NumericalInstability
-from .integrators import check_time_step, stability_bound, stiffest_rate
 from ..config.params import Params, resolve_params
+from ..errors import ConfigError, NumericalInstability
 from ..model.state import State
+from .command import simulate_command
+from .integrators import check_time_step, stability_bound, stiffest_rate
 
 if TYPE_CHECKING:
     import xarray as xr

@@ -30,16 +30,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import integrators
+from ..config.params import Params
 from ..model import border as border_mod
 from ..model import forces
 from ..model.density import local_density
 from ..model.division import divide, dividing_cells
-from ..model.neighbours import (NeighbourList, Neighbourhood, extend_for_division,
-                               neighbour_search, sector_frame_vectors)
+from ..model.neighbours import (
+    Neighbourhood,
+    NeighbourList,
+    extend_for_division,
+    neighbour_search,
+    sector_frame_vectors,
+)
 from ..model.noise import ou_update
-from ..config.params import Params
 from ..model.state import State
+from . import integrators
 
 
 class Clock:

@@ -17,10 +17,10 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
-from ..measure.columns import IN_EVERY_RUN
-from . import style
 from ..measure import reference as refs
+from ..measure.columns import IN_EVERY_RUN
 from ..measure.reference import EXP_LABEL, NO_VALUES_NOTE
+from . import style
 
 #: the panels of an experiment's boxplot sheet (``measure.columns.IN_EVERY_RUN``)
 DEFAULT_MEASUREMENTS = IN_EVERY_RUN

@@ -7,7 +7,7 @@ the search's (the winner's curse) and the parameter moves."""
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd

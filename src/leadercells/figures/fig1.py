@@ -24,9 +24,9 @@ from scipy import stats as sps
 from scipy.spatial import cKDTree
 
 from .. import measure
-
-from . import style
 from ..measure import reference as refs
+from . import style
+
 
 def frame_at(ds: xr.Dataset, t: float) -> dict:
     """``measure.frame`` (alive cells of the frame nearest t), plus ``born`` (birth_time > 0)."""

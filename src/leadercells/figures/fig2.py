@@ -8,8 +8,8 @@ from config/reference.yaml (null by default, so the panels print the paper's cla
 
 from __future__ import annotations
 
-from . import boxplot, style
 from ..measure import reference as refs
+from . import boxplot, style
 
 SWEEPS = (("a", "fmax_sweep", "Fmax", "$F_{max}$ sweep at $F_{cable}$ = 800 µm h$^{-2}$, 33 kPa"),
           ("b", "fcable_sweep", "Fcable", "$F_{cable}$ sweep at $F_{max}$ = 1900 µm h$^{-2}$, 33 kPa"))

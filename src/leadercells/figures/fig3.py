@@ -6,8 +6,8 @@ Model: boxes and points over seeds (black); experiment: red markers from config/
 
 from __future__ import annotations
 
-from . import boxplot, style
 from ..measure import reference as refs
+from . import boxplot, style
 
 PANELS = (("a", "leader_pct_border"), ("b", "normalised_area"))
 

@@ -7,8 +7,8 @@ Model: boxes and points over seeds (black); experiment: red markers from config/
 
 from __future__ import annotations
 
-from . import boxplot, style
 from ..measure import reference as refs
+from . import boxplot, style
 
 
 def make(summary_csv, stats_csv, out_png, out_pdf, reference=None) -> list[str]:

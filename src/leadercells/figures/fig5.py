@@ -23,7 +23,6 @@ import xarray as xr
 from matplotlib.lines import Line2D
 
 from ..measure import observables
-
 from . import eventmaps, style
 
 ONSET_COLUMNS = ("run", "substrate", "seed", "cell", "onset_time", "origin", "tortuosity")

@@ -7,9 +7,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ..studies.leaders.precursors import (
+    BORDER_FEATURES,
+    CONTROL_FEATURES,
+    FOLLOWER_FEATURES,
+    HISTORY_FEATURES,
+)
 from ..studies.leaders.study import MODELS
-from ..studies.leaders.precursors import BORDER_FEATURES, CONTROL_FEATURES, FOLLOWER_FEATURES, \
-    HISTORY_FEATURES
 from .style import NOTE_COLOR, SUBSTRATE_ORDER, new_figure, read_table, save_figure, style
 
 #: bar colours by what a model reads

@@ -9,7 +9,7 @@ paper states an effect carry its word: Fcable on leader % "none" (claim 6), Fmax
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd

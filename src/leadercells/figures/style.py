@@ -16,11 +16,11 @@ import matplotlib
 
 matplotlib.use("Agg")  # headless; harmless if pyplot was never imported
 
-import matplotlib.figure  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.figure
+import numpy as np
+import pandas as pd
 
-from ..core.io import atomic  # noqa: E402
+from ..core.io import atomic
 
 DPI = 200
 

@@ -12,8 +12,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from ..planning.experiments import experiment_runs
 from ..config.params import ConfigError
+from ..planning.experiments import experiment_runs
 from ..planning.schema import check_block
 
 EXPERIMENT = "substrates"

@@ -5,7 +5,7 @@ followed over the frames of a run (``finger_lifetimes``). The array functions ar
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 

@@ -18,17 +18,17 @@ The known values on synthetic shapes are in docs/morphology.md (tests/test_morph
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from ..geometry import delaunay_edges, polygon_area
 from ..config.params import ConfigError
+from ..geometry import delaunay_edges, polygon_area
+from .columns import MORPHOLOGY, TESTED  # noqa: F401 (the names, re-exported here)
 from .observables import border_polygon, frame
 
-from .columns import MORPHOLOGY, TESTED  # noqa: E402, F401 (the names, re-exported here)
 #: Defaults of the analysis keys this module reads (config analysis: block).
 DEFAULTS = {"finger_depth": 20.0, "finger_window": 150.0, "finger_min_cells": 2,
             "contact_distance": 35.0}

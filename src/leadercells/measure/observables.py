@@ -16,12 +16,11 @@ Units: positions um, velocities um/h, times h, areas um^2.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
-from ..geometry import distance_to_polyline, points_in_polygon, polygon_area  # noqa: F401
-
+from ..geometry import distance_to_polyline, points_in_polygon, polygon_area
 
 # --------------------------------------------------------------------------------------------------
 # Reading a frame

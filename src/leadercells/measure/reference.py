@@ -28,7 +28,7 @@ import os
 
 import yaml
 
-from ..errors import ReferenceValueError  # noqa: F401 (re-exported here)
+from ..errors import ReferenceValueError
 
 SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
 

@@ -5,7 +5,7 @@ check measure a run."""
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 __all__ = ["measure_summary"]
 

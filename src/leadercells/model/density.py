@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import gaussian_filter, map_coordinates
 
-from ..geometry import candidate_pairs
 from ..config.params import Params
+from ..geometry import candidate_pairs
 
 TRUNCATE = 5.0
 

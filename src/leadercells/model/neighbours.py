@@ -14,9 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..geometry import (delaunay_edges, frame_vectors, padded_lists, sector_search,
-                        sorted_padded)
 from ..config.params import Params
+from ..geometry import delaunay_edges, frame_vectors, padded_lists, sector_search, sorted_padded
 
 
 @dataclass(frozen=True)
@@ -39,14 +38,14 @@ class Neighbourhood:
         return len(self.count)
 
     @classmethod
-    def from_edges(cls, i: np.ndarray, j: np.ndarray, n: int) -> "Neighbourhood":
+    def from_edges(cls, i: np.ndarray, j: np.ndarray, n: int) -> Neighbourhood:
         """A symmetric relation from its undirected edges i < j (E,) among n cells."""
         count = np.bincount(i, minlength=n)
         count += np.bincount(j, minlength=n)
         return cls(i, j, count, True)
 
     @classmethod
-    def from_padded(cls, neighbours: np.ndarray) -> "Neighbourhood":
+    def from_padded(cls, neighbours: np.ndarray) -> Neighbourhood:
         """A directed relation from an (N, K) array of neighbour indices padded with -1 (row by
         row, in column order)."""
         n, k = neighbours.shape
@@ -105,7 +104,7 @@ class NeighbourList:
         return self.order[self.local_pairs]
 
     @classmethod
-    def build(cls, x: np.ndarray, radius: float, rebuilds: int) -> "NeighbourList":
+    def build(cls, x: np.ndarray, radius: float, rebuilds: int) -> NeighbourList:
         """A fresh list of every pair closer than `radius` (um) at positions x (N, 2)."""
         n = len(x)
         tree = cKDTree(x)
@@ -119,7 +118,7 @@ class NeighbourList:
         return cls(buffer, len(pairs), x.copy(), order, rank, rebuilds, tree,
                    built_size=len(pairs))
 
-    def append(self, more: np.ndarray, x_built: np.ndarray, stale: np.ndarray) -> "NeighbourList":
+    def append(self, more: np.ndarray, x_built: np.ndarray, stale: np.ndarray) -> NeighbourList:
         """The list with pairs `more` (M, 2) of cell indices added, at build positions x_built
         (N', 2) and stale cells `stale`; this list's buffer is reused (and so shared) when it
         has room. Cells beyond the list's `order` are appended to it as themselves."""

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..config.params import Params
-from .state import State
 from .forces import interaction_force
 from .neighbours import find_neighbours, sector_frame_angles
+from .state import State
 
 
 def hexagonal_spacing(n_cells: int, diameter: float) -> float:

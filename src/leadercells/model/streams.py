@@ -11,7 +11,7 @@ numbers. Units: none; the numbers are numpy ``SeedSequence`` entropy and spawn k
 from __future__ import annotations
 
 import zlib
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -138,7 +138,7 @@ class ReplayStreams:
             return np.empty((0, 2))
         return _block(self.noise_key, step, 0).standard_normal((int(ids.max()) + 1, 2))[ids]
 
-    def division(self, step: int, ids: np.ndarray) -> "_IdDivision":
+    def division(self, step: int, ids: np.ndarray) -> _IdDivision:
         """The division 'generator' of step ``step`` for the cells ``ids`` (what
         ``model.division`` draws from: ``random(n)`` per id, ``uniform`` in row order)."""
         return _IdDivision(self.division_key, step, ids)

@@ -16,15 +16,16 @@ from __future__ import annotations
 
 import itertools
 import re
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any
 
-from ..config.params import ConfigError
-from .seeds import block_seeds
-from .fingerprint import fingerprint, section
-from ..core.frames import record_frames as _frames
 from ..config.levels import format_level
+from ..config.params import ConfigError
+from ..core.frames import record_frames as _frames
 from ..model.streams import point_stream
+from .fingerprint import fingerprint, section
+from .seeds import block_seeds
 
 __all__ = [
     "EXPERIMENT_KEYS",

@@ -5,7 +5,8 @@ config sections they read (``section``) and their own parts; ``fingerprint`` mak
 from __future__ import annotations
 
 import json
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 
 def section(config: Mapping, *path: str) -> Any:

@@ -29,9 +29,9 @@ import hashlib
 import json
 import os
 import subprocess
-from datetime import datetime, timezone
+from collections.abc import Mapping, Sequence
+from datetime import UTC, datetime
 from pathlib import Path
-from typing import Mapping, Sequence
 
 import pandas as pd
 
@@ -159,7 +159,7 @@ def record(study: str, seeds: Sequence[int], verdicts: str, parameter_set: str,
     """Append one look to the ledger (atomically) and return its row."""
     path = ledger_path() if path is None else Path(path)
     commit, tree = checkout_state(checkout)
-    row = {"date": date or datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+    row = {"date": date or datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
            "commit": commit, "tree": tree, "parameter_set": parameter_set, "study": study,
            "seeds": seed_span(seeds), "n_seeds": str(len(list(seeds))), "kind": kind,
            "verdicts": verdicts, "source": "run", "note": note}

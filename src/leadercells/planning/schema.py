@@ -6,8 +6,9 @@ each error as a ConfigError that names the key, what was expected and what was g
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import yaml
 
@@ -92,7 +93,7 @@ def expected(schema: Mapping) -> str:
 def _message(error, where: str) -> str:
     prefix = f"{where}." if where else ""
     if error.validator in ("additionalProperties", "unevaluatedProperties"):
-        allowed = sorted((error.schema.get("properties") or {}))
+        allowed = sorted(error.schema.get("properties") or {})
         extra = sorted(set(error.instance) - set(allowed))
         return (f"{prefix}{extra[0] if extra else '?'}: unknown key"
                 + (f" (allowed: {', '.join(allowed)})" if allowed else ""))

@@ -24,7 +24,7 @@ the variant study's blocks do, starts there). This module reads only the config.
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping
+from collections.abc import Iterable, Mapping
 
 from ..config.params import ConfigError
 from .schema import check_blocks

@@ -10,16 +10,14 @@ check the structure first; None when the caller has, as the Snakefile does).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
-
 
 from ..config.levels import format_level
 from ..config.params import MODEL_KEYS, ConfigError, resolve_params
 from .experiments import RESERVED_NAMES, SAFE_LEVEL, grid_points, substrates_of
 from .schema import SCHEMA_IN_CHECKOUT
 from .schema import check_schema as _check_schema
-
 
 
 def schema_for(config_path: str | Path) -> Path:

@@ -25,19 +25,40 @@ from __future__ import annotations
 import argparse
 import re
 import sys
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 import pandas as pd
 
-from .calibration import (cost_markdown, curse_markdown, final_short_markdown, heldout_final_markdown, ledger_markdown, race_markdown,
-                          search_markdown, winner_markdown)
-from .tables import (SIX_SEEDS_HEAD, SIX_SEEDS_NOTE, SUBSTRATES, balance_markdown,
-                     claims_detail_markdown, claims_heldout_short_markdown, claims_markdown,
-                     claims_short_markdown,
-                     claims_side_by_side_markdown, heldout_margins, heldout_markdown,
-                     matched_markdown, moves_markdown, robustness_detail_markdown,
-                     robustness_markdown, summary_markdown, variants_markdown)
+from .calibration import (
+    cost_markdown,
+    curse_markdown,
+    final_short_markdown,
+    heldout_final_markdown,
+    ledger_markdown,
+    race_markdown,
+    search_markdown,
+    winner_markdown,
+)
+from .tables import (
+    SIX_SEEDS_HEAD,
+    SIX_SEEDS_NOTE,
+    SUBSTRATES,
+    balance_markdown,
+    claims_detail_markdown,
+    claims_heldout_short_markdown,
+    claims_markdown,
+    claims_short_markdown,
+    claims_side_by_side_markdown,
+    heldout_margins,
+    heldout_markdown,
+    matched_markdown,
+    moves_markdown,
+    robustness_detail_markdown,
+    robustness_markdown,
+    summary_markdown,
+    variants_markdown,
+)
 
 #: the tables (``tables``) and the documents' blocks (this module), as their readers name them
 __all__ = ["MARK", "SECTIONS", "SUBSTRATES", "balance_markdown", "blocks", "claims_detail_markdown",

@@ -5,12 +5,12 @@ study's summaries) or of the held-out ledger (docs/heldout_ledger.csv)."""
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
-from .tables import HELDOUT_MEANS, SUBSTRATES, _SHORT, _fmt, _pct, heldout_margins
+from .tables import _SHORT, HELDOUT_MEANS, SUBSTRATES, _fmt, _pct, heldout_margins
 
 __all__ = ["curse_markdown", "heldout_final_markdown", "ledger_markdown", "race_markdown",
            "search_markdown", "winner_markdown"]

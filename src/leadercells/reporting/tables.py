@@ -6,7 +6,7 @@ the variant scores, the calibration's moves and its held-out margins."""
 from __future__ import annotations
 
 import re
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd

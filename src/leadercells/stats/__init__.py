@@ -17,13 +17,34 @@ Besides the sweeps, the claims (``claims.verdicts``) take every p-value and inte
   (``studies.robustness.analysis``) asks of a test, the seeds at which it would see a given effect.
 """
 
-from .bootstrap import (STREAM_BOOTSTRAP, bootstrap_difference, bootstrap_mean, bootstrap_rng,
-                        run_weights)
-from .intervals import (detectable_from_interval, detectable_from_p, one_sample, seeds_to_detect,
-                        t_interval, trend)
-from .sweeps import (BLOCKED, COLUMNS, INDEPENDENT, POWER, anova_bonferroni, detectable_anova,
-                     detectable_paired, detectable_rm_anova, detectable_ttest, pooled_sd,
-                     stats_table)
+from .bootstrap import (
+                        STREAM_BOOTSTRAP,
+                        bootstrap_difference,
+                        bootstrap_mean,
+                        bootstrap_rng,
+                        run_weights,
+)
+from .intervals import (
+                        detectable_from_interval,
+                        detectable_from_p,
+                        one_sample,
+                        seeds_to_detect,
+                        t_interval,
+                        trend,
+)
+from .sweeps import (
+                        BLOCKED,
+                        COLUMNS,
+                        INDEPENDENT,
+                        POWER,
+                        anova_bonferroni,
+                        detectable_anova,
+                        detectable_paired,
+                        detectable_rm_anova,
+                        detectable_ttest,
+                        pooled_sd,
+                        stats_table,
+)
 
 __all__ = ["BLOCKED", "COLUMNS", "INDEPENDENT", "POWER", "STREAM_BOOTSTRAP", "anova_bonferroni",
            "bootstrap_difference", "bootstrap_mean", "bootstrap_rng", "detectable_anova",

@@ -5,11 +5,9 @@ percentile interval."""
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from ..model import streams
-
 
 #: spawn-key tag of the bootstrap's stream (``leadercells.model.streams`` holds every tag)
 STREAM_BOOTSTRAP = streams.BOOTSTRAP

@@ -44,7 +44,6 @@ import warnings
 import numpy as np
 import pandas as pd
 
-
 COLUMNS = ["measurement", "test", "design", "group_a", "group_b", "n_a", "n_b", "mean_a", "mean_b",
            "statistic", "df", "df_resid", "p", "p_bonferroni", "significant", "min_detectable",
            "note"]
@@ -78,7 +77,7 @@ def _constant(v: np.ndarray) -> bool:
 # The standardised effect sizes depend only on the design (sample sizes, alpha, power): cached,
 # since a sweep asks for the same few hundreds of times.
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _anova_f(k: int, n_total: int, alpha: float, power: float) -> float:
     from scipy.optimize import brentq
     from statsmodels.stats.power import FTestAnovaPower
@@ -95,7 +94,7 @@ def _saturated(p: float) -> float:
     return 1.0 if np.isnan(p) else float(p)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _rm_anova_f(k: int, n: int, alpha: float, power: float) -> float:
     from scipy.optimize import brentq
     from scipy.stats import f as f_dist
@@ -106,7 +105,7 @@ def _rm_anova_f(k: int, n: int, alpha: float, power: float) -> float:
     return brentq(lambda e: _saturated(ncf.sf(crit, d1, d2, n * k * e * e)) - power, 1e-6, 1e3)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _ttest_d(n_a: int, n_b: int, alpha: float, power: float) -> float:
     from statsmodels.stats.power import TTestIndPower
 
@@ -114,7 +113,7 @@ def _ttest_d(n_a: int, n_b: int, alpha: float, power: float) -> float:
                                        power=power)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _paired_d(n: int, alpha: float, power: float) -> float:
     from statsmodels.stats.power import TTestPower
 

@@ -18,17 +18,17 @@ undefined velocity) is left out for that observable; `n_trajectories` says how m
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from ..config.checks import describe
 from ..config.params import ConfigError
+from ..planning.schema import check_block
 from ..planning.seeds import study_seeds
 from .search.evaluate import OBSERVABLES, Progress, Task, chunks, run_tasks
 from .search.space import Dimension, check_run, dimensions, substrate_values, table2_values
-from ..planning.schema import check_block
 
 __all__ = ["design_table", "indices", "morris_indices", "run_chunk",
            "screen_dimensions", "tasks", "validate_sensitivity"]

@@ -24,14 +24,14 @@ This module only reads the config (like `leadercells.planning.experiments`).
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from ..claims.definitions import SANITY_DEFAULTS
 from ..config.checks import check_keys, describe
 from ..config.parameter_sets import parameter_set
+from ..config.params import ConfigError
 from ..planning.experiments import SAFE_NAME, substrates_of
 from ..planning.seeds import study_seeds
-from ..config.params import ConfigError
 from ..planning.validation import validate_experiments
 
 __all__ = ["VARIANT_KEYS", "SCENE_KEYS", "SCORE_KEYS", "variant_names", "scene_names",

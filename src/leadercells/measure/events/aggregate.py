@@ -8,8 +8,15 @@ import pandas as pd
 import xarray as xr
 
 from ...stats import bootstrap_rng, run_weights
-from .analyse import (EVENTS, GROUPS, MAP_FIELDS, QUANTITY_COLUMNS, REGION_COLUMNS, SAMPLE_COLUMNS,
-                      SELECT_FIELD)
+from .analyse import (
+    EVENTS,
+    GROUPS,
+    MAP_FIELDS,
+    QUANTITY_COLUMNS,
+    REGION_COLUMNS,
+    SAMPLE_COLUMNS,
+    SELECT_FIELD,
+)
 from .config import lag_axis, map_axis
 from .controls import CONTROL_GROUPS
 from .detect import DIVISION_COLUMNS, ONSET_COLUMNS

@@ -10,8 +10,15 @@ from .config import lag_axis, map_axis
 from .controls import CONTROL_GROUPS, COVARIATES, controls
 from .detect import children, find_events
 from .frame import SAMPLED, frame_data, sample_frame
-from .quantities import (CELL_QUANTITIES, MAP_QUANTITIES, follower_density_behind,
-                         local_divergence, map_quantities, quantities, region_order)
+from .quantities import (
+    CELL_QUANTITIES,
+    MAP_QUANTITIES,
+    follower_density_behind,
+    local_divergence,
+    map_quantities,
+    quantities,
+    region_order,
+)
 from .runfile import RunArrays
 
 EVENTS = ("onset", "division")

@@ -15,7 +15,6 @@ Each run draws from its own random streams, keyed by the seed and the run's name
 
 from __future__ import annotations
 
-
 import numpy as np
 import pandas as pd
 

@@ -17,7 +17,7 @@ mean over its parts: parts of one candidate share its runs, so candidates are th
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd

@@ -33,13 +33,13 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import pandas as pd
 
 from ...config.params import ConfigError
-from ...planning.seeds import search_range, study_seeds
 from ...planning.schema import check_block
+from ...planning.seeds import search_range, study_seeds
 
 __all__ = ["candidates", "journal_path", "lost_claims", "race", "race_plan", "race_seeds",
            "race_winner", "read_journal", "references", "run_key", "validate_race"]
@@ -177,8 +177,8 @@ def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
     run(config, tasks) -> the tasks' summary rows (default: `evaluate.run_tasks` on `processes`
     processes or `pool`); journal: the run journal (default `journal_path`).
     """
-    from .trial import trial_result, trial_tasks
     from ..search.evaluate import run_tasks
+    from .trial import trial_result, trial_tasks
 
     plan = race_plan(config)
     if not plan:

@@ -31,16 +31,16 @@ from __future__ import annotations
 import math
 import os
 import warnings
-from typing import Callable, Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
 from ...config.params import ConfigError
-from ...planning.seeds import study_seeds
-from ..search.evaluate import Progress, make_pool
+from ...model.streams import sampler_seed
 from ...planning.fingerprint import fingerprint as make_fingerprint
 from ...planning.fingerprint import section
-from ...model.streams import sampler_seed
+from ...planning.seeds import study_seeds
+from ..search.evaluate import Progress, make_pool
 from .tables import _finite, trials_table
 from .trial import _block, calibration_dimensions, evaluate_trial, start_point
 

@@ -4,7 +4,7 @@ claims and the sanity checks read, over the level's seeds, from the race's journ
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import pandas as pd
 

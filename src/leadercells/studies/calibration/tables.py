@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -199,9 +199,9 @@ def frame_runs(config: Mapping, overlay: Mapping, paths: Sequence[str]) -> tuple
     calibration's first seed, hours and set:) and write the run files to `paths` (Table 2 runs
     first, then the calibrated ones, substrates in `scene_substrates` order).
     Returns ({'Table 2': {substrate: path}, 'calibrated': {...}}, seed)."""
+    from ...core.io import write_dataset
     from ...core.simulate import simulate
     from ...planning.experiments import snapshot_times
-    from ...core.io import write_dataset
 
     block = _block(config)
     subs = scene_substrates(config)

@@ -5,19 +5,24 @@ parameter at both ends of its range."""
 
 from __future__ import annotations
 
-from typing import Mapping
-
+from collections.abc import Mapping
 
 from ...claims.definitions import EXPERIMENTS as PART_EXPERIMENTS
 from ...claims.definitions import PARTS
 from ...config.checks import check_keys, describe
 from ...config.params import ConfigError
 from ...planning.experiments import substrates_of
+from ...planning.schema import check_block
 from ..search.evaluate import OBSERVABLES
 from ..search.space import check_run, substrate_values, table2_values
-from ...planning.schema import check_block
-from .trial import (_number, _points, _run_overrides, calibration_dimensions, scene_substrates,
-                    start_point)
+from .trial import (
+    _number,
+    _points,
+    _run_overrides,
+    calibration_dimensions,
+    scene_substrates,
+    start_point,
+)
 
 __all__ = ["validate_calibration"]
 

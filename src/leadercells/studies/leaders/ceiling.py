@@ -32,7 +32,7 @@ E[(p - y)^2] = p^2 - 2 p y + y (y independent of the replicas given the state).
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
@@ -162,7 +162,8 @@ def model_scores_at(features: pd.DataFrame, rows: pd.DataFrame, horizons_min,
     table, per horizon; and the fold of each run per horizon. ValueError if a replay row is not a
     sample of the study or their outcomes differ (the same rows, the same rule)."""
     from .precursors import label_column
-    from .study import DEFAULTS, MODELS as ALL, out_of_fold
+    from .study import DEFAULTS, out_of_fold
+    from .study import MODELS as ALL
 
     boosting = DEFAULTS["boosting"] if boosting is None else boosting
     parts, fold_of = [], {}

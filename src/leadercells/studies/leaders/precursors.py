@@ -33,13 +33,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...model.forces import border_force
 from ...config.params import Params
 from ...measure.events.frame import outward_directions, sample_bins
 from ...measure.events.quantities import disc_mean, follower_density_behind
 from ...measure.events.runfile import RunArrays
 from ...measure.fields import sheet_fields
 from ...model import streams
+from ...model.forces import border_force
 
 BORDER_FEATURES = ("H", "eq6_force", "centre_distance", "radius_excess", "time_on_border",
                    "speed", "normal_angle", "loop_spacing")

@@ -25,17 +25,17 @@ fitted on every run of a substrate, with cluster-robust (by run) intervals.
 from __future__ import annotations
 
 import warnings
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
 from ...config.checks import check_keys, describe
+from ...config.params import ConfigError
 from ...measure.events import event_config
+from ...model import streams
 from .precursors import FEATURES, GROUPS, label_column
 from .prediction import paired_difference, run_weights, score_summary
-from ...config.params import ConfigError
-from ...model import streams
 
 LEADER_KEYS = ("horizons_min", "history", "radius", "folds", "bootstrap", "confidence", "seed",
                "processes", "reliability_bins", "boosting", "replays", "interventions")
@@ -194,7 +194,6 @@ def predict(kind: str, Xtr, ytr, Xte, boosting: dict, seed: int) -> np.ndarray:
         return np.clip(np.nan_to_num(p, nan=float(ytr.mean())), 0.0, 1.0)
     if kind == "hgb":
         from sklearn.ensemble import HistGradientBoostingClassifier
-
         from threadpoolctl import threadpool_limits
 
         # one OpenMP thread: on a shared 2-core machine two threads per fit ran 15x slower

@@ -51,9 +51,22 @@ bound from `stability`; they are re-exported here. `runners` and `cost` sit at t
 Units: um, h.
 """
 
-from .plan import (MEASUREMENTS, SCHEMES, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
-                   job_fingerprint, parse_dt, refresh_steps, stat_frames, stat_stream,
-                   study_plan, validate_study)  # light: the config only
+from .plan import (
+    MEASUREMENTS,
+    SCHEMES,
+    SHORTCUT_KEYS,
+    Plan,
+    Setting,
+    StatJob,
+    dt_label,
+    job_fingerprint,
+    parse_dt,
+    refresh_steps,
+    stat_frames,
+    stat_stream,
+    study_plan,  # light: the config only
+    validate_study,
+)
 from .timestep import timestep_plan  # light: the config only
 
 

@@ -13,15 +13,15 @@ benchmarks/step_cost.py, benchmarks/scaling.py and the workflow rule numerics_st
 from __future__ import annotations
 
 import time
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
-from ...model.noise import rng_streams
-from ...model.seeding import seed_monolayer
 from ...config.params import resolve_params
 from ...core.simulate import simulate
 from ...core.step import Caches, Clock, StepNoise
+from ...model.noise import rng_streams
+from ...model.seeding import seed_monolayer
 from .reference import plain_params, reference_step
 
 

@@ -4,7 +4,7 @@ errors, the observed order of a scheme and the Pareto front of cost against erro
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

@@ -12,15 +12,16 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any
 
-from ...core.integrators import SCHEME_NAMES
 from ...config.params import ConfigError, parse_number, resolve_params
-from ...measure.columns import IN_EVERY_RUN
-from ...planning.fingerprint import fingerprint, section
 from ...core.frames import record_frames
+from ...core.integrators import SCHEME_NAMES
+from ...measure.columns import IN_EVERY_RUN
 from ...model.streams import NUMERICS_NOISE, named_stream
+from ...planning.fingerprint import fingerprint, section
 
 SCHEMES = SCHEME_NAMES
 #: The step shortcuts the study varies (model knobs); the table has one column each.
@@ -165,7 +166,7 @@ class Plan:
 
 def _default_knobs(config: Mapping) -> dict:
     """The default model's scheme, dt and shortcut knobs (config `model:` over Params)."""
-    subs = list((config.get("substrates") or {}))
+    subs = list(config.get("substrates") or {})
     p = resolve_params(config, subs[0]) if subs else None
     base = {k: getattr(p, k) for k in SHORTCUT_KEYS}
     base["integrator"], base["dt"] = p.integrator, p.dt

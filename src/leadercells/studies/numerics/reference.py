@@ -24,13 +24,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ...config.params import Params
+from ...core.step import Caches, Context, step
 from ...geometry import N_SECTORS
 from ...geometry.sectors import OPPOSITE, rotate, sector_index
 from ...model import border as border_mod
 from ...model.density import local_density
 from ...model.neighbours import Neighbourhood, neighbour_search, sector_frame_vectors
-from ...config.params import Params
-from ...core.step import Caches, Context, step
 
 #: The settings under which the reference recomputes everything every step.
 AS_WRITTEN = {"border_interval": 1, "border_method": "full", "density_interval": 1,

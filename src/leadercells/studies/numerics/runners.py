@@ -9,21 +9,37 @@ from __future__ import annotations
 
 import time
 import warnings
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
-from ...measure.observables import frame, measure_run
-from ...model.noise import coarse_noise
 from ...config.params import resolve_params
 from ...core.simulate import NumericalInstability, simulate
-from .errors import pathwise_error, pathwise_error_stats
+from ...measure.observables import frame, measure_run
+from ...model.noise import coarse_noise
 from ...model.streams import NUMERICS_NOISE, run_seed_sequence
-from .plan import (PATHWISE_T0, SHORTCUT_KEYS, Plan, Setting, StatJob, dt_label,
-                   stat_frames, stat_stream, study_plan)
-from .stability import (amplification, failure_info, linear_bound, linear_growth, linear_rates,
-                        stability_bound, stiffest_rate)
+from .errors import pathwise_error, pathwise_error_stats
+from .plan import (
+    PATHWISE_T0,
+    SHORTCUT_KEYS,
+    Plan,
+    Setting,
+    StatJob,
+    dt_label,
+    stat_frames,
+    stat_stream,
+    study_plan,
+)
+from .stability import (
+    amplification,
+    failure_info,
+    linear_bound,
+    linear_growth,
+    linear_rates,
+    stability_bound,
+    stiffest_rate,
+)
 
 
 def _noise(plan: Plan, substrate: str, seed: int, n_cells: int) -> np.ndarray:

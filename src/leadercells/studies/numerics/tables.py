@@ -4,14 +4,13 @@ errors), one per setting (with the Pareto flags), the observed orders and the st
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from .errors import observed_order, pareto_front, statistical_error
 from .plan import SHORTCUT_KEYS, Plan
-
 
 PATHWISE_COLUMNS = ["pathwise_error_um", "pathwise_median_um", "pathwise_max_um", "n_jump",
                     "velocity_error_um_h", "pathwise_dt_error_um", "pathwise_dt_median_um",

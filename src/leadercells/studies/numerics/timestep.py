@@ -25,17 +25,18 @@ Units: h, um.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...config.params import ConfigError, resolve_params
-from ...planning.fingerprint import fingerprint, section
 from ...core.frames import record_frames
 from ...measure.columns import COMPARED
-from ...planning.schema import check_block
 from ...model.streams import named_stream
+from ...planning.fingerprint import fingerprint, section
+from ...planning.schema import check_block
 from .plan import dt_label
 
 if TYPE_CHECKING:
@@ -130,8 +131,8 @@ def run_timestep_job(config: Mapping, plan: TimestepPlan, setting: str, substrat
     labels and the loop's wall time: one simulation after another, in this process."""
     import pandas as pd
 
-    from ...measure.summary import measure_summary
     from ...core.simulate import simulate
+    from ...measure.summary import measure_summary
 
     analysis = config["analysis"]
     t = float(analysis["measure_time"])

@@ -21,16 +21,23 @@ Pure functions of tables (the claims' inputs of the robustness study, ``leaderce
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
-from ...claims.verdicts import (NOT, NOT_TESTABLE, PARTLY, REPRODUCED, ClaimInputs, Verdicts,
-                                evaluate)
+from ...claims.verdicts import (
+    NOT,
+    NOT_TESTABLE,
+    PARTLY,
+    REPRODUCED,
+    ClaimInputs,
+    Verdicts,
+    evaluate,
+)
 from ...measure.seeding_stats import table1_from_seeding
-from .settling import _f, claim_settling, effects_text, settling
 from ...model import streams
+from .settling import _f, claim_settling, effects_text, settling
 
 __all__ = ["DISJOINT", "LAST_RUN_COLUMNS", "RESAMPLED", "ROBUSTNESS_COLUMNS", "SET_COLUMNS",
            "SIX_SEED_COLUMNS", "VERDICTS", "last_robustness", "robustness_table", "run_study",

@@ -29,13 +29,13 @@ This module only reads the config (like ``leadercells.studies.variants``), and n
 from __future__ import annotations
 
 import copy
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from ...config.checks import check_keys, describe
 from ...config.params import ConfigError
-from ...planning.seeds import study_seeds
 from ...planning.schema import check_block
+from ...planning.seeds import study_seeds
 
 __all__ = ["CLAIM_EXPERIMENTS", "DEFAULTS", "checkout_commit", "grid_subset",
            "load_overlay", "robustness_blocks", "robustness_experiment", "robustness_experiments",

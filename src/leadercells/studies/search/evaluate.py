@@ -14,12 +14,12 @@ import concurrent.futures
 import multiprocessing
 import sys
 import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Mapping, Sequence
 
-from ...planning.experiments import snapshot_times
-from ...measure.summary import measure_summary
 from ...measure.columns import OBSERVABLES
+from ...measure.summary import measure_summary
+from ...planning.experiments import snapshot_times
 
 __all__ = ["OBSERVABLES", "Progress", "Task", "chunks", "make_pool", "run_task",
            "run_tasks"]

@@ -13,8 +13,9 @@ is searched as x = ln(value / Table 2 value) in [ln lo, ln hi]; a range dimensio
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from ...config.params import FIELDS, MODEL_KEYS, ConfigError, resolve_params
 
