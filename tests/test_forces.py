@@ -37,7 +37,7 @@ def all_forces(x, v, eta, p):
     brd = detect_border(x, p)
     geo = border_geometry(x, brd.loop, p)
     sigma, _ = forces.noise_amplitude(pair_density(x, p.sigma_G), p)
-    return forces.total_force(x, v, eta, nb, sigma, brd.loop, geo.normals, geo.H, geo.d2H, p)
+    return forces.total_force(x, v, eta, forces.Inputs.of(nb, sigma, brd.loop, geo), p)
 
 
 def test_forces_invariant_under_translation():

@@ -43,7 +43,7 @@ def force_of(x, v, eta, angle, p):
     brd = border_mod.detect_border(x, p, nb)
     geo = border_mod.border_geometry(x, brd.loop, p)
     sigma, _ = forces.noise_amplitude(local_density(x, p), p)
-    c, R = forces.total_force(x, v, eta, nb, sigma, brd.loop, geo.normals, geo.H, geo.d2H, p)
+    c, R = forces.total_force(x, v, eta, forces.Inputs.of(nb, sigma, brd.loop, geo), p)
     return c, R, nb
 
 

@@ -6,7 +6,8 @@ sections 2-5 and 8), all at the step's start time t = k dt unless said otherwise
 
 1. `refresh`: neighbours (Verlet list reused), the border loop (re-detected every
    border_interval steps) and its geometry, the density (every density_interval steps);
-2. sigma(rho) (Eq 3), the OU update of eta (Eq 4), the forces of Eq 1 split into c and R;
+2. sigma(rho) (Eq 3), the OU update of eta (Eq 4), the forces of Eq 1 split into c and R: the
+   sum of the terms of `model.forces.TERMS` in their order (`forces.total_force`);
 3. one integrator step (x, v at t + dt), the rest re-evaluated with the end-of-step eta;
 4. divisions (Eq 7) at t + dt, the caches kept valid for the daughters.
 
@@ -200,13 +201,11 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
 
     sigma, n_clip = forces.noise_amplitude(rho, p)
     eta_next = ou_update(state.eta, p.dt, p.tau, noise.xi)
-    nh = ctx.neighbours
-    c, R = forces.total_force(state.x, state.v, state.eta, nh, sigma, brd.loop, geo.normals,
-                              geo.H, geo.d2H, p)
+    inputs = forces.Inputs.of(ctx.neighbours, sigma, brd.loop, geo)
+    c, R = forces.total_force(state.x, state.v, state.eta, inputs, p)   # walks forces.TERMS
 
     def rest_fn(x, v):
-        return forces.total_force(x, v, eta_next, nh, sigma, brd.loop, geo.normals, geo.H,
-                                  geo.d2H, p)[1]
+        return forces.total_force(x, v, eta_next, inputs, p)[1]
 
     lap("forces")
     x_new, v_new = integrators.SCHEMES[p.integrator](state.x, state.v, c, R, p.dt, rest_fn)

@@ -1,11 +1,28 @@
-"""Forces of Eq 1: small pure functions of (state arrays, params, neighbours) -> arrays.
+"""Forces of Eq 1: the model's terms, a sequence (`TERMS`) the step sums (`total_force`).
 
-Units: positions um, velocities um/h, accelerations (called forces, as in the paper) um/h^2.
-`neighbours` is a `Neighbourhood` (the relation as a list of pairs, what a step prepares) or an
-(N, K) int array of neighbour indices padded with -1.
+Each term is a small pure function of (x, v, eta, inputs, params) returning arrays, with its name,
+its kind and the `Params` fields it reads (`Term`); `inputs` (`Inputs`) holds what a step prepares
+once and keeps fixed while it evaluates the forces: the neighbours, sigma(rho), the border loop and
+its geometry. The kinds say where a term enters dv/dt = -c v + R (the split the integrators take):
+
+- ``rate``: (N,) 1/h, summed into c (friction, the alignment's self-term);
+- ``force``: (N, 2) um/h^2, summed into R;
+- ``contour``: (L,) um/h^2, a magnitude per loop position; the contour terms are summed first, then
+  placed on the border cells along their outward normals, and that placed force enters R where the
+  first contour term stands in the sequence.
+
+`total_force` walks the sequence in its order, so the floating-point sums are those of the
+sequence: c = friction + alignment self-term, R = ((F_int + beta <v_j>) + contour) + sigma eta with
+contour = (Eq 6 + cable) + Eq 5. A new term is its function and its `Term` entry here (docs/model.md
+section 1 says how). Units: positions um, velocities um/h, accelerations (called forces, as in the
+paper) um/h^2. `neighbours` is a `Neighbourhood` (the relation as a list of pairs, what a step
+prepares) or an (N, K) int array of neighbour indices padded with -1.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -140,38 +157,178 @@ def bending_force(H: np.ndarray, d2H_ds2: np.ndarray, p: Params) -> np.ndarray:
     return -p.kappa * d2H_ds2 + 1.5 * p.kappa * H ** 3
 
 
-def contour_force(n: int, loop: np.ndarray, normals: np.ndarray, H: np.ndarray,
-                  d2H: np.ndarray, p: Params) -> np.ndarray:
-    """(N, 2) sum of Eq 6, cable and Eq 5 forces placed on the border cells along n_i."""
-    if len(loop) == 0:
-        return np.zeros((n, 2))
-    mag = border_force(H, p) + cable_force(H, p) + bending_force(H, d2H, p)
+def place_on_border(n: int, loop: np.ndarray, normals: np.ndarray, mag: np.ndarray) -> np.ndarray:
+    """(N, 2) the magnitudes mag (L,) placed on the border cells loop (L,) along normals (L, 2)."""
     # bincount, not a fancy +=: a pinch cell visited twice by the loop gets both terms
     return np.stack([np.bincount(loop, mag * normals[:, 0], n),
                      np.bincount(loop, mag * normals[:, 1], n)], axis=1)
 
 
-def deterministic_rest(x, v, neighbours, contour, p: Params) -> np.ndarray:
-    """Everything in dv/dt except -c_i v_i and the noise: beta <v_j> + F_int + contour, (N, 2).
+# --- the terms of Eq 1 as a sequence ------------------------------------------------------------
 
-    beta <v_j> is 0 for a cell without neighbours, as <v_j> is.
+KINDS = ("rate", "force", "contour")
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """What the forces read besides (x, v, eta) and the params, fixed while a step evaluates them.
+
+    neighbours: the `Neighbourhood`; sigma: (N,) um/h^(3/2), sigma(rho) of Eq 3 (`noise_amplitude`);
+    loop: (L,) border cell indices; H: (L,) 1/um, d2H: (L,) 1/um^3, normals: (L, 2) outward, the
+    loop's `border.BorderGeometry` at the step's start.
     """
-    nh = neighbourhood(neighbours)
-    out = interaction_force(x, nh, p)
-    out += p.beta * neighbour_mean_velocity(v, nh)
-    out += contour
-    return out
+
+    neighbours: Neighbourhood
+    sigma: np.ndarray
+    loop: np.ndarray
+    H: np.ndarray
+    d2H: np.ndarray
+    normals: np.ndarray
+
+    @classmethod
+    def of(cls, neighbours, sigma, loop, geometry) -> Inputs:
+        """From a neighbour relation (`Neighbourhood` or padded array), sigma, the loop and its
+        `BorderGeometry` (anything with H, d2H and normals)."""
+        return cls(neighbourhood(neighbours), sigma, loop, geometry.H, geometry.d2H,
+                   geometry.normals)
 
 
-def total_force(x, v, eta, neighbours, sigma, loop, normals, H, d2H, p: Params):
-    """Eq 1 summed in one place, split for the integrators: dv/dt = -c v + R.
+TermFn = Callable[[np.ndarray, np.ndarray, np.ndarray, Inputs, Params], np.ndarray]
 
-    neighbours: (N, K) padded with -1, or its `Neighbourhood` (prepared once per step).
-    Returns c (N,) 1/h (friction + alignment self-term) and R (N, 2) um/h^2: alignment's
-    neighbour mean, F_int (Eq 2), the contour forces on border cells (Eq 5, Eq 6, cable) and the
-    noise sigma(rho) eta (Eq 3-4).
+
+@dataclass(frozen=True)
+class Term:
+    """One term of Eq 1: name, kind (one of `KINDS`), the `Params` fields it reads, its function
+    fn(x, v, eta, inputs, params) -> (N,) for a rate, (N, 2) for a force, (L,) for a contour, and
+    where the docs state it (docs/model.md)."""
+
+    name: str
+    kind: str
+    reads: tuple[str, ...]
+    fn: TermFn
+    doc: str = ""
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"term {self.name}: kind expected one of {KINDS}, got {self.kind!r}")
+
+
+def _friction(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """-alpha v_i: the rate alpha (N,) 1/h."""
+    return np.full(len(x), p.alpha)
+
+
+def _alignment_self(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """The -beta v_i of (beta/N_i) sum_j (v_j - v_i): the rate beta [N_i > 0] (N,) 1/h."""
+    return p.beta * (inp.neighbours.count > 0)
+
+
+def _interaction(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """Eq 2 summed over the neighbours (`interaction_force`), (N, 2)."""
+    return interaction_force(x, inp.neighbours, p)
+
+
+def _alignment_mean(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """beta <v_j>: the rest of the alignment (0 for a cell without neighbours), (N, 2)."""
+    return p.beta * neighbour_mean_velocity(v, inp.neighbours)
+
+
+def _motility(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """Eq 6 on the loop (`border_force`), (L,)."""
+    return border_force(inp.H, p)
+
+
+def _cable(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """The cable on concave (and flat) loop cells (`cable_force`), (L,)."""
+    return cable_force(inp.H, p)
+
+
+def _bending(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """Eq 5 on the loop (`bending_force`), (L,)."""
+    return bending_force(inp.H, inp.d2H, p)
+
+
+def _noise(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
+    """sigma(rho_i) eta_i (Eq 3-4), (N, 2); sigma is Inputs.sigma."""
+    return inp.sigma[:, None] * eta
+
+
+#: The terms of Eq 1 in the order the step sums them (docs/model.md section 1 lists them).
+TERMS: tuple[Term, ...] = (
+    Term("friction", "rate", ("alpha",), _friction, "section 3"),
+    Term("alignment_self", "rate", ("beta",), _alignment_self, "section 3"),
+    Term("interaction", "force", ("U0", "A0", "U1", "A1", "U2", "A2", "U3", "A3", "u1_sign"),
+         _interaction, "Eq 2, section 3"),
+    Term("alignment_mean", "force", ("beta",), _alignment_mean, "section 3"),
+    Term("motility", "contour", ("F0", "Fmax", "Hmax"), _motility, "Eq 6, section 4"),
+    Term("cable", "contour", ("Fcable", "cable_direction", "cable_flat_eps"), _cable, "section 4"),
+    Term("bending", "contour", ("kappa", "bending"), _bending, "Eq 5, section 4"),
+    Term("noise", "force", ("sigma0", "sigma1", "rho0", "clip_density_ratio"), _noise,
+         "Eq 3-4, section 3"),
+)
+
+
+def with_term(term: Term, before: str | None = None, terms: tuple[Term, ...] | None = None
+              ) -> tuple[Term, ...]:
+    """The sequence `terms` (default `TERMS`) with `term` inserted before the term named `before`
+    (None: at the end)."""
+    terms = TERMS if terms is None else terms
+    names = [t.name for t in terms]
+    if term.name in names:
+        raise ValueError(f"a term named {term.name!r} is already in the sequence")
+    at = len(terms) if before is None else names.index(before)
+    return terms[:at] + (term,) + terms[at:]
+
+
+def _contour(x, v, eta, inp: Inputs, p: Params, terms) -> np.ndarray:
+    """(N, 2) the contour terms summed in order, then placed on the border cells along n_i."""
+    if len(inp.loop) == 0:
+        return np.zeros((len(x), 2))
+    mag = None
+    for t in terms:
+        if t.kind == "contour":
+            m = t.fn(x, v, eta, inp, p)
+            mag = m if mag is None else mag + m
+    return place_on_border(len(x), inp.loop, inp.normals, mag)
+
+
+def total_force(x, v, eta, inputs: Inputs, p: Params, terms: tuple[Term, ...] | None = None):
+    """Eq 1 as the sum of the terms (default `TERMS`) in their order, split for the integrators:
+    dv/dt = -c v + R.
+
+    Returns c (N,) 1/h, the sum of the rate terms (0 without one), and R (N, 2) um/h^2, the sum of
+    the force terms with the placed contour terms where the first of them stands (0 without any).
+    The arrays the terms return are not changed.
     """
-    nh = neighbourhood(neighbours)
-    R = deterministic_rest(x, v, nh, contour_force(len(x), loop, normals, H, d2H, p), p)
-    R += sigma[:, None] * eta
-    return linear_rate(nh, p), R
+    terms = TERMS if terms is None else terms
+    n = len(x)
+    c = R = None
+    placed = False
+    for t in terms:
+        if t.kind == "rate":
+            r = t.fn(x, v, eta, inputs, p)
+            c = r if c is None else c + r
+            continue
+        if t.kind == "contour":
+            if placed:
+                continue
+            f, placed = _contour(x, v, eta, inputs, p, terms), True
+        else:
+            f = t.fn(x, v, eta, inputs, p)
+        if R is None:
+            R = np.array(f, dtype=float)
+        else:
+            R += f
+    if c is None or np.shape(c) != (n,):          # no rate term, or a scalar rate
+        c = np.full(n, 0.0 if c is None else c, dtype=float)
+    return c, (np.zeros((n, 2)) if R is None else R)
+
+
+def contour_force(n: int, loop: np.ndarray, normals: np.ndarray, H: np.ndarray,
+                  d2H: np.ndarray, p: Params) -> np.ndarray:
+    """(N, 2) the contour terms of `TERMS` (Eq 6, cable and Eq 5) placed on the border cells
+    along n_i."""
+    inp = Inputs(Neighbourhood.from_edges(np.zeros(0, int), np.zeros(0, int), n),
+                 np.zeros(n), loop, H, d2H, normals)
+    x = np.zeros((n, 2))
+    return _contour(x, x, x, inp, p, TERMS)
