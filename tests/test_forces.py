@@ -36,8 +36,8 @@ def all_forces(x, v, eta, p):
     nb, _ = find_neighbours(x, p)
     brd = detect_border(x, p)
     geo = border_geometry(x, brd.loop, p)
-    sigma, _ = forces.noise_amplitude(pair_density(x, p.sigma_G), p)
-    return forces.total_force(x, v, eta, forces.Inputs.of(nb, sigma, brd.loop, geo), p)
+    rho = pair_density(x, p.sigma_G)
+    return forces.total_force(x, v, eta, forces.Inputs.of(nb, rho, brd.loop, geo), p)
 
 
 def test_forces_invariant_under_translation():
@@ -240,3 +240,90 @@ def test_symmetric_edges_sum_like_the_padded_relation(frame):
     np.testing.assert_allclose(forces.interaction_force(x, nh_d, p),
                                forces.interaction_force(x, sectors, p), rtol=1e-12, atol=1e-9)
     assert g.N_SECTORS == sectors.shape[1]
+
+
+# --- the terms of Eq 1 as the sequence the step walks ------------------------------------------
+
+def _inputs_and_state(seed=3):
+    p, x = monolayer(seed)
+    rng = np.random.default_rng(seed)
+    v, eta = rng.normal(0, 5, x.shape), rng.normal(0, 0.6, x.shape)
+    nb, _ = find_neighbours(x, p)
+    brd = detect_border(x, p)
+    geo = border_geometry(x, brd.loop, p)
+    rho = pair_density(x, p.sigma_G) * rng.uniform(0.5, 1.6, len(x))   # some sigma clipped
+    return p, x, v, eta, forces.Inputs.of(nb, rho, brd.loop, geo)
+
+
+def _moved(name, value):
+    """Another value of a parameter, of its type (a choice becomes an unknown word)."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, str):
+        return value + "_other"
+    if name == "u1_sign":
+        return -value
+    return value + 1 if isinstance(value, int) else value * 1.37 + 0.5
+
+
+def test_each_term_reads_exactly_the_params_fields_it_names():
+    """A term's output moves with each field it names and with no other field (the record of
+    what a new parameter feeds is the term's `reads`)."""
+    import dataclasses
+
+    p, x, v, eta, inp = _inputs_and_state()
+    names = [t.name for t in forces.TERMS]
+    assert len(set(names)) == len(names)
+    for t in forces.TERMS:
+        assert t.kind in forces.KINDS and set(t.reads) <= set(lc.Params.__dataclass_fields__)
+        out = t.fn(x, v, eta, inp, p)
+        assert out.shape == {"rate": (len(x),), "force": x.shape, "contour": inp.loop.shape}[t.kind]
+        others = {f: _moved(f, getattr(p, f)) for f in lc.Params.__dataclass_fields__
+                  if f not in t.reads}
+        np.testing.assert_array_equal(t.fn(x, v, eta, inp, dataclasses.replace(p, **others)), out,
+                                      err_msg=f"{t.name} reads a field it does not name")
+        for f in t.reads:
+            moved = t.fn(x, v, eta, inp, dataclasses.replace(p, **{f: _moved(f, getattr(p, f))}))
+            assert not np.array_equal(moved, out), f"{t.name} names {f} but does not read it"
+
+
+def test_total_force_is_the_sequence_summed_in_todays_order_bit_for_bit():
+    """c = alpha + beta [N_i > 0]; R = ((F_int + beta <v_j>) + contour) + sigma eta, contour =
+    (Eq 6 + cable) + Eq 5 placed along n_i: the order of the sums is the sequence's, and these
+    are the bits of the formula written out."""
+    p, x, v, eta, inp = _inputs_and_state()
+    nh = inp.neighbours
+    mag = (forces.border_force(inp.H, p) + forces.cable_force(inp.H, p)
+           + forces.bending_force(inp.H, inp.d2H, p))
+    contour = forces.place_on_border(len(x), inp.loop, inp.normals, mag)
+    sigma = forces.noise_amplitude(inp.density, p)[0]
+    R = ((forces.interaction_force(x, nh, p) + p.beta * forces.neighbour_mean_velocity(v, nh))
+         + contour) + sigma[:, None] * eta
+    c, got = forces.total_force(x, v, eta, inp, p)
+    np.testing.assert_array_equal(c, p.alpha + p.beta * (nh.count > 0))
+    np.testing.assert_array_equal(c, forces.linear_rate(nh, p))
+    np.testing.assert_array_equal(got, R)
+    assert [t.name for t in forces.TERMS] == ["friction", "alignment_self", "interaction",
+                                               "alignment_mean", "motility", "cable", "bending",
+                                               "noise"]
+
+
+def test_a_term_added_to_the_sequence_enters_where_its_kind_says():
+    """An extra contour term is summed with the other contour magnitudes before the normals, an
+    extra rate enters c; with_term keeps the rest of the sequence and refuses a repeated name."""
+    p, x, v, eta, inp = _inputs_and_state()
+    c0, R0 = forces.total_force(x, v, eta, inp, p)
+    push = forces.Term("push", "contour", (), lambda x, v, eta, inp, p: np.full(len(inp.loop), 7.0))
+    drag = forces.Term("drag", "rate", (), lambda x, v, eta, inp, p: np.full(len(x), 2.0))
+    terms = forces.with_term(drag, "interaction", forces.with_term(push, "noise"))
+    assert [t.name for t in terms][2] == "drag" and [t.name for t in terms][-2] == "push"
+    c, R = forces.total_force(x, v, eta, inp, p, terms)
+    np.testing.assert_allclose(c, c0 + 2.0, rtol=1e-15)
+    expected = R0 + 7.0 * forces.place_on_border(len(x), inp.loop, inp.normals,
+                                                 np.ones(len(inp.loop)))
+    np.testing.assert_allclose(R, expected, rtol=1e-12, atol=1e-9)
+    assert not np.array_equal(R, R0)
+    with pytest.raises(ValueError, match="push"):
+        forces.with_term(push, terms=terms)
+    with pytest.raises(ValueError, match="kind"):
+        forces.Term("bad", "torque", (), push.fn)

@@ -2,13 +2,15 @@
 steps."""
 
 import copy
+import dataclasses
 
 import numpy as np
 from conftest import CONFIG
 
 import leadercells as lc
-from leadercells.config.params import resolve_params
+from leadercells.config.params import Params, resolve_params
 from leadercells.core.step import Caches, StepNoise, step
+from leadercells.model import forces
 from leadercells.model.noise import rng_streams
 from leadercells.model.seeding import seed_monolayer
 
@@ -124,3 +126,69 @@ def test_a_non_finite_step_is_returned_undivided_for_the_guard():
     new, caches, diag = step(st, Caches(), p, StepNoise(xi, gen))
     assert not np.isfinite(diag.displacement) and new.n == st.n and caches.step == 0
     assert gen.bit_generator.state == state_before          # no division was drawn
+
+
+# --- a planted force term, registered at run time: the step sums the sequence it finds ---------
+
+@dataclasses.dataclass(frozen=True)
+class _PlantedParams(Params):
+    """The params of a model with one more term and its parameter Fpush (um/h^2)."""
+
+    Fpush: float = 0.0
+
+
+def _push(x, v, eta, inputs, p):
+    """The planted term: Fpush along the outward normal of every border cell, (L,)."""
+    return np.full(len(inputs.loop), p.Fpush)
+
+
+PUSH = forces.Term("push", "contour", ("Fpush",), _push, "tests/test_step.py")
+
+
+def _planted(p, fpush):
+    return _PlantedParams(**dataclasses.asdict(p), Fpush=fpush)
+
+
+def test_a_planted_term_gives_its_known_displacement_over_one_step(monkeypatch):
+    """beta = 0 leaves friction alone in c: over one exponential step a constant extra force F
+    along n_i adds F n_i phi1 to v_i and F n_i phi2 to x_i, phi1 = (1 - e^{-alpha dt})/alpha,
+    phi2 = (dt - phi1)/alpha, on the border cells only (a pinch cell gets both normals)."""
+    p = _params(T0=1e6, beta=0.0)                # no division: the two steps keep their rows
+    rngs = rng_streams(5, "21kPa")
+    st, caches = seed_monolayer(p, rngs["seeding"]), Caches()
+    for _ in range(3):
+        st, caches, _ = step(st, caches, p, StepNoise(rngs["noise"].standard_normal(st.eta.shape),
+                                                      rngs["division"]))
+    xi, gen = rngs["noise"].standard_normal(st.eta.shape), rngs["division"]
+    a, _, da = step(st, caches, p, StepNoise(xi, copy.deepcopy(gen)))
+    monkeypatch.setattr(forces, "TERMS", forces.with_term(PUSH, "noise"))
+    F = 1000.0
+    b, _, _ = step(st, caches, _planted(p, F), StepNoise(xi, copy.deepcopy(gen)))
+    loop, normals = da.context.border.loop, da.context.geometry.normals
+    assert len(loop) > 20
+    along = forces.place_on_border(st.n, loop, normals, np.ones(len(loop)))
+    phi1 = -np.expm1(-p.alpha * p.dt) / p.alpha
+    phi2 = (p.dt - phi1) / p.alpha
+    np.testing.assert_allclose(b.v - a.v, F * phi1 * along, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(b.x - a.x, F * phi2 * along, rtol=1e-7, atol=1e-10)
+    inner = np.setdiff1d(np.arange(st.n), loop)
+    np.testing.assert_array_equal(b.x[inner], a.x[inner])
+    once = np.flatnonzero(np.bincount(loop, minlength=st.n) == 1)   # border cells, no pinch
+    np.testing.assert_allclose(np.hypot(*(b.x - a.x)[once].T), F * phi2, rtol=1e-7)
+
+
+def test_a_planted_term_at_zero_gives_the_run_without_it_bit_for_bit(monkeypatch):
+    """The sequence with the planted term at Fpush = 0 runs the same bytes as the model without
+    it (divisions included); at Fpush > 0 it moves the cells."""
+    p = _params()
+    run = dict(substrate="21kPa", seed=2, hours=0.5)
+    ref = lc.simulate(**run, params=p)
+    monkeypatch.setattr(forces, "TERMS", forces.with_term(PUSH, "noise"))
+    zero = lc.simulate(**run, params=_planted(p, 0.0))
+    pushed = lc.simulate(**run, params=_planted(p, 300.0))
+    assert int(ref.n_cells[-1]) > p.n_cells
+    assert set(ref.data_vars) == set(zero.data_vars)
+    for name in ref.data_vars:
+        assert ref[name].values.tobytes() == zero[name].values.tobytes(), name
+    assert ref.x.shape != pushed.x.shape or not np.array_equal(ref.x.values, pushed.x.values,
+                                                                 equal_nan=True)

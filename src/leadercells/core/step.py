@@ -199,9 +199,9 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
     caches, ctx = (search or refresh)(state, caches, p, clock=clock)
     brd, geo, rho = ctx.border, ctx.geometry, ctx.density
 
-    sigma, n_clip = forces.noise_amplitude(rho, p)
+    n_clip = forces.noise_amplitude(rho, p)[1]           # the noise term computes sigma(rho)
     eta_next = ou_update(state.eta, p.dt, p.tau, noise.xi)
-    inputs = forces.Inputs.of(ctx.neighbours, sigma, brd.loop, geo)
+    inputs = forces.Inputs.of(ctx.neighbours, rho, brd.loop, geo)
     c, R = forces.total_force(state.x, state.v, state.eta, inputs, p)   # walks forces.TERMS
 
     def rest_fn(x, v):
