@@ -149,6 +149,16 @@ def _planted(p, fpush):
     return _PlantedParams(**dataclasses.asdict(p), Fpush=fpush)
 
 
+def _steps(p, n, seed=2):
+    """The state after n steps from the seeding of (seed, 21 kPa)."""
+    rngs = rng_streams(seed, "21kPa")
+    st, caches = seed_monolayer(p, rngs["seeding"]), Caches()
+    for _ in range(n):
+        st, caches, _ = step(st, caches, p, StepNoise(rngs["noise"].standard_normal(st.eta.shape),
+                                                      rngs["division"]))
+    return st
+
+
 def test_a_planted_term_gives_its_known_displacement_over_one_step(monkeypatch):
     """beta = 0 leaves friction alone in c: over one exponential step a constant extra force F
     along n_i adds F n_i phi1 to v_i and F n_i phi2 to x_i, phi1 = (1 - e^{-alpha dt})/alpha,
@@ -182,11 +192,15 @@ def test_a_planted_term_at_zero_gives_the_run_without_it_bit_for_bit(monkeypatch
     it (divisions included); at Fpush > 0 it moves the cells."""
     p = _params()
     run = dict(substrate="21kPa", seed=2, hours=0.5)
-    ref = lc.simulate(**run, params=p)
-    monkeypatch.setattr(forces, "TERMS", forces.with_term(PUSH, "noise"))
+    ref, ref_state = lc.simulate(**run, params=p), _arrays(_steps(p, 30))
+    # at the end of the sequence: still summed with the contour terms, where the first stands
+    monkeypatch.setattr(forces, "TERMS", forces.with_term(PUSH))
     zero = lc.simulate(**run, params=_planted(p, 0.0))
     pushed = lc.simulate(**run, params=_planted(p, 300.0))
     assert int(ref.n_cells[-1]) > p.n_cells
+    # the run file's float32 frames could hide a last-bit change: the float64 states too
+    for u, w in zip(ref_state, _arrays(_steps(_planted(p, 0.0), 30)), strict=True):
+        assert u.tobytes() == w.tobytes()
     assert set(ref.data_vars) == set(zero.data_vars)
     for name in ref.data_vars:
         assert ref[name].values.tobytes() == zero[name].values.tobytes(), name
