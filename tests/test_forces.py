@@ -37,7 +37,7 @@ def all_forces(x, v, eta, p):
     brd = detect_border(x, p)
     geo = border_geometry(x, brd.loop, p)
     rho = pair_density(x, p.sigma_G)
-    return forces.total_force(x, v, eta, forces.Inputs.of(nb, rho, brd.loop, geo), p)
+    return forces.total_force(x, v, eta, forces.Inputs.of(nb, rho, brd.loop, geo, p), p)
 
 
 def test_forces_invariant_under_translation():
@@ -245,14 +245,17 @@ def test_symmetric_edges_sum_like_the_padded_relation(frame):
 # --- the terms of Eq 1 as the sequence the step walks ------------------------------------------
 
 def _inputs_and_state(seed=3):
+    """p, x, v, eta, the step's Inputs under p and the density rho they were made from."""
     p, x = monolayer(seed)
     rng = np.random.default_rng(seed)
     v, eta = rng.normal(0, 5, x.shape), rng.normal(0, 0.6, x.shape)
     nb, _ = find_neighbours(x, p)
     brd = detect_border(x, p)
     geo = border_geometry(x, brd.loop, p)
-    rho = pair_density(x, p.sigma_G) * rng.uniform(0.5, 1.6, len(x))   # some sigma clipped
-    return p, x, v, eta, forces.Inputs.of(nb, rho, brd.loop, geo)
+    rho = pair_density(x, p.sigma_G) * rng.uniform(0.5, 3.5, len(x))   # some sigma clipped
+    inputs = forces.Inputs.of(nb, rho, brd.loop, geo, p)
+    assert inputs.n_clipped > 0
+    return p, x, v, eta, inputs, rho, (nb, brd.loop, geo)
 
 
 def _moved(name, value):
@@ -271,7 +274,11 @@ def test_each_term_reads_exactly_the_params_fields_it_names():
     what a new parameter feeds is the term's `reads`)."""
     import dataclasses
 
-    p, x, v, eta, inp = _inputs_and_state()
+    p, x, v, eta, inp, rho, (nb, loop, geo) = _inputs_and_state()
+
+    def output(t, q):                           # the step prepares its Inputs under q
+        return t.fn(x, v, eta, forces.Inputs.of(nb, rho, loop, geo, q), q)
+
     names = [t.name for t in forces.TERMS]
     assert len(set(names)) == len(names)
     for t in forces.TERMS:
@@ -280,10 +287,10 @@ def test_each_term_reads_exactly_the_params_fields_it_names():
         assert out.shape == {"rate": (len(x),), "force": x.shape, "contour": inp.loop.shape}[t.kind]
         others = {f: _moved(f, getattr(p, f)) for f in lc.Params.__dataclass_fields__
                   if f not in t.reads}
-        np.testing.assert_array_equal(t.fn(x, v, eta, inp, dataclasses.replace(p, **others)), out,
+        np.testing.assert_array_equal(output(t, dataclasses.replace(p, **others)), out,
                                       err_msg=f"{t.name} reads a field it does not name")
         for f in t.reads:
-            moved = t.fn(x, v, eta, inp, dataclasses.replace(p, **{f: _moved(f, getattr(p, f))}))
+            moved = output(t, dataclasses.replace(p, **{f: _moved(f, getattr(p, f))}))
             assert not np.array_equal(moved, out), f"{t.name} names {f} but does not read it"
 
 
@@ -291,12 +298,12 @@ def test_total_force_is_the_sequence_summed_in_todays_order_bit_for_bit():
     """c = alpha + beta [N_i > 0]; R = ((F_int + beta <v_j>) + contour) + sigma eta, contour =
     (Eq 6 + cable) + Eq 5 placed along n_i: the order of the sums is the sequence's, and these
     are the bits of the formula written out."""
-    p, x, v, eta, inp = _inputs_and_state()
+    p, x, v, eta, inp, rho, _ = _inputs_and_state()
     nh = inp.neighbours
     mag = (forces.border_force(inp.H, p) + forces.cable_force(inp.H, p)
            + forces.bending_force(inp.H, inp.d2H, p))
     contour = forces.place_on_border(len(x), inp.loop, inp.normals, mag)
-    sigma = forces.noise_amplitude(inp.density, p)[0]
+    sigma = forces.noise_amplitude(rho, p)[0]
     R = ((forces.interaction_force(x, nh, p) + p.beta * forces.neighbour_mean_velocity(v, nh))
          + contour) + sigma[:, None] * eta
     c, got = forces.total_force(x, v, eta, inp, p)
@@ -311,7 +318,7 @@ def test_total_force_is_the_sequence_summed_in_todays_order_bit_for_bit():
 def test_a_term_added_to_the_sequence_enters_where_its_kind_says():
     """An extra contour term is summed with the other contour magnitudes before the normals, an
     extra rate enters c; with_term keeps the rest of the sequence and refuses a repeated name."""
-    p, x, v, eta, inp = _inputs_and_state()
+    p, x, v, eta, inp, _, _ = _inputs_and_state()
     c0, R0 = forces.total_force(x, v, eta, inp, p)
     push = forces.Term("push", "contour", (), lambda x, v, eta, inp, p: np.full(len(inp.loop), 7.0))
     drag = forces.Term("drag", "rate", (), lambda x, v, eta, inp, p: np.full(len(x), 2.0))

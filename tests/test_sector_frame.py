@@ -42,7 +42,7 @@ def force_of(x, v, eta, angle, p):
     nb, _ = find_neighbours(x, p, None, sector_frame_angles(p, v, angle))
     brd = border_mod.detect_border(x, p, nb)
     geo = border_mod.border_geometry(x, brd.loop, p)
-    c, R = forces.total_force(x, v, eta, forces.Inputs.of(nb, local_density(x, p), brd.loop, geo), p)
+    c, R = forces.total_force(x, v, eta, forces.Inputs.of(nb, local_density(x, p), brd.loop, geo, p), p)
     return c, R, nb
 
 

@@ -199,9 +199,8 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
     caches, ctx = (search or refresh)(state, caches, p, clock=clock)
     brd, geo, rho = ctx.border, ctx.geometry, ctx.density
 
-    n_clip = forces.noise_amplitude(rho, p)[1]           # the noise term computes sigma(rho)
+    inputs = forces.Inputs.of(ctx.neighbours, rho, brd.loop, geo, p)   # sigma(rho) (Eq 3) too
     eta_next = ou_update(state.eta, p.dt, p.tau, noise.xi)
-    inputs = forces.Inputs.of(ctx.neighbours, rho, brd.loop, geo)
     c, R = forces.total_force(state.x, state.v, state.eta, inputs, p)   # walks forces.TERMS
 
     def rest_fn(x, v):
@@ -214,7 +213,7 @@ def step(state: State, caches: Caches, params: Params, noise: StepNoise,
     vmax = float(np.sqrt(np.max(v_new[:, 0] ** 2 + v_new[:, 1] ** 2, initial=0.0)))
     # the state at t + dt: births are stamped with this t, the next step runs at (k + 1) dt
     st = dataclasses.replace(state, x=x_new, v=v_new, eta=eta_next, t=state.t + p.dt)
-    diag = Diagnostics(ctx, disp, vmax, int(n_clip))
+    diag = Diagnostics(ctx, disp, vmax, int(inputs.n_clipped))
     lap("integrator")
     # NaN fails every comparison, an infinite v makes x infinite: nothing to divide
     if not (np.isfinite(disp) and vmax < np.inf):

@@ -2,7 +2,7 @@
 
 Each term is a small pure function of (x, v, eta, inputs, params) returning arrays, with its name,
 its kind and the `Params` fields it reads (`Term`); `inputs` (`Inputs`) holds what a step prepares
-once and keeps fixed while it evaluates the forces: the neighbours, the density, the border loop and
+once and keeps fixed while it evaluates the forces: the neighbours, sigma(rho), the border loop and
 its geometry. The kinds say where a term enters dv/dt = -c v + R (the split the integrators take):
 
 - ``rate``: (N,) 1/h, summed into c (friction, the alignment's self-term);
@@ -173,23 +173,26 @@ KINDS = ("rate", "force", "contour")
 class Inputs:
     """What the forces read besides (x, v, eta) and the params, fixed while a step evaluates them.
 
-    neighbours: the `Neighbourhood`; density: (N,) 1/um^2, the density in force (rho of Eq 3);
+    neighbours: the `Neighbourhood`; sigma: (N,) um/h^(3/2), sigma(rho) of Eq 3 at the density in
+    force (`noise_amplitude`), n_clipped the number of cells where it was clipped at 0;
     loop: (L,) border cell indices; H: (L,) 1/um, d2H: (L,) 1/um^3, normals: (L, 2) outward, the
     loop's `border.BorderGeometry` at the step's start.
     """
 
     neighbours: Neighbourhood
-    density: np.ndarray
+    sigma: np.ndarray
+    n_clipped: int
     loop: np.ndarray
     H: np.ndarray
     d2H: np.ndarray
     normals: np.ndarray
 
     @classmethod
-    def of(cls, neighbours, density, loop, geometry) -> Inputs:
-        """From a neighbour relation (`Neighbourhood` or padded array), the density, the loop and
-        its `BorderGeometry` (anything with H, d2H and normals)."""
-        return cls(neighbourhood(neighbours), density, loop, geometry.H, geometry.d2H,
+    def of(cls, neighbours, density, loop, geometry, p: Params) -> Inputs:
+        """From a neighbour relation (`Neighbourhood` or padded array), the density (N,) 1/um^2,
+        the loop and its `BorderGeometry` (anything with H, d2H and normals) under params p."""
+        sigma, clipped = noise_amplitude(density, p)
+        return cls(neighbourhood(neighbours), sigma, clipped, loop, geometry.H, geometry.d2H,
                    geometry.normals)
 
 
@@ -249,8 +252,8 @@ def _bending(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
 
 
 def _noise(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
-    """sigma(rho_i) eta_i (Eq 3-4, `noise_amplitude` of the density), (N, 2)."""
-    return noise_amplitude(inp.density, p)[0][:, None] * eta
+    """sigma(rho_i) eta_i (Eq 3-4), (N, 2), sigma = Inputs.sigma (`noise_amplitude`)."""
+    return inp.sigma[:, None] * eta
 
 
 #: The terms of Eq 1 in the order the step sums them (docs/model.md section 1 lists them).
@@ -329,6 +332,6 @@ def contour_force(n: int, loop: np.ndarray, normals: np.ndarray, H: np.ndarray,
     """(N, 2) the contour terms of `TERMS` (Eq 6, cable and Eq 5) placed on the border cells
     along n_i."""
     inp = Inputs(Neighbourhood.from_edges(np.zeros(0, int), np.zeros(0, int), n),
-                 np.zeros(n), loop, H, d2H, normals)
+                 np.zeros(n), 0, loop, H, d2H, normals)
     x = np.zeros((n, 2))
     return _contour(x, x, x, inp, p, TERMS)
