@@ -332,5 +332,7 @@ def test_a_term_added_to_the_sequence_enters_where_its_kind_says():
     assert not np.array_equal(R, R0)
     with pytest.raises(ValueError, match="push"):
         forces.with_term(push, terms=terms)
+    with pytest.raises(ValueError, match="no term named 'gravity'"):
+        forces.with_term(drag, "gravity")
     with pytest.raises(ValueError, match="kind"):
         forces.Term("bad", "torque", (), push.fn)

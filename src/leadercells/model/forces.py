@@ -279,6 +279,8 @@ def with_term(term: Term, before: str | None = None, terms: tuple[Term, ...] | N
     names = [t.name for t in terms]
     if term.name in names:
         raise ValueError(f"a term named {term.name!r} is already in the sequence")
+    if before is not None and before not in names:
+        raise ValueError(f"no term named {before!r} in the sequence ({', '.join(names)})")
     at = len(terms) if before is None else names.index(before)
     return terms[:at] + (term,) + terms[at:]
 
