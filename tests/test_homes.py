@@ -164,7 +164,7 @@ def test_one_list_of_observables():
     from leadercells.studies.search.evaluate import OBSERVABLES
 
     assert OBSERVABLES == columns.MEASUREMENTS + columns.MORPHOLOGY == columns.OBSERVABLES
-    assert DEFAULT_MEASUREMENTS == numerics_plan.MEASUREMENTS == columns.IN_EVERY_RUN
+    assert DEFAULT_MEASUREMENTS == numerics_plan.STAT_MEASUREMENTS == columns.IN_EVERY_RUN
     assert columns.COMPARED == columns.IN_EVERY_RUN + columns.TESTED
     assert set(columns.IN_EVERY_RUN + columns.TESTED) <= set(columns.OBSERVABLES)
     # the schema's list of what a search may read is the same list

@@ -23,6 +23,7 @@ from leadercells.claims.definitions import ClaimPart
 from leadercells.studies.calibration import curse, racing, summaries
 from leadercells.studies.calibration import tables as cal_tables
 from leadercells.studies.calibration import validation as cal_validation
+from leadercells.studies.calibration.block import row_values
 from leadercells.studies.calibration.trial import trial_tasks
 
 #: candidate -> true mean of each measurement on 21 kPa (the other substrates have mean 0)
@@ -233,7 +234,7 @@ def test_a_levels_curse_reads_only_the_seeds_it_adds(config, tmp_path):
     # the level-1 candidate's race estimate: its runs on 10007-10010 alone
     row = one[(one["role"] == "selected")].iloc[0]
     runs = pd.DataFrame(fake_runs([])(cfg, trial_tasks(
-        cfg, racing._values_of(table.set_index("trial").loc[int(row["trial"])]), range(10007, 10011))))
+        cfg, row_values(table.set_index("trial").loc[int(row["trial"])]), range(10007, 10011))))
     expect = mg.margin(definitions.PARTS[row["part"]], {"substrates": runs}, 1.0)
     assert math.isclose(row["race"], expect)
     j_new, j_search = 1 - 3 / (4 * 6 - 1), 1 - 3 / (4 * 4 - 1)     # df = 4 + 4 - 2, 3 + 3 - 2
@@ -259,6 +260,6 @@ def test_race_means_are_the_levels_runs(config, tmp_path):
     assert len(m) == len(races) * 3
     row = m[(m["trial"] == 2) & (m["level"] == 1) & (m["substrate"] == "21kPa")].iloc[0]
     runs = pd.DataFrame(fake_runs([])(cfg, trial_tasks(
-        cfg, racing._values_of(table.set_index("trial").loc[2]), range(10003, 10011))))
+        cfg, row_values(table.set_index("trial").loc[2]), range(10003, 10011))))
     runs = runs[runs["substrate"] == "21kPa"]
     assert row["n_runs"] == 8 and math.isclose(row["leader_pct_border"], runs["leader_pct_border"].mean())

@@ -15,16 +15,16 @@ from .evidence import (
     STRICT,
     SUBSTRATES,
     WORDED,
-    _claim_row,
-    _constant_or_absent,
-    _describe,
-    _kpa,
-    _pairs_part,
-    _part,
-    _Tests,
-    _untestable,
-    _values,
 )
+from .evidence import Tests as _Tests
+from .evidence import claim_row as _claim_row
+from .evidence import constant_or_absent as _constant_or_absent
+from .evidence import describe_levels as _describe
+from .evidence import kpa as _kpa
+from .evidence import level_values as _values
+from .evidence import pairs_part as _pairs_part
+from .evidence import part_row as _part
+from .evidence import untestable as _untestable
 
 
 def _top_and_similar(claim, inp, what):

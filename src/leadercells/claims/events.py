@@ -16,14 +16,14 @@ from .evidence import (
     SUBSTRATES,
     UNMATCHED,
     WORDED,
-    _claim_row,
-    _constant_or_absent,
-    _describe,
-    _pairs_part,
-    _part,
-    _Tests,
-    _untestable,
 )
+from .evidence import Tests as _Tests
+from .evidence import claim_row as _claim_row
+from .evidence import constant_or_absent as _constant_or_absent
+from .evidence import describe_levels as _describe
+from .evidence import pairs_part as _pairs_part
+from .evidence import part_row as _part
+from .evidence import untestable as _untestable
 
 
 def claim_7(inp):
@@ -65,7 +65,7 @@ def claim_7(inp):
     return _claim_row(claim, parts, test, test_s, ours, alpha=alpha), parts
 
 
-def _events(inp, quantities=EVENT_QUANTITIES) -> pd.DataFrame:
+def claim_events(inp, quantities=EVENT_QUANTITIES) -> pd.DataFrame:
     pr = inp.per_run
     if pr is None or pr.empty:
         return pd.DataFrame()

@@ -1,7 +1,7 @@
 """The words and tables of the claims (``verdicts``): the verdicts and readings, the paper's
 sentences (``PAPER``), the columns of claims.csv and evidence.csv, and the parts a claim is
-decided from (``_part``: one evidence row; ``verdict``: a reading's verdict from its parts;
-``_Tests``: the sweep tests of one experiment, as stats.csv has them)."""
+decided from (``part_row``: one evidence row; ``verdict``: a reading's verdict from its parts;
+``Tests``: the sweep tests of one experiment, as stats.csv has them)."""
 
 from __future__ import annotations
 
@@ -49,9 +49,9 @@ class Verdicts:
     evidence: pd.DataFrame
 
 
-def _part(claim, part, reading, what, holds, substrate="", estimate=np.nan, ci_low=np.nan,
-          ci_high=np.nan, p=np.nan, min_detectable=np.nan, reference=np.nan, n=np.nan,
-          row=None) -> dict:
+def part_row(claim, part, reading, what, holds, substrate="", estimate=np.nan, ci_low=np.nan,
+             ci_high=np.nan, p=np.nan, min_detectable=np.nan, reference=np.nan, n=np.nan,
+             row=None) -> dict:
     """One tested part of a claim under one reading. holds: True/False, or None (not testable).
     row: the leadercells.stats row it was read from (its measurement, test and groups are kept; a
     pairwise row also gives the estimate's 95 % interval, ``stats.t_interval``, unless one is
@@ -94,8 +94,8 @@ def _fragile(parts, alpha) -> str:
     return f"rests on p = {', '.join(near)} (alpha {alpha:g})" if near else ""
 
 
-def _claim_row(claim, parts, test, test_strict, ours, detail="", central=(), note="",
-               alpha=0.05) -> dict:
+def claim_row(claim, parts, test, test_strict, ours, detail="", central=(), note="",
+              alpha=0.05) -> dict:
     by = {rd: [p for p in parts if p["reading"] == rd] for rd in (WORDED, STRICT, UNMATCHED)}
     notes = [n for n in (note, _fragile(by[WORDED] + by[STRICT], alpha)) if n]
     return {"claim": claim, "paper": PAPER[claim], "verdict": verdict(by[WORDED], central),
@@ -106,22 +106,22 @@ def _claim_row(claim, parts, test, test_strict, ours, detail="", central=(), not
             "detail": detail}
 
 
-def _kpa(substrate: str, unit: str = " kPa") -> str:
+def kpa(substrate: str, unit: str = " kPa") -> str:
     """'21kPa' as the claims' texts write it: '21 kPa' (unit '': '21')."""
     return substrate.replace("kPa", unit)
 
 
-def _untestable(claim, why, test="", test_strict="") -> tuple[dict, list]:
-    parts = [_part(claim, "all", rd, why, None) for rd in (WORDED, STRICT)]
-    return _claim_row(claim, parts, test, test_strict, "", why, note=why), parts
+def untestable(claim, why, test="", test_strict="") -> tuple[dict, list]:
+    parts = [part_row(claim, "all", rd, why, None) for rd in (WORDED, STRICT)]
+    return claim_row(claim, parts, test, test_strict, "", why, note=why), parts
 
 
-def _values(df: pd.DataFrame, group: str, level, value: str) -> np.ndarray:
+def level_values(df: pd.DataFrame, group: str, level, value: str) -> np.ndarray:
     v = pd.to_numeric(df.loc[df[group].astype(str) == str(level), value], errors="coerce")
     return v.dropna().to_numpy(float)
 
 
-def _constant_or_absent(df: pd.DataFrame | None, value: str) -> str:
+def constant_or_absent(df: pd.DataFrame | None, value: str) -> str:
     """Why a quantity cannot be tested ('' if it can): no table, no column, no finite value, or
     the same value in every run."""
     if df is None or df.empty:
@@ -136,16 +136,16 @@ def _constant_or_absent(df: pd.DataFrame | None, value: str) -> str:
     return ""
 
 
-def _describe(df, group, value, levels, fmt=".3g") -> str:
+def describe_levels(df, group, value, levels, fmt=".3g") -> str:
     parts = []
     for lv in levels:
-        v = _values(df, group, lv, value)
+        v = level_values(df, group, lv, value)
         sd = np.std(v, ddof=1) if len(v) > 1 else float("nan")
         parts.append(f"{lv}: {np.mean(v) if len(v) else float('nan'):{fmt}} +- {sd:{fmt}} (n={len(v)})")
     return "; ".join(parts)
 
 
-class _Tests:
+class Tests:
     """The leadercells.stats rows of one measurement over one grouping: the ANOVA row and the pairwise
     rows keyed by (a, b) in both orders (``diff`` = mean_a - mean_b for that order)."""
 
@@ -171,16 +171,16 @@ class _Tests:
 REPORTED = "reported"      # evidence rows that do not decide a verdict (one pair of a strict part)
 
 
-def _pairs_part(claim, part, what, t: _Tests, pairs, alpha, substrate="") -> list[dict]:
+def pairs_part(claim, part, what, t: Tests, pairs, alpha, substrate="") -> list[dict]:
     """A strict part that holds if every (a, b) of ``pairs`` has a above b at the Bonferroni level,
     with one ``reported`` evidence row per pair (its stats row, p and detectable difference)."""
     rows = []
     for a, b in pairs:
         r = t.pair[(a, b)]
-        rows.append(_part(claim, f"{part}:{a}>{b}", REPORTED, f"{a} above {b}", t.above(a, b, alpha),
+        rows.append(part_row(claim, f"{part}:{a}>{b}", REPORTED, f"{a} above {b}", t.above(a, b, alpha),
                           a, estimate=r["diff"], p=r["p_bonferroni"],
                           min_detectable=r["min_detectable"], row=r))
     held = all(bool(r["holds"]) for r in rows)
-    head = _part(claim, part, STRICT, what, held, substrate,
-                 estimate=min(r["estimate"] for r in rows), p=max(r["p"] for r in rows))
+    head = part_row(claim, part, STRICT, what, held, substrate,
+                    estimate=min(r["estimate"] for r in rows), p=max(r["p"] for r in rows))
     return [head] + rows

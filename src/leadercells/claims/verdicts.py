@@ -32,7 +32,8 @@ from collections.abc import Sequence
 import pandas as pd
 
 from .at_16h import claim_1, claim_2, claim_3, claim_4, claim_5, claim_6
-from .events import _events, claim_7, claim_8, claim_9, claim_10
+from .events import claim_7, claim_8, claim_9, claim_10
+from .events import claim_events as _events
 from .evidence import (
     CLAIM_COLUMNS,
     EVIDENCE_COLUMNS,
@@ -47,11 +48,11 @@ from .evidence import (
     UNMATCHED,
     WORDED,
     Verdicts,
-    _claim_row,
-    _part,
-    _untestable,
     verdict,
 )
+from .evidence import claim_row as _claim_row
+from .evidence import part_row as _part
+from .evidence import untestable as _untestable
 from .inputs import ClaimInputs
 
 #: the verdicts' words and tables (``evidence``) with the entry point, as the claims table's

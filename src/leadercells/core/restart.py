@@ -52,7 +52,8 @@ def continue_run(ck: Checkpoint, p: Params, substrate: str, seed: int, stream: i
     time h) of ids 0 .. ck.state.next_id - 1 from the parent run; noise: a
     `model.streams.ReplayStreams` for fresh streams (a replica), None to continue the parent's;
     checkpoints: keep the run's own checkpoints (every checkpoint_interval) in the Dataset."""
-    from .simulate import _run, checkpoint_steps, record_steps
+    from .simulate import checkpoint_steps, record_steps
+    from .simulate import loop as _run
 
     n = int(round(hours / p.dt))
     if not hours > 0 or abs(n * p.dt - hours) > 1e-6 * max(1.0, hours):

@@ -80,7 +80,7 @@ def simulate(substrate: str = "33kPa", seed: int = 0, hours: float = 20.0,
         got = resume_from_side_file(side[0], command)
         if got is not None:
             start = (got[1], Recorder.from_dataset(got[0]), True)
-    ds = _run(p, substrate, int(seed), int(stream), n_steps, every, frame_steps, mode, progress,
+    ds = loop(p, substrate, int(seed), int(stream), n_steps, every, frame_steps, mode, progress,
               initial, noise_xi, start=start, checkpoint_steps=ck_steps, side=side)
     ds.attrs["command"] = command
     if side is not None and os.path.exists(side[0]):
@@ -123,7 +123,7 @@ def checkpoint_steps(p: Params, first: int, last: int) -> frozenset:
     return frozenset(out)
 
 
-def _run(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress,
+def loop(p: Params, substrate, seed, stream, n_steps, every, frame_steps, record_mode, progress,
          initial=None, noise_xi=None, start=None, checkpoint_steps=frozenset(), side=None,
          noise=None):
     """The loop: step k = k0 .. n_steps - 1, recording the state at t = k dt (from what its step

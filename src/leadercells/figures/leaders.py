@@ -5,7 +5,6 @@ followers' added value marked; below, the reliability curve of the best model.""
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from ..studies.leaders.precursors import (
     BORDER_FEATURES,
@@ -108,10 +107,3 @@ def matplotlib_patch(colour):
     from matplotlib.patches import Patch
 
     return Patch(color=colour)
-
-
-def best_models(scores: pd.DataFrame, horizon: float) -> pd.DataFrame:
-    """Per substrate, the model (not a single feature) with the highest AUC at ``horizon``."""
-    sc = read_table(scores)
-    sc = sc[(sc["horizon_min"] == horizon) & ~sc["model"].str.startswith("single:")]
-    return sc.loc[sc.groupby("substrate")["auc"].idxmax()]

@@ -14,6 +14,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
+from ..measure.metadata import SENSITIVITY, label
 from . import style
 
 #: (parameter, observable) -> the paper's statement, written in the cell's corner
@@ -22,12 +23,6 @@ PAPER = {
     ("Fmax", "leader_pct_border"): "paper: rises, n.s.",
     ("Fmax", "normalised_area"): "paper: rises",
 }
-SHORT = {"leader_pct_border": "leaders %", "normalised_area": "area ratio",
-         "radial_velocity": "radial v", "piv_velocity": "PIV v", "n_cells": "cells",
-         "n_fingers": "fingers", "off_sheet_pct": "off sheet %", "psi6": "|<psi6>|",
-         "facet": "facet", "leader_pct_all": "leaders % all", "detached_pct": "detached %",
-         "border_spacing": "border spacing"}
-
 
 def scaled(indices: pd.DataFrame, runs: pd.DataFrame) -> pd.DataFrame:
     """indices with `scale` (the observable's sd over the substrate's runs) and `mu_star_sd`."""
@@ -67,7 +62,7 @@ def heatmap(indices: pd.DataFrame, runs: pd.DataFrame, block: Mapping, out_png: 
                         ax.add_patch(_box(i, j))
                         ax.text(j + 0.45, i - 0.45, PAPER[(p, o)], ha="right", va="top",
                                 fontsize=3.8, color=style.EXP_COLOR)
-            ax.set_xticks(range(len(obs)), [SHORT.get(o, o) for o in obs], rotation=90, fontsize=6.5)
+            ax.set_xticks(range(len(obs)), [label(o, SENSITIVITY) for o in obs], rotation=90, fontsize=6.5)
             ax.set_yticks(range(len(params)), params, fontsize=7)
             lo = int(mine["n_trajectories"].min()) if len(mine) else 0
             n_traj = int(mine["n_trajectories"].max()) if len(mine) else 0

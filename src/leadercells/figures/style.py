@@ -1,4 +1,5 @@
-"""Shared look, labels and the figure writer for every figure.
+"""Shared look, labels and the figure writer for every figure (the observables' titles and axis
+labels: ``measure.metadata``).
 
 Figures are built on :class:`matplotlib.figure.Figure` objects (never pyplot), so no global
 backend or rcParams state is touched; rendering goes through Agg (PNG) and the PDF backend.
@@ -21,6 +22,7 @@ import numpy as np
 import pandas as pd
 
 from ..core.io import atomic
+from ..measure.metadata import METADATA
 
 DPI = 200
 
@@ -52,28 +54,6 @@ RC = {
     "figure.dpi": 100,
 }
 
-#: measurement key -> (short title, y-axis label with units)
-MEASUREMENTS = {
-    "leader_pct_border": ("Leader cells at 16 h", "leaders (% of border cells)"),
-    "leader_pct_all": ("Leader cells at 16 h", "leaders (% of all cells)"),
-    "normalised_area": ("Normalised monolayer area", "area A(16 h) / A(0 h) (ratio, 1)"),
-    "area_um2": ("Monolayer area", "area (µm²)"),
-    "radial_velocity": ("Radial velocity, 50-100 µm band", "radial velocity (µm/h)"),
-    "piv_velocity": ("PIV velocity, 50-100 µm band", "PIV speed (µm/h)"),
-    "n_cells": ("Cell count", "cells (count)"),
-    "n_detached": ("Detached cells", "detached cells (count)"),
-    "detached_pct": ("Detached cells", "detached (% of all cells)"),
-    "n_border": ("Border cells", "border cells (count)"),
-    "n_leaders": ("Leader cells", "leader cells (count)"),
-    "n_fingers": ("Fingers", "fingers per sheet (count)"),
-    "finger_mean_depth": ("Finger depth", "depth beyond the local front (µm)"),
-    "leader_finger_pct": ("Leaders on fingers", "leaders on a finger (% of leaders)"),
-    "facet": ("Facets (6-fold outline)", "2 |c6| / c0 of r(θ) (1)"),
-    "psi6": ("Lattice order", "|<ψ6>| over all cells (1)"),
-    "off_sheet_pct": ("Off the sheet at contact", "cells off the sheet (% of all cells)"),
-    "border_spacing": ("Border spacing", "median distance of border neighbours (µm)"),
-}
-
 #: grouping column -> x-axis label with units
 GROUP_LABELS = {
     "substrate": "substrate stiffness (kPa)",
@@ -83,8 +63,10 @@ GROUP_LABELS = {
 
 
 def measurement_labels(measurement: str) -> tuple[str, str]:
-    """(title, y label with units) for a measurement key; unknown keys get a neutral label."""
-    return MEASUREMENTS.get(measurement, (measurement, f"{measurement} (units as measured)"))
+    """(title, y label with units) of a summary column (``measure.metadata``); a column without
+    metadata gets a neutral label."""
+    o = METADATA.get(measurement)
+    return (measurement, f"{measurement} (units as measured)") if o is None else (o.title, o.axis)
 
 
 def group_label(group: str) -> str:

@@ -16,19 +16,20 @@ import pandas as pd
 
 from ..core.io import read_dataset
 from ..measure import observables as measure
+from ..measure.metadata import VARIANT_MAP, label, value_format
 from . import style
 from .fig1 import cell_colours, cell_diameter, draw_cells, frame_at
 
 VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0, "not testable": 0.0}
 VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no", "not testable": "n/t"}
 
-#: morphology column stem -> (label, format, passes(value, limits))
-MORPHOLOGY = {
-    "n_fingers": ("fingers", "{:.1f}", lambda v, lim: v >= lim["min_fingers"]),
-    "off_sheet_pct": ("off sheet %", "{:.1f}", lambda v, lim: v < lim["max_off_sheet_pct"]),
-    "psi6": ("|<psi6>|", "{:.2f}", lambda v, lim: v <= lim["max_psi6"]),
-    "facet": ("facet", "{:.3f}", lambda v, lim: v <= lim["max_facet"]),
-    "normalised_area": ("area", "{:.2f}", lambda v, lim: lim["area_range"][0] <= v <= lim["area_range"][1]),
+#: the sanity columns' stem -> passes(value, limits) (labels and formats: ``measure.metadata``)
+SANITY = {
+    "n_fingers": lambda v, lim: v >= lim["min_fingers"],
+    "off_sheet_pct": lambda v, lim: v < lim["max_off_sheet_pct"],
+    "psi6": lambda v, lim: v <= lim["max_psi6"],
+    "facet": lambda v, lim: v <= lim["max_facet"],
+    "normalised_area": lambda v, lim: lim["area_range"][0] <= v <= lim["area_range"][1],
 }
 
 
@@ -38,7 +39,7 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
 
     scores = style.read_table(scores)
     claims = [c for c in scores.columns if re.fullmatch(r"claim\d+", c)]
-    morph = [(stem, s) for stem in MORPHOLOGY for s in style.SUBSTRATE_ORDER
+    morph = [(stem, s) for stem in SANITY for s in style.SUBSTRATE_ORDER
              if f"{stem}_{s}" in scores.columns]
     n, m = len(scores), len(claims) + len(morph) + 1
     with style.style():
@@ -53,9 +54,9 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
                 text[i, j] = VERDICT_SHORT.get(r[c], "?") + ("" if pd.isna(p) else f"\n{p:.2g}")
             for k, (stem, s) in enumerate(morph):
                 v = r[f"{stem}_{s}"]
-                ok = MORPHOLOGY[stem][2](v, limits) if np.isfinite(v) else False
+                ok = SANITY[stem](v, limits) if np.isfinite(v) else False
                 grid[i, len(claims) + k] = 1.0 if ok else 0.0
-                text[i, len(claims) + k] = MORPHOLOGY[stem][1].format(v)
+                text[i, len(claims) + k] = format(v, value_format(stem, VARIANT_MAP))
             grid[i, -1] = 1.0 if r["sane"] else 0.0
             text[i, -1] = f"{r['score']:g}"
         cmap = ListedColormap(["#d9d9d9", "#fee391", "#a1d99b"])
@@ -65,7 +66,7 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
             for j in range(m):
                 ax.text(j, i, text[i, j], ha="center", va="center", fontsize=5.5)
         labels = [c.replace("claim", "C") for c in claims]
-        labels += [f"{MORPHOLOGY[stem][0]}\n{s}" for stem, s in morph] + ["score\n(sane)"]
+        labels += [f"{label(stem, VARIANT_MAP)}\n{s}" for stem, s in morph] + ["score\n(sane)"]
         ax.set_xticks(range(m), labels, rotation=90, fontsize=6.5)
         ax.set_yticks(range(n), [f"{r['variant']}" for _, r in scores.iterrows()], fontsize=7)
         ax.axvline(len(claims) - 0.5, color="k", lw=1)

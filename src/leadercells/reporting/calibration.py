@@ -10,7 +10,10 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .tables import _SHORT, HELDOUT_MEANS, SUBSTRATES, _fmt, _pct, heldout_margins
+from .formats import SHORT_VERDICT as _SHORT
+from .formats import format_share as _pct
+from .formats import format_value as _fmt
+from .tables import HELDOUT_MEANS, SUBSTRATES, heldout_margins
 
 __all__ = ["curse_markdown", "heldout_final_markdown", "ledger_markdown", "race_markdown",
            "search_markdown", "winner_markdown"]

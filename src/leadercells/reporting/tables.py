@@ -11,23 +11,20 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from ..measure import metadata as meta
+from ..measure.columns import QUOTED
+from .formats import SHORT_VERDICT as _SHORT
+from .formats import format_share as _pct
+from .formats import format_value as _fmt
+
 SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
-
-
-def _fmt(v, f):
-    return "" if v is None or (isinstance(v, float) and not np.isfinite(v)) else format(v, f)
 
 
 def summary_markdown(subs: pd.DataFrame) -> str:
     """The default pipeline's measurements per substrate (mean +- sd over runs) from the substrates
-    experiment's summary.csv."""
-    cols = [("leader_pct_border", "leaders (% of border)", ".1f"),
-            ("normalised_area", "area A(16 h)/A(0)", ".2f"),
-            ("radial_velocity", "radial v, 50-100 um band (um/h)", ".2f"),
-            ("piv_velocity", "PIV speed (um/h)", ".2f"), ("n_cells", "cells", ".0f"),
-            ("n_fingers", "fingers per sheet", ".1f"), ("off_sheet_pct", "off sheet at 35 um (%)", ".1f"),
-            ("psi6", "abs(psi6)", ".3f"), ("facet", "facet", ".3f")]
-    cols = [c for c in cols if c[0] in subs]
+    experiment's summary.csv (``measure.columns.QUOTED``, worded by ``measure.metadata``)."""
+    cols = [(c, meta.label(c, meta.SUMMARY), meta.value_format(c, meta.SUMMARY))
+            for c in QUOTED if c in subs]
     n = subs.groupby("substrate").size()
     lines = ["| substrate | runs | " + " | ".join(c[1] for c in cols) + " |",
              "|---|---|" + "---|" * len(cols)]
@@ -40,10 +37,6 @@ def summary_markdown(subs: pd.DataFrame) -> str:
 
 def _p(v) -> str:
     return "" if pd.isna(v) else f"{v:.2g}"
-
-
-def _pct(v) -> str:
-    return "" if pd.isna(v) else f"{100 * float(v):.0f} %"
 
 
 def _text(v) -> str:
@@ -203,28 +196,27 @@ def balance_markdown(samples: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-#: A verdict in one word, for the wide tables.
-_SHORT = {"reproduced": "yes", "partly": "partly", "not reproduced": "no", "not testable": "n/t"}
+#: the variant table's per-substrate columns: the sanity measures and the leaders
+VARIANT_COLUMNS = ("n_fingers", "off_sheet_pct", "psi6", "facet", "normalised_area",
+                   "leader_pct_border")
 
 
 def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
     """The variant scores (results/variants/scores.csv), per-substrate values 9.4 / 21 / 33 kPa."""
     claims = [c for c in scores.columns if re.fullmatch(r"claim\d+", c)]
     head = ("| choice | overrides | score | sanity | " + " | ".join(c.replace("claim", "C") for c in claims)
-            + " | fingers | off sheet % | psi6 | facet | area | leaders % |")
-    lines = [head, "|" + "---|" * (10 + len(claims))]
+            + "".join(f" | {meta.label(c, meta.VARIANTS)}" for c in VARIANT_COLUMNS) + " |")
+    lines = [head, "|" + "---|" * (4 + len(claims) + len(VARIANT_COLUMNS))]
 
-    def per(r, k, f):
-        return " / ".join(f.format(r.get(f"{k}_{s}", float("nan"))) for s in SUBSTRATES)
+    def per(r, k):
+        f = meta.value_format(k, meta.VARIANTS)
+        return " / ".join(format(r.get(f"{k}_{s}", float("nan")), f) for s in SUBSTRATES)
 
     for _, r in (scores if rows is None else scores.head(rows)).iterrows():
         knobs = r["knobs"] if isinstance(r["knobs"], str) and r["knobs"] else "(defaults)"
         lines.append(f"| {r['variant']} | {knobs} | {r['score']:g} | {int(r['sanity_passed'])}/4 | "
                      + " | ".join(_SHORT.get(r[c], "?") for c in claims) + " | "
-                     + " | ".join([per(r, "n_fingers", "{:.1f}"), per(r, "off_sheet_pct", "{:.1f}"),
-                                   per(r, "psi6", "{:.2f}"), per(r, "facet", "{:.3f}"),
-                                   per(r, "normalised_area", "{:.2f}"),
-                                   per(r, "leader_pct_border", "{:.1f}")]) + " |")
+                     + " | ".join(per(r, c) for c in VARIANT_COLUMNS) + " |")
     return "\n".join(lines)
 
 
@@ -258,11 +250,8 @@ def moves_markdown(moved: pd.DataFrame) -> str:
 
 
 #: the 16 h means (and sanity measures) shown per substrate beside the held-out verdicts
-HELDOUT_MEANS = [("leader_pct_border", "leaders (%)", ".1f"), ("normalised_area", "area", ".2f"),
-                 ("radial_velocity", "radial v (um/h)", ".2f"), ("piv_velocity", "PIV (um/h)", ".2f"),
-                 ("n_cells", "cells", ".0f"), ("n_fingers", "fingers", ".1f"),
-                 ("off_sheet_pct", "off sheet (%)", ".1f"), ("psi6", "abs(psi6)", ".3f"),
-                 ("facet", "facet", ".3f")]
+HELDOUT_MEANS = [(c, meta.label(c, meta.HELDOUT), meta.value_format(c, meta.HELDOUT))
+                 for c in QUOTED]
 
 
 def heldout_margins(tables: Mapping[str, pd.DataFrame], parts: Sequence[str],

@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .sweeps import POWER, _constant, detectable_paired
+from .sweeps import POWER, detectable_paired
+from .sweeps import is_constant as _constant
 
 
 def one_sample(values, mu: float = 0.0, alternative: str = "two-sided", alpha: float = 0.05) -> dict:

@@ -68,7 +68,7 @@ def _row(measurement, test, **kw) -> dict:
     return row
 
 
-def _constant(v: np.ndarray) -> bool:
+def is_constant(v: np.ndarray) -> bool:
     return bool(np.all(v == v[0]))
 
 
@@ -152,7 +152,7 @@ def _anova_reason(groups: dict) -> str:
         return f"fewer than 2 groups with data ({len(groups)})"
     if small:
         return "group(s) with fewer than 2 values: " + ", ".join(small)
-    if all(_constant(v) for v in groups.values()):
+    if all(is_constant(v) for v in groups.values()):
         return "zero within-group variance in every group: F undefined"
     return ""
 
@@ -224,7 +224,7 @@ def _pairwise(groups: dict, levels: list, measurement: str) -> list[dict]:
                    mean_b=float(vb.mean()) if len(vb) else np.nan)
         if len(va) < 2 or len(vb) < 2:
             row["note"] = "a group with fewer than 2 values"
-        elif _constant(va) and _constant(vb):
+        elif is_constant(va) and is_constant(vb):
             row["note"] = "zero variance in both groups: t undefined"
         else:
             res = ttest_ind(va, vb, equal_var=True)
@@ -247,7 +247,7 @@ def _pairwise_paired(wide: pd.DataFrame, measurement: str) -> list[dict]:
                    mean_b=float(vb.mean()) if n else np.nan)
         if n < 2:
             row["note"] = "fewer than 2 seeds with values at both levels"
-        elif _constant(va - vb):
+        elif is_constant(va - vb):
             row["note"] = "zero variance of the paired differences: t undefined"
         else:
             res = ttest_rel(va, vb)

@@ -25,6 +25,9 @@ import pandas as pd
 from ...claims import margins as mg
 from ...claims.definitions import PARTS
 from ...planning.seeds import study_seeds
+from .block import row_values
+from .racing import run_key
+from .trial import trial_tasks
 
 __all__ = ["curse_summary", "curse_table", "hedges_j"]
 
@@ -45,9 +48,6 @@ def curse_table(config: Mapping, trials: pd.DataFrame, races: pd.DataFrame,
     reference), part, search (estimate on the search's seeds), n_search, race (estimate on the
     seeds the level adds), n_new, seeds_new, curse = race - search, and curse_g (both sides
     Hedges-corrected)."""
-    from .racing import _values_of, run_key
-    from .trial import trial_tasks
-
     block = config["calibration"]
     parts = list(block["loss"]["claims"])
     tol = float(block["loss"].get("tolerance", 1.0))
@@ -63,7 +63,7 @@ def curse_table(config: Mapping, trials: pd.DataFrame, races: pd.DataFrame,
         new = [s for s in _seeds(here["seeds"].iloc[0]) if s not in before]
         for _, cand in here.iterrows():
             trial = int(cand["trial"])
-            values = _values_of(by_trial.loc[trial])
+            values = row_values(by_trial.loc[trial])
             keys = [run_key(config, t) for t in trial_tasks(config, values, new)]
             if not all(k in stored for k in keys):
                 continue                    # a journal without these runs: nothing to measure

@@ -38,8 +38,13 @@ from collections.abc import Callable, Mapping, Sequence
 import pandas as pd
 
 from ...config.params import ConfigError
+from ...planning.fingerprint import fingerprint, section
 from ...planning.schema import check_block
 from ...planning.seeds import search_range, study_seeds
+from ...version import __version__
+from ..search.evaluate import run_tasks
+from .block import row_values, storage_path
+from .trial import task_key, trial_result, trial_tasks
 
 __all__ = ["candidates", "journal_path", "lost_claims", "race", "race_plan", "race_seeds",
            "race_winner", "read_journal", "references", "run_key", "validate_race"]
@@ -48,13 +53,13 @@ __all__ = ["candidates", "journal_path", "lost_claims", "race", "race_plan", "ra
 RANK = ["loss", "distance", "trial"]
 
 
-def _block(config: Mapping) -> Mapping | None:
+def _race_block(config: Mapping) -> Mapping | None:
     return (config.get("calibration") or {}).get("race")
 
 
 def validate_race(config: Mapping) -> None:
     """Check `calibration.race`; ConfigError naming the key."""
-    block = _block(config)
+    block = _race_block(config)
     if block is None:
         return
     check_block(block, "calibration", "race")    # keys, lists of integers: the schema
@@ -81,21 +86,19 @@ def validate_race(config: Mapping) -> None:
 
 def race_plan(config: Mapping) -> list[tuple[int, int]]:
     """[(keep, seeds)] per level ([] without a race block)."""
-    block = _block(config)
+    block = _race_block(config)
     return list(zip(block["keep"], block["seeds"])) if block else []
 
 
 def race_seeds(config: Mapping, n: int) -> range:
     """The race's first `n` seeds: from `race.first_seed`, by default the search range's seeds
     right after the calibration's own."""
-    first = (_block(config) or {}).get("first_seed", study_seeds(config, "calibration").stop)
+    first = (_race_block(config) or {}).get("first_seed", study_seeds(config, "calibration").stop)
     return range(int(first), int(first) + int(n))
 
 
 def journal_path(config: Mapping) -> str:
     """The race's run journal, beside the study's storage."""
-    from .study import storage_path
-
     path = storage_path(config)
     folder = os.path.dirname(path) if "://" not in path else "results/calibration"
     return os.path.join(folder or ".", "race.jsonl")
@@ -156,17 +159,6 @@ def _append(path: str, rows: Sequence[Mapping]) -> None:
         os.fsync(f.fileno())
 
 
-def _values_of(row: pd.Series) -> dict:
-    """substrate -> {parameter: value} of a trials-table row."""
-    out: dict = {}
-    for col, v in row.items():
-        if isinstance(col, str) and "@" in col and not col.startswith(
-                ("x_", "margin_", "estimate_", "term_")) and pd.notna(v):
-            p, sub = col.split("@", 1)
-            out.setdefault(sub, {})[p] = float(v)
-    return out
-
-
 def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
          run: Callable[[Mapping, list], list[dict]] | None = None,
          journal: str | None = None) -> pd.DataFrame:
@@ -177,9 +169,6 @@ def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
     run(config, tasks) -> the tasks' summary rows (default: `evaluate.run_tasks` on `processes`
     processes or `pool`); journal: the run journal (default `journal_path`).
     """
-    from ..search.evaluate import run_tasks
-    from .trial import trial_result, trial_tasks
-
     plan = race_plan(config)
     if not plan:
         return pd.DataFrame()
@@ -197,7 +186,7 @@ def race(config: Mapping, trials: pd.DataFrame, processes: int = 1, pool=None,
     for level, (keep, n_seeds) in enumerate(plan):
         seeds = list(race_seeds(config, n_seeds))
         for trial in candidates(table, keep):
-            values = _values_of(by_trial.loc[trial])
+            values = row_values(by_trial.loc[trial])
             tasks = trial_tasks(config, values, seeds)
             keys = [run_key(config, t) for t in tasks]
             used.update(k for k in keys if k in stored)
@@ -227,10 +216,6 @@ def run_key(config: Mapping, task) -> str:
     """A journal row's identity: the run's task key (`trial.task_key`: substrate, seed, stream,
     hours, labels and the parameter values it overrides), the package version and the model,
     substrates and analysis blocks the run reads."""
-    from ...planning.fingerprint import fingerprint, section
-    from ...version import __version__
-    from .trial import task_key
-
     return json.dumps(fingerprint(task=task_key(task), version=__version__,
                                   model=section(config, "model"),
                                   substrates=section(config, "substrates"),

@@ -13,7 +13,7 @@ from collections.abc import Mapping
 import pandas as pd
 
 from ...planning.seeds import study_seeds
-from .trial import _block
+from .block import calibration_block
 
 __all__ = ["overlay_body", "part_lines", "shipped_text"]
 
@@ -47,7 +47,7 @@ def part_lines(races: pd.DataFrame, trial: int) -> list[str]:
 def shipped_text(config: Mapping, best: pd.Series, races: pd.DataFrame | None,
                  best_yaml: str) -> str:
     """The shipped config/calibrated.yaml: a generated header, then best.yaml's overlay."""
-    block = _block(config)
+    block = calibration_block(config)
     seeds = study_seeds(config, "calibration")
     stages = block.get("stages") or [{"name": "all", "trials": block["trials"]}]
     plan = ", ".join(f"{st['name']} {st['trials']}" for st in stages)

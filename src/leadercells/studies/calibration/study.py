@@ -41,8 +41,9 @@ from ...planning.fingerprint import fingerprint as make_fingerprint
 from ...planning.fingerprint import section
 from ...planning.seeds import study_seeds
 from ..search.evaluate import Progress, make_pool
-from .tables import _finite, trials_table
-from .trial import _block, calibration_dimensions, evaluate_trial, start_point
+from .block import calibration_block, storage_path
+from .tables import trials_table
+from .trial import calibration_dimensions, evaluate_trial, start_point
 
 __all__ = ["fingerprint", "incumbent", "make_sampler", "open_study", "run_worker", "stage_plan",
            "stage_studies", "storage_path"]
@@ -68,7 +69,7 @@ CMA_SIGMA = math.log(1.3)
 def fingerprint(config: Mapping) -> dict:
     """What decides a trial's outcome: the calibration block without its run keys, the model,
     substrates and analysis blocks, the seeds. A stored study of another fingerprint is refused."""
-    block = {k: v for k, v in _block(config).items() if k not in _RUN_KEYS}
+    block = {k: v for k, v in calibration_block(config).items() if k not in _RUN_KEYS}
     if "start" in block:                  # the start's values, not only its file name
         block = {**block, "start": {"path": block["start"], "x": start_point(config)}}
     return make_fingerprint(calibration=block, model=section(config, "model"),
@@ -77,8 +78,9 @@ def fingerprint(config: Mapping) -> dict:
                             seeds=list(study_seeds(config, "calibration")))
 
 
-def storage_path(config: Mapping) -> str:
-    return _block(config).get("storage", "results/calibration/study.journal")
+def _finite(v: float):
+    """A margin as a JSON user attribute holds it: a float, or its text where not finite."""
+    return float(v) if np.isfinite(v) else str(v)
 
 
 def _storage(path: str):
@@ -98,7 +100,7 @@ def stage_plan(config: Mapping) -> list[dict]:
     `<study_name>.<stage name>` and searches the dimensions of its parameters (every substrate's),
     the others held at the best trial of the stages before it (`incumbent`); a stage with
     `substrates:` searches only those substrates' dimensions of its parameters."""
-    block = _block(config)
+    block = calibration_block(config)
     dims = calibration_dimensions(config)
     base = block.get("study_name", "calibration")
     stages = block.get("stages")
@@ -119,7 +121,7 @@ def open_study(config: Mapping, sampler=None, storage=None, name: str | None = N
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    block = _block(config)
+    block = calibration_block(config)
     name = stage_plan(config)[0]["study"] if name is None else name
     path = storage_path(config)
     storage = _storage(path) if storage is None else storage
@@ -154,7 +156,7 @@ def make_sampler(config: Mapping, worker: int, k: int, stage: int = 0,
     it stopped."""
     import optuna
 
-    block = _block(config)
+    block = calibration_block(config)
     key = [int(block.get("sampler_seed", 0)), int(worker), int(k)] + ([int(stage)] if stage else [])
     seed = sampler_seed(*key)
     with warnings.catch_warnings():
@@ -190,7 +192,7 @@ def run_worker(config: Mapping, worker: int = 0,
     evaluate(config, x) -> a `trial_result`-like dict (default: the simulations,
     `evaluate_trial`, their runs on `processes` processes, default the block's `threads`).
     """
-    block = _block(config)
+    block = calibration_block(config)
     storage = _storage(storage_path(config))
     processes = int(block.get("threads", 1)) if processes is None else processes
     pool = make_pool(processes) if evaluate is None and processes > 1 else None

@@ -8,11 +8,15 @@ from collections.abc import Mapping
 
 import pandas as pd
 
+from ...measure.columns import QUOTED
+from .block import row_values
+from .racing import run_key
+from .trial import trial_tasks
+
 __all__ = ["MEAN_COLUMNS", "race_means"]
 
-#: the 16 h observables the docs quote per substrate
-MEAN_COLUMNS = ["leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity",
-                "n_cells", "n_fingers", "off_sheet_pct", "psi6", "facet"]
+#: the 16 h observables the docs quote per substrate (``measure.columns.QUOTED``)
+MEAN_COLUMNS = list(QUOTED)
 
 
 def race_means(config: Mapping, trials: pd.DataFrame, races: pd.DataFrame,
@@ -20,15 +24,12 @@ def race_means(config: Mapping, trials: pd.DataFrame, races: pd.DataFrame,
     """trial, level, n_seeds, seeds, substrate, n_runs and the mean of each of `MEAN_COLUMNS`
     (abs for psi6) over the level's runs of the candidate (rows whose runs the journal lacks are
     left out)."""
-    from .racing import _values_of, run_key
-    from .trial import trial_tasks
-
     stored = {r["run"]: r for r in journal if "run" in r}
     by_trial = trials.set_index("trial")
     rows = []
     for _, cand in races.iterrows():
         a, b = (int(x) for x in str(cand["seeds"]).split("-"))
-        values = _values_of(by_trial.loc[int(cand["trial"])])
+        values = row_values(by_trial.loc[int(cand["trial"])])
         keys = [run_key(config, t) for t in trial_tasks(config, values, range(a, b + 1))]
         if not all(k in stored for k in keys):
             continue

@@ -9,21 +9,18 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 
-import numpy as np
 import pandas as pd
 
 from ...config.levels import format_level
 from ...planning.experiments import substrates_of
 from ...planning.seeds import study_seeds
 from ..search.space import table2_values
-from .trial import _block, scene_substrates
+from .block import calibration_block, row_values
+from .racing import lost_claims, race_winner
+from .trial import scene_substrates
 
 __all__ = ["best_overlay", "best_trial", "frame_runs", "moves", "overlay_text", "trials_table",
            "with_race"]
-
-
-def _finite(v: float):
-    return float(v) if np.isfinite(v) else str(v)
 
 
 def trials_table(studies) -> pd.DataFrame:
@@ -72,9 +69,7 @@ def best_trial(trials: pd.DataFrame, races: pd.DataFrame | None = None,
     if done.empty:
         raise ValueError("no complete trial in the study")
     if races is not None and len(races):
-        from .racing import lost_claims, race_winner
-
-        ship = ((_block(config) if config else {}).get("race") or {}).get("ship", "best")
+        ship = ((calibration_block(config) if config else {}).get("race") or {}).get("ship", "best")
         win = race_winner(races, ship)
         row = done[done["trial"] == int(win["trial"])].iloc[0].copy()
         last = races[races["level"] == win["level"]]
@@ -125,14 +120,9 @@ def best_overlay(config: Mapping, best: pd.Series) -> dict:
     (the Fmax sweep's Fcable, the Fcable sweep's Fmax) the calibrated value of the block's
     substrate, as the calibration's own scenes ran them (unless a scene with the same grid keys
     fixed it too)."""
-    values: dict[str, dict] = {}
-    for col, v in best.items():
-        if isinstance(col, str) and "@" in col and not col.startswith(("x_", "margin_", "estimate_", "term_")):
-            p, sub = col.split("@", 1)
-            if pd.notna(v):
-                values.setdefault(sub, {})[p] = float(v)
+    values = row_values(best)
     overlay: dict = {"substrates": values}
-    scenes = _block(config)["scenes"]
+    scenes = calibration_block(config)["scenes"]
     exps = {}
     for name, blk in (config.get("experiments") or {}).items():
         subs = substrates_of(blk)
@@ -159,11 +149,11 @@ def overlay_text(config: Mapping, best: pd.Series, overlay: Mapping) -> str:
     seeds = study_seeds(config, "calibration")
     head = [
         "# The calibrated parameter set (leadercells.studies.calibration.study; docs/reproduction.md).",
-        f"# Trial {int(best['trial'])} of study {_block(config).get('study_name', 'calibration')!r}: "
+        f"# Trial {int(best['trial'])} of study {calibration_block(config).get('study_name', 'calibration')!r}: "
         f"{best['best_reason']}.",
     ]
-    if _block(config).get("objective") == "held" and pd.notna(best.get("held")):
-        head.append(f"# search: {int(best['held'])} of {len(_block(config)['loss']['claims'])} "
+    if calibration_block(config).get("objective") == "held" and pd.notna(best.get("held")):
+        head.append(f"# search: {int(best['held'])} of {len(calibration_block(config)['loss']['claims'])} "
                     f"claim margins held, loss {best['loss']:.4g}, log distance {best['distance']:.4g}"
                     f" on seeds {format_level(seeds.start)}-{seeds[-1]} (search range).")
         if "race_held" in best:
@@ -173,7 +163,7 @@ def overlay_text(config: Mapping, best: pd.Series, overlay: Mapping) -> str:
     else:
         head.append(
             f"# loss {best['loss']:.4g} = claims loss {best['claims_loss']:.4g} + "
-            f"{float(_block(config)['loss'].get('distance_weight', 0.0)):g} x log distance "
+            f"{float(calibration_block(config)['loss'].get('distance_weight', 0.0)):g} x log distance "
             f"{best['distance']:.4g}; seeds {format_level(seeds.start)}-{seeds[-1]} (search range).")
     head += [
         "# Use: snakemake --cores 2 --configfile results/calibration/best.yaml (merged into the config).",
@@ -203,7 +193,7 @@ def frame_runs(config: Mapping, overlay: Mapping, paths: Sequence[str]) -> tuple
     from ...core.simulate import simulate
     from ...planning.experiments import snapshot_times
 
-    block = _block(config)
+    block = calibration_block(config)
     subs = scene_substrates(config)
     seed = study_seeds(config, "calibration").start
     fixed = dict(block.get("set") or {})

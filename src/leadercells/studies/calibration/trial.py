@@ -33,34 +33,29 @@ from ...planning.experiments import run_stream, substrates_of
 from ...planning.seeds import study_seeds
 from ..search.evaluate import Task, run_tasks
 from ..search.space import Dimension, dimensions, substrate_values, table2_values
+from .block import calibration_block, is_number
 
-__all__ = ["calibration_dimensions", "dimension_names", "evaluate_trial", "scene_substrates",
-           "start_point", "task_key", "trial_result", "trial_tasks", "trial_values"]
-
-
-def _number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _block(config: Mapping) -> Mapping:
-    return config["calibration"]
+__all__ = ["calibration_dimensions", "dimension_names", "evaluate_trial", "run_overrides",
+           "scene_points", "scene_substrates", "start_point", "task_key", "trial_result",
+           "trial_tasks", "trial_values"]
 
 
 def calibration_dimensions(config: Mapping) -> list[Dimension]:
     subs = scene_substrates(config)
-    return dimensions(_block(config)["parameters"], subs, "calibration.parameters",
+    return dimensions(calibration_block(config)["parameters"], subs, "calibration.parameters",
                       per_substrate_allowed=True, kinds=("factor",))
 
 
 def scene_substrates(config: Mapping) -> list[str]:
     """The substrates the scenes run, in first-appearance order."""
     out: list[str] = []
-    for sc in _block(config)["scenes"].values():
+    for sc in calibration_block(config)["scenes"].values():
         out += [s for s in substrates_of(sc) if s not in out]
     return out
 
 
-def _points(scene: Mapping) -> list[dict]:
+def scene_points(scene: Mapping) -> list[dict]:
+    """The scene's grid points ({key: level}; [{}] without a grid)."""
     grid = scene.get("grid") or {}
     import itertools
 
@@ -68,7 +63,7 @@ def _points(scene: Mapping) -> list[dict]:
     return [dict(zip(keys, lv)) for lv in itertools.product(*(grid[k] for k in keys))]
 
 
-def _run_overrides(values: Mapping, fixed: Mapping, scene: Mapping, point: Mapping) -> dict:
+def run_overrides(values: Mapping, fixed: Mapping, scene: Mapping, point: Mapping) -> dict:
     """Calibrated values < the scene's set < its grid point < the block's set."""
     return {**values, **dict(scene.get("set") or {}), **point, **fixed}
 
@@ -88,14 +83,14 @@ def trial_tasks(config: Mapping, values: Mapping[str, Mapping],
                 seeds: Sequence[int] | None = None) -> list[Task]:
     """Every run of a trial: scene x substrate x grid point x seed (labels: scene, grid keys);
     seeds: the calibration's own by default (the racing passes its own)."""
-    block = _block(config)
+    block = calibration_block(config)
     fixed = dict(block.get("set") or {})
     seeds = list(study_seeds(config, "calibration") if seeds is None else seeds)
     out = []
     for name, sc in block["scenes"].items():
         for sub in substrates_of(sc):
-            for point in _points(sc):
-                over = _run_overrides(values[sub], fixed, sc, point)
+            for point in scene_points(sc):
+                over = run_overrides(values[sub], fixed, sc, point)
                 for seed in seeds:
                     out.append(Task(sub, seed, float(block["hours"]), over, run_stream(point),
                                     {"scene": name, **point}))
@@ -107,7 +102,7 @@ def trial_result(config: Mapping, tables: Mapping[str, pd.DataFrame],
     """What a trial scores from its scenes' summary tables and its parameter values: margins,
     loss terms, claims_loss, constraints (feasible where every value <= 0), distance, and the
     objective value(s) `objective`."""
-    block = _block(config)
+    block = calibration_block(config)
     loss = block["loss"]
     parts = [PARTS[n] for n in loss["claims"]]          # claims.definitions
     tol = float(loss.get("tolerance", 1.0))
@@ -175,7 +170,7 @@ def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, 
         cache.update({keys[i]: row for i, row in new.items()})
     rows = pd.DataFrame([new[i] if i in new else cache[key] for i, key in enumerate(keys)])
     tables = {name: rows[rows["scene"] == name].reset_index(drop=True)
-              for name in _block(config)["scenes"]}
+              for name in calibration_block(config)["scenes"]}
     out = trial_result(config, tables, values)
     out["values"] = values
     out["n_runs"] = len(todo)
@@ -191,7 +186,7 @@ def start_point(config: Mapping) -> dict:
     ConfigError naming calibration.start where the file does not read or a value lies outside
     its parameter's range."""
     dims = calibration_dimensions(config)
-    path = _block(config).get("start")
+    path = calibration_block(config).get("start")
     if path is None:
         return {d.name: 0.0 for d in dims}
     where = f"calibration.start ({path})"
@@ -211,7 +206,7 @@ def start_point(config: Mapping) -> dict:
         if value is None:
             out[d.name] = 0.0
             continue
-        if not _number(value) or value <= 0:
+        if not is_number(value) or value <= 0:
             raise ConfigError(f"{where}: substrates.{d.substrate}.{d.parameter}: expected a number "
                               f"> 0, got {describe(value)}")
         base = table2_values(config, d.substrate, [d.parameter])[d.parameter]

@@ -15,11 +15,12 @@ from ...planning.experiments import substrates_of
 from ...planning.schema import check_block
 from ..search.evaluate import OBSERVABLES
 from ..search.space import check_run, substrate_values, table2_values
+from .block import is_number
+from .racing import validate_race
 from .trial import (
-    _number,
-    _points,
-    _run_overrides,
     calibration_dimensions,
+    run_overrides,
+    scene_points,
     scene_substrates,
     start_point,
 )
@@ -57,8 +58,6 @@ def validate_calibration(config: Mapping) -> None:
         raise ConfigError("calibration.objective: the cmaes sampler takes one objective "
                           "(weighted or held), got front")
     _validate_stages(block)
-    from .racing import validate_race
-
     validate_race(config)
     low, high = block["constraints"]["area_range"]
     if not low < high:
@@ -70,8 +69,8 @@ def validate_calibration(config: Mapping) -> None:
             base = table2_values(config, sub, [d.parameter for d in dims])
             for end in ("low", "high"):
                 x = {d.name: getattr(d, end) for d in dims}
-                for point in _points(sc):
-                    over = _run_overrides(substrate_values(dims, x, base, sub), fixed, sc, point)
+                for point in scene_points(sc):
+                    over = run_overrides(substrate_values(dims, x, base, sub), fixed, sc, point)
                     check_run(config, sub, over, hours, f"calibration (scene {name}, {sub}, "
                               f"parameters at their {end} end)", "calibration.hours")
 
@@ -112,7 +111,7 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
     loss = block["loss"]
     check_keys(loss, "calibration.loss", LOSS_KEYS)
     a = loss.get("alpha")
-    if a is not None and (not _number(a) or not 0 < a < 0.5):
+    if a is not None and (not is_number(a) or not 0 < a < 0.5):
         raise ConfigError(f"calibration.loss.alpha: expected a number in (0, 0.5), got {describe(a)}")
     if block.get("objective") == "held" and a is None:
         raise ConfigError("calibration.loss.alpha: missing (objective held counts the margins "
@@ -122,7 +121,7 @@ def _validate_loss(block: Mapping, scenes: Mapping) -> None:
         raise ConfigError(f"calibration.loss.sanity: expected one of {', '.join(SANITY_READS)}, "
                           f"got {describe(read)}")
     for key in ("cap", "tolerance", "distance_weight", "floor"):
-        if key in loss and (not _number(loss[key]) or loss[key] < 0):
+        if key in loss and (not is_number(loss[key]) or loss[key] < 0):
             raise ConfigError(f"calibration.loss.{key}: expected a number >= 0, got {describe(loss[key])}")
     _validate_claims(loss.get("claims"), scenes)
 

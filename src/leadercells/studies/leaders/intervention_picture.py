@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .intervention_traces import _run
+from .intervention_traces import arm_run as _run
 from .interventions import ORDER_RADIUS, arm_checkpoint, sampled_cells
 from .replays import load_frame, replay_hours, replica_onsets
 

@@ -18,8 +18,8 @@ TRACE_COLUMNS = ["arm", "dose", "replica", "time", "rho_ratio", "v_out_followers
                  "births_near"]
 
 
-def _run(frame: Frame, cell: int, arm: str, dose: float, normal, replica: int, hours: float,
-         width: float, depth: float):
+def arm_run(frame: Frame, cell: int, arm: str, dose: float, normal, replica: int, hours: float,
+            width: float, depth: float):
     ck = arm_checkpoint(frame, cell, arm, dose, normal, width, depth)
     n0 = frame.checkpoint.state.next_id
     born = np.flatnonzero(ck.state.ids >= n0)
@@ -42,7 +42,7 @@ def intervention_traces(frame: Frame, cell: int, normal, arms, replicas: int, ho
     rows = []
     for arm, dose in arms:
         for r in range(replicas):
-            ds = _run(frame, cell, arm, dose, normal, r, hours, width, depth)
+            ds = arm_run(frame, cell, arm, dose, normal, r, hours, width, depth)
             x, y = ds["x"].values, ds["y"].values
             vx, vy = ds["vx"].values, ds["vy"].values
             rho = ds["density"].values
@@ -76,8 +76,8 @@ def spillover(frame: Frame, cell: int, normal, arm: str, dose: float, replicas: 
     dist = np.array([np.hypot(*(xy[int(o)] - xy[int(cell)])) for o in others])
     diffs = {h: [] for h in horizons_min}
     for r in range(replicas):
-        hit = {a: replica_onsets(_run(frame, cell, a, d, normal, r, hours, width, depth), others,
-                                 horizons_min, min_duration)
+        hit = {a: replica_onsets(arm_run(frame, cell, a, d, normal, r, hours, width, depth),
+                                 others, horizons_min, min_duration)
                for a, d in (("control", 0.0), (arm, dose))}
         for h in horizons_min:
             diffs[h].append(hit[arm][h].astype(int) - hit["control"][h].astype(int))

@@ -52,9 +52,9 @@ Units: um, h.
 """
 
 from .plan import (
-    MEASUREMENTS,
     SCHEMES,
     SHORTCUT_KEYS,
+    STAT_MEASUREMENTS,
     Plan,
     Setting,
     StatJob,
@@ -113,7 +113,7 @@ def __getattr__(name):
 
 
 __all__ = [
-    "MEASUREMENTS", "SCHEMES", "SHORTCUT_KEYS", "Plan", "Setting", "StatJob", "amplification",
+    "SCHEMES", "STAT_MEASUREMENTS", "SHORTCUT_KEYS", "Plan", "Setting", "StatJob", "amplification",
     "build_tables", "check_time_step", "dt_label", "failure_info", "growth_factor",
     "job_fingerprint", "linear_bound", "linear_growth", "linear_rates", "observed_order",
     "orders_table", "parse_dt", "pareto_front", "pathwise_error", "pathwise_error_stats",

@@ -33,7 +33,7 @@ INTERVAL_KEYS = ("border_interval", "density_interval")
 NOISE_STREAM = NUMERICS_NOISE
 PATHWISE_T0 = 1e12  # h: division off in the pathwise window (fixed cell count)
 #: what the statistical part compares by default (``measure.columns.IN_EVERY_RUN``)
-MEASUREMENTS = IN_EVERY_RUN
+STAT_MEASUREMENTS = IN_EVERY_RUN
 
 
 
@@ -295,7 +295,7 @@ def study_plan(config: Mapping) -> Plan:
         ladder_reference=ladder_ref, full_scene=full, pathwise=pathwise,
         stat_substrate=stat_sub, stat_seeds=seeds, stat_hours=hours, measure_time=measure_time,
         piv_interval=piv, stat_reference=stat_ref, statistical=stat, stat_jobs=jobs,
-        measurements=list(st.get("measurements", MEASUREMENTS)),
+        measurements=list(st.get("measurements", STAT_MEASUREMENTS)),
         significance=float(st.get("significance", 0.05)),
         order_min_ratio=float(order.get("min_ratio", 1.0)),
         order_max_dt=parse_dt(order["max_dt"], "numerics.order_fit.max_dt")

@@ -37,7 +37,8 @@ from ...claims.verdicts import (
 )
 from ...measure.seeding_stats import table1_from_seeding
 from ...model import streams
-from .settling import _f, claim_settling, effects_text, settling
+from .settling import as_float as _f
+from .settling import claim_settling, effects_text, settling
 
 __all__ = ["DISJOINT", "LAST_RUN_COLUMNS", "RESAMPLED", "ROBUSTNESS_COLUMNS", "SET_COLUMNS",
            "SIX_SEED_COLUMNS", "VERDICTS", "last_robustness", "robustness_table", "run_study",

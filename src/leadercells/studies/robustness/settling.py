@@ -52,7 +52,7 @@ def deciding_tests(evidence: pd.DataFrame) -> pd.DataFrame:
     return e[(strict & ~head_with_pairs) | pair].assign(base=prefix)
 
 
-def _f(v) -> float:
+def as_float(v) -> float:
     try:
         return float(v)
     except (TypeError, ValueError):
@@ -78,8 +78,8 @@ def settling(evidence: pd.DataFrame, n_seeds: int, alpha: float = 0.05) -> pd.Da
     rows = []
     for _, r in deciding_tests(evidence).iterrows():
         claim, base = int(r["claim"]), r["base"]
-        est, lo, hi, p = _f(r["estimate"]), _f(r["ci_low"]), _f(r["ci_high"]), _f(r["p"])
-        md, ref = _f(r["min_detectable"]), _f(r["reference"])
+        est, lo, hi, p = (as_float(r[k]) for k in ("estimate", "ci_low", "ci_high", "p"))
+        md, ref = as_float(r["min_detectable"]), as_float(r["reference"])
         row = {"claim": claim, "part": r["part"], "substrate": r["substrate"], "what": r["what"],
                "estimate": est, "ci_low": lo, "ci_high": hi, "p": p, "detectable": md,
                "effect": np.nan, "settled": pd.NA, "outcome": "", "seeds_needed": np.nan}
@@ -119,7 +119,7 @@ def settling(evidence: pd.DataFrame, n_seeds: int, alpha: float = 0.05) -> pd.Da
 
 
 def _num(v, f=".3g") -> str:
-    v = _f(v)
+    v = as_float(v)
     return "" if not np.isfinite(v) else format(v, f)
 
 
@@ -140,13 +140,13 @@ def effects_text(settle: pd.DataFrame) -> str:
     for _, r in settle.iterrows():
         if r["kind"] == "not testable":
             continue
-        if np.isfinite(_f(r["estimate"])):
-            ci = (f" [{_num(r['ci_low'])}, {_num(r['ci_high'])}]" if np.isfinite(_f(r["ci_low"]))
+        if np.isfinite(as_float(r["estimate"])):
+            ci = (f" [{_num(r['ci_low'])}, {_num(r['ci_high'])}]" if np.isfinite(as_float(r["ci_low"]))
                   else "")
             out.append(f"{_label(r)}: {_num(r['estimate'])}{ci}")
         else:
             det = (f", detectable {_num(r['detectable'])} against {_num(r['effect'])}"
-                   if np.isfinite(_f(r["detectable"])) else "")
+                   if np.isfinite(as_float(r["detectable"])) else "")
             out.append(f"{_label(r)}: p {_num(r['p'], '.2g')}{det}")
     return "; ".join(out)
 
