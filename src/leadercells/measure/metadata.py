@@ -129,7 +129,8 @@ _ENTRIES = (
 )
 del _O
 
-#: name -> Observable, every summary column that is an observable, in the summary's order.
+#: name -> Observable, every summary column that is an observable (grouped as measure.columns
+#: groups them: the measurements, the bookkeeping, the morphology, the finger measure).
 METADATA: Mapping[str, Observable] = MappingProxyType({o.name: o for o in _ENTRIES})
 
 #: The summary columns that are no observables, and why.
