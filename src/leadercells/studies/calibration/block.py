@@ -8,7 +8,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-__all__ = ["calibration_block", "is_number", "row_values", "storage_path"]
+__all__ = ["NOT_VALUES", "calibration_block", "is_number", "row_values", "storage_path"]
 
 #: the trials-table columns named <parameter>@<substrate> that are not parameter values
 NOT_VALUES = ("x_", "margin_", "estimate_", "term_")

@@ -15,7 +15,7 @@ from ...config.levels import format_level
 from ...planning.experiments import substrates_of
 from ...planning.seeds import study_seeds
 from ..search.space import table2_values
-from .block import calibration_block, row_values
+from .block import NOT_VALUES, calibration_block, row_values
 from .racing import lost_claims, race_winner
 from .trial import scene_substrates
 
@@ -175,8 +175,7 @@ def moves(config: Mapping, best: pd.Series) -> pd.DataFrame:
     """parameter, substrate, table2, calibrated, log2 ratio: each calibrated value against Table 2."""
     rows = []
     for col, v in best.items():
-        if isinstance(col, str) and "@" in col and not col.startswith(("x_", "margin_", "estimate_", "term_")) \
-                and pd.notna(v):
+        if isinstance(col, str) and "@" in col and not col.startswith(NOT_VALUES) and pd.notna(v):
             p, sub = col.split("@", 1)
             t2 = table2_values(config, sub, [p])[p]
             rows.append({"parameter": p, "substrate": sub, "table2": t2, "calibrated": float(v),
