@@ -1,4 +1,4 @@
-"""No number in the calibration's prose (docs/reproduction.md, "The calibration") disagrees with
+"""No number in the calibration's prose (docs/calibration.md, "The calibration") disagrees with
 its generated tables: every decimal number, percentage and count of runs written outside the
 generated blocks is one that a block of the section holds, a value of the config's calibration
 block, or a constant computed here from the config (t se of a bound, Hedges' J); the rest are
@@ -13,7 +13,7 @@ from scipy.stats import t as student
 
 from leadercells.reporting import MARK
 
-DOC = ROOT / "docs" / "reproduction.md"
+DOC = ROOT / "docs" / "calibration.md"
 NUMBER = re.compile(r"(?<![\w.])[-+]?\d+\.\d+(?![\w.])|(?<![\w.])\d+(?:\.\d+)? ?%|(?<![\w.-])\d+(?= runs)")
 #: numbers of the prose that are neither in a block nor in the config: where each comes from
 QUOTED = {
@@ -25,7 +25,8 @@ QUOTED = {
 
 def section(text: str) -> str:
     start = text.index("## The calibration")
-    return text[start:text.index("\n## ", start + 5)]
+    end = text.find("\n## ", start + 5)
+    return text[start:end if end >= 0 else len(text)]
 
 
 def constants(config) -> set[str]:

@@ -9,7 +9,7 @@ import pytest
 from leadercells import reporting as R
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = [ROOT / "README.md", ROOT / "docs" / "reproduction.md", ROOT / "docs" / "events.md"]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 
 
 def test_summary_table_is_mean_and_sd_over_runs():
@@ -68,8 +68,7 @@ def test_no_table_in_the_documents_disagrees_with_the_results_of_this_checkout()
         pytest.skip("no results/ in this checkout (snakemake --cores 2 makes them)")
     stale = [f"{doc.relative_to(ROOT)}: {name}" for doc in DOCS
              for name in R.stale(doc.read_text(), tables)]
-    assert not stale, ("stale tables (python -m leadercells.reporting README.md docs/reproduction.md "
-                       f"docs/events.md): {stale}")
+    assert not stale, f"stale tables (python -m leadercells.reporting README.md docs/*.md): {stale}"
 
 
 def test_matched_controls_table_reads_events_csv():
