@@ -14,6 +14,8 @@ messages, comments, schema descriptions, generated headers):
 
 A reference is moved by what it names:
 
+- (and one dangling name of another page: docs/numerics.md, "Time step per experiment", to the
+  heading it means, "Each scene run no finer than its statistics need: the time-step check")
 - `docs/reproduction.md#anchor` and `docs/reproduction.md, "Section"` (quotes plain or escaped,
   the name possibly wrapped over lines, or the quote opening the next Python string): to the page
   whose heading (or bold run-in head, "Which claims conflict") is that section, found in the
@@ -46,6 +48,11 @@ PAGES = ("claims.md", "robustness.md", "variants.md", "sensitivity.md", "calibra
 ALIASES = {"calibration": "The calibration", "sensitivity": "The sensitivity screen",
            "the sensitivity": "The sensitivity screen", "robustness": "Verdicts on many seeds",
            "what the default pipeline gives": "What the default pipeline gives (at 16 h; mean +- sd over runs)"}
+#: a section name is kept as written where the heading begins with it ("What the default pipeline
+#: gives"), else replaced by the heading ("Calibration" -> "The calibration")
+#: section names of other pages that name no heading there: (page, name) -> the heading meant
+RENAMED = {("numerics.md", "time step per experiment"):
+           "Each scene run no finer than its statistics need: the time-step check"}
 #: topic word (lower case, a regex) -> page, for a bare reference
 TOPICS = [
     (r"variant", "variants.md"), (r"sector", "variants.md"), (r"sanity", "variants.md"),
@@ -90,7 +97,7 @@ def targets() -> tuple[dict, dict]:
     return names, anchors
 
 
-SECTION = re.compile(r"docs/reproduction\.md(?P<sep>,?[ \t]*(?:\"[ \t]*\n[ \t]*f?\")?)"
+SECTION = re.compile(r"docs/(?P<page>reproduction|numerics)\.md(?P<sep>,?[ \t]*(?:\"[ \t]*\n[ \t]*f?\")?)"
                      r"(?P<q>\\?\")(?P<name>[^\"\\]{1,120}?)(?P=q)")
 ANCHOR = re.compile(r"(?P<pre>docs/|(?<![\w/.]))reproduction\.md#(?P<anchor>[\w-]+)")
 COMMAND = re.compile(r"(?P<cmd>leadercells\.reporting(?:[ \t]+--?[\w-]+)*(?:[ \t]+README\.md)?)"
@@ -102,8 +109,10 @@ BARE = re.compile(r"docs/reproduction\.md(?![#\w])")
 def topic(text: str, start: int, end: int) -> str | None:
     """The page of the topic word nearest before ``text[start:end]`` on its line or the line
     above, else nearest after it on its line or the next."""
-    line0 = text.rfind("\n", 0, text.rfind("\n", 0, start)) + 1
-    line1 = text.find("\n", text.find("\n", end) + 1)
+    inner = text.rfind("\n", 0, start)
+    line0 = text.rfind("\n", 0, inner) + 1 if inner > 0 else 0
+    inner = text.find("\n", end)
+    line1 = text.find("\n", inner + 1) if inner >= 0 else -1
     before = text[line0:start].lower()
     after = text[end:line1 if line1 >= 0 else len(text)].lower()
     best = None
@@ -130,11 +139,15 @@ def rewrite(text: str, names: dict, anchors: dict) -> tuple[str, list[str], list
 
     def section(m):
         name = " ".join(m.group("name").split())
-        hit = names.get(name.lower())
+        if m.group("page") != "reproduction":
+            head = RENAMED.get((f"{m.group('page')}.md", name.lower()))
+            hit = None if head is None else (f"{m.group('page')}.md", head)
+        else:
+            hit = names.get(name.lower())
         if hit is None:
             return m.group(0)                      # not a section name: a later rule decides
         page, head = hit
-        keep = name if name.lower() == head.lower() else head
+        keep = name if head.lower().startswith(name.lower()) else head
         if "\n" in m.group("name") and keep == name:
             keep = m.group("name")                 # keep the wrapping
         new = f"docs/{page}{m.group('sep')}{m.group('q')}{keep}{m.group('q')}"
@@ -195,7 +208,7 @@ def main(argv: list[str] | None = None) -> int:
             text = path.read_text()
         except UnicodeDecodeError:
             continue
-        if "reproduction.md" not in text:
+        if "reproduction.md" not in text and not any(name in text.lower() for _, name in RENAMED):
             continue
         new, changes, left = rewrite(text, names, anchors)
         rel = path.resolve().relative_to(ROOT) if path.resolve().is_relative_to(ROOT) else path
