@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Rewrite references to docs/reproduction.md to the page that now holds what they point at.
+"""Rewrite references to the docs pages that issue 33 split, to the page that now holds them.
 
-docs/reproduction.md was split into one page per question (issue 33): docs/claims.md,
-docs/robustness.md, docs/variants.md, docs/sensitivity.md, docs/calibration.md, docs/leaders.md
-and docs/parent_model.md; docs/reproduction.md stays as the short entry that says which page
-answers what. The markdown pages and the report captions were moved by hand with the split (and
-tests/docs/test_links.py checks them); this script rewrites every other file (docstrings, error
-messages, comments, schema descriptions, generated headers):
+docs/reproduction.md was split into one page per question: docs/claims.md, docs/robustness.md,
+docs/variants.md, docs/sensitivity.md, docs/calibration.md, docs/leaders.md and
+docs/parent_model.md; docs/reproduction.md stays as the short entry that says which page answers
+what. Three long pages lost a part each: docs/events.md its leader study (docs/leader_study.md),
+docs/workflow.md its profiles and cluster (docs/cluster.md), docs/numerics.md the study of
+2026-12-13 (docs/numerics_study.md). The markdown pages and the report captions were moved with
+the split (tests/docs/test_links.py checks them); this script rewrites every other file
+(docstrings, error messages, comments, schema descriptions, generated headers):
 
     python tools/docs-moves.py            # rewrite the tracked files, print each change
     python tools/docs-moves.py --check    # change nothing; exit 1 if a reference is left
@@ -14,18 +16,20 @@ messages, comments, schema descriptions, generated headers):
 
 A reference is moved by what it names:
 
-- (and one dangling name of another page: docs/numerics.md, "Time step per experiment", to the
-  heading it means, "Each scene run no finer than its statistics need: the time-step check")
-- `docs/reproduction.md#anchor` and `docs/reproduction.md, "Section"` (quotes plain or escaped,
-  the name possibly wrapped over lines, or the quote opening the next Python string): to the page
-  whose heading (or bold run-in head, "Which claims conflict") is that section, found in the
-  pages themselves; the loose names "Calibration" and "Sensitivity" are aliases;
+- `docs/<page>.md#anchor` and `docs/<page>.md, "Section"` (quotes plain or escaped, the name
+  possibly wrapped over lines, or the quote opening the next Python string), for a page split:
+  to the page of its family whose heading (or bold run-in head, "Which claims conflict") is that
+  section, found in the pages themselves (a heading that begins with the name, its number aside);
+  the loose names "Calibration" and "Sensitivity" are aliases; one dangling name,
+  docs/numerics.md "Time step per experiment", goes to the heading it means;
 - the reporting command line `python -m leadercells.reporting ... docs/reproduction.md
-  [docs/events.md]` and "README.md(,| and) docs/reproduction.md( and docs/events.md)": to "README.md and docs/*.md";
+  [docs/events.md]` and "README.md(,| and) docs/reproduction.md( and docs/events.md)": to
+  docs/*.md;
 - a bare `docs/reproduction.md`: to the page of the nearest topic word before it on its line or
   the line above (variant, sector, sanity, robustness, sensitivity, calibration, held-out,
   parent, claim, verdict, ...), else after it on its line or the next. A bare reference with no
-  topic word stays (the entry page exists) and is printed as unresolved.
+  topic word stays (the entry page exists) and is printed as unresolved. (A bare docs/events.md,
+  docs/workflow.md or docs/numerics.md stays: the page exists and still holds most of itself.)
 
 Idempotent: a second run changes nothing.
 """
@@ -41,19 +45,20 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 OLD = "docs/reproduction.md"
-#: the pages the old one was split into, in the order a section name is looked for
-PAGES = ("claims.md", "robustness.md", "variants.md", "sensitivity.md", "calibration.md",
-         "leaders.md", "parent_model.md")
-#: loose section names used in comments for a heading of the old page
-ALIASES = {"calibration": "The calibration", "sensitivity": "The sensitivity screen",
-           "the sensitivity": "The sensitivity screen", "robustness": "Verdicts on many seeds",
-           "what the default pipeline gives": "What the default pipeline gives (at 16 h; mean +- sd over runs)"}
-#: a section name is kept as written where the heading begins with it ("What the default pipeline
-#: gives"), else replaced by the heading ("Calibration" -> "The calibration")
-#: section names of other pages that name no heading there: (page, name) -> the heading meant
+#: each split page -> the pages its sections may be on now, in the order a name is looked for
+FAMILIES = {
+    "reproduction.md": ("claims.md", "robustness.md", "variants.md", "sensitivity.md",
+                        "calibration.md", "leaders.md", "parent_model.md"),
+    "events.md": ("events.md", "leader_study.md"),
+    "workflow.md": ("workflow.md", "cluster.md"),
+    "numerics.md": ("numerics.md", "numerics_study.md"),
+}
+#: loose section names of docs/reproduction.md used in comments -> its heading meant
+ALIASES = {"calibration": "The calibration", "sensitivity": "The sensitivity screen"}
+#: section names that name no heading of their page: (page, name) -> the heading meant
 RENAMED = {("numerics.md", "time step per experiment"):
            "Each scene run no finer than its statistics need: the time-step check"}
-#: topic word (lower case, a regex) -> page, for a bare reference
+#: topic word (lower case, a regex) -> page, for a bare reference to docs/reproduction.md
 TOPICS = [
     (r"variant", "variants.md"), (r"sector", "variants.md"), (r"sanity", "variants.md"),
     (r"symmetri", "variants.md"), (r"open choice", "variants.md"),
@@ -67,42 +72,65 @@ TOPICS = [
 #: files not rewritten by default: moved by hand with the split, or about the move itself
 SKIP = ("docs/", "README.md", "config/README.md", "workflow/report/", "tools/docs-moves.py",
         "tests/docs/")
+SPLIT = "|".join(re.escape(p.removesuffix(".md")) for p in FAMILIES)
 
 
 def slug(heading: str) -> str:
     """GitHub's anchor of a markdown heading."""
-    text = re.sub(r"[^\w\- ]", "", heading.strip().lower())
-    return text.replace(" ", "-")
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
 
 
-def targets() -> tuple[dict, dict]:
-    """Section name (lower case) -> (page, heading as written), and anchor -> page, from the
-    pages: their headings and their bold run-in heads (``**Name.**``)."""
-    names, anchors = {}, {}
-    for page in PAGES:
-        path = DOCS / page
-        if not path.is_file():
-            sys.exit(f"{path} is missing: this script runs on a checkout with the split docs")
-        text = path.read_text()
-        for m in re.finditer(r"^#{2,6} (.+)$", text, re.M):
-            head = m.group(1).strip()
-            plain = head.replace("`", "")
-            names.setdefault(plain.lower(), (page, plain))
-            anchors.setdefault(slug(head), page)
-        for m in re.finditer(r"\*\*([^*\n]+?)\.?\*\*", text):
-            names.setdefault(m.group(1).lower(), (page, m.group(1)))
-    for alias, head in ALIASES.items():
-        if head.lower() in names:
-            names.setdefault(alias, names[head.lower()])
-    return names, anchors
+def page_heads(page: str) -> tuple[list[str], set[str]]:
+    """A page's section names (headings without backticks, then bold run-in heads) and anchors."""
+    path = DOCS / page
+    if not path.is_file():
+        sys.exit(f"{path} is missing: this script runs on a checkout with the split docs")
+    text = re.sub(r"^```.*?^```", "", path.read_text(), flags=re.M | re.S)
+    heads = [m.group(1).strip() for m in re.finditer(r"^#{1,6} (.+)$", text, re.M)]
+    bold = [m.group(1) for m in re.finditer(r"\*\*([^*\n]+?)\.?\*\*", text)]
+    return [h.replace("`", "") for h in heads] + bold, {slug(h) for h in heads}
 
 
-SECTION = re.compile(r"docs/(?P<page>reproduction|numerics)\.md(?P<sep>,?[ \t]*(?:\"[ \t]*\n[ \t]*f?\")?)"
+HEADS = {}
+
+
+def heads(page: str):
+    if page not in HEADS:
+        HEADS[page] = page_heads(page)
+    return HEADS[page]
+
+
+def find_section(old: str, name: str) -> tuple[str, str] | None:
+    """(page, name to write) of the section ``name`` of the split page ``old``: on the old page
+    itself if it still holds it, else on the first page of its family whose heading begins with it."""
+    low = " ".join(name.split()).lower()
+    if (old, low) in RENAMED:
+        return old, RENAMED[(old, low)]
+    if old == "reproduction.md":
+        low = ALIASES.get(low, low).lower()
+    pages = ((old,) if (DOCS / old).is_file() and old != "reproduction.md" else ()) + FAMILIES[old]
+    for page in pages:
+        for head in heads(page)[0]:
+            plain = re.sub(r"^\d+\.\s+", "", head.lower())
+            if head.lower() == low or plain == low:
+                return page, name if low == " ".join(name.split()).lower() else head
+        for head in heads(page)[0]:
+            if head.lower().startswith(low) or re.sub(r"^\d+\.\s+", "", head.lower()).startswith(low):
+                return page, name if low == " ".join(name.split()).lower() else head
+    return None
+
+
+def find_anchor(old: str, anchor: str) -> str | None:
+    pages = ((old,) if (DOCS / old).is_file() and old != "reproduction.md" else ()) + FAMILIES[old]
+    return next((p for p in pages if anchor in heads(p)[1]), None)
+
+
+SECTION = re.compile(rf"docs/(?P<page>{SPLIT})\.md(?P<sep>,?[ \t]*(?:\"[ \t]*\n[ \t]*f?\")?)"
                      r"(?P<q>\\?\")(?P<name>[^\"\\]{1,120}?)(?P=q)")
-ANCHOR = re.compile(r"(?P<pre>docs/|(?<![\w/.]))reproduction\.md#(?P<anchor>[\w-]+)")
+ANCHOR = re.compile(rf"(?P<pre>docs/|(?<![\w/.]))(?P<page>{SPLIT})\.md#(?P<anchor>[\w-]+)")
 COMMAND = re.compile(r"(?P<cmd>leadercells\.reporting(?:[ \t]+--?[\w-]+)*(?:[ \t]+README\.md)?)"
                      r"[ \t]+docs/reproduction\.md(?:[ \t]+docs/events\.md)?")
-LIST = re.compile(r"README\.md(?P<sep>,| and) docs/reproduction\.md(?: and docs/events\.md)?")
+LIST = re.compile(r"README\.md(?:,| and) docs/reproduction\.md(?: and docs/events\.md)?")
 BARE = re.compile(r"docs/reproduction\.md(?![#\w])")
 
 
@@ -130,7 +158,7 @@ def topic(text: str, start: int, end: int) -> str | None:
     return first[1] if first else None
 
 
-def rewrite(text: str, names: dict, anchors: dict) -> tuple[str, list[str], list[str]]:
+def rewrite(text: str) -> tuple[str, list[str], list[str]]:
     """``text`` with its references moved; the changes and the unresolved references."""
     changes, left = [], []
 
@@ -138,31 +166,31 @@ def rewrite(text: str, names: dict, anchors: dict) -> tuple[str, list[str], list
         return text.count("\n", 0, pos) + 1
 
     def section(m):
-        name = " ".join(m.group("name").split())
-        if m.group("page") != "reproduction":
-            head = RENAMED.get((f"{m.group('page')}.md", name.lower()))
-            hit = None if head is None else (f"{m.group('page')}.md", head)
-        else:
-            hit = names.get(name.lower())
+        old = f"{m.group('page')}.md"
+        hit = find_section(old, m.group("name"))
         if hit is None:
-            return m.group(0)                      # not a section name: a later rule decides
-        page, head = hit
-        keep = name if head.lower().startswith(name.lower()) else head
-        if "\n" in m.group("name") and keep == name:
-            keep = m.group("name")                 # keep the wrapping
-        new = f"docs/{page}{m.group('sep')}{m.group('q')}{keep}{m.group('q')}"
-        changes.append(f"{line_of(m.start())}: {m.group(0)!r} -> {new!r}")
+            if old != "reproduction.md":
+                left.append(f"{line_of(m.start())}: docs/{old}, \"{m.group('name')}\": no such section")
+            return m.group(0)                      # for reproduction.md: a later rule decides
+        page, name = hit
+        if " ".join(name.split()) == " ".join(m.group("name").split()):
+            name = m.group("name")                 # keep the wrapping
+        new = f"docs/{page}{m.group('sep')}{m.group('q')}{name}{m.group('q')}"
+        if new != m.group(0):
+            changes.append(f"{line_of(m.start())}: {m.group(0)!r} -> {new!r}")
         return new
 
     text = SECTION.sub(section, text)
 
     def anchor(m):
-        page = anchors.get(m.group("anchor"))
+        old = f"{m.group('page')}.md"
+        page = find_anchor(old, m.group("anchor"))
         if page is None:
-            left.append(f"{line_of(m.start())}: unknown anchor #{m.group('anchor')}")
+            left.append(f"{line_of(m.start())}: {m.group(0)}: no such heading")
             return m.group(0)
         new = f"{m.group('pre')}{page}#{m.group('anchor')}"
-        changes.append(f"{line_of(m.start())}: {m.group(0)!r} -> {new!r}")
+        if new != m.group(0):
+            changes.append(f"{line_of(m.start())}: {m.group(0)!r} -> {new!r}")
         return new
 
     text = ANCHOR.sub(anchor, text)
@@ -201,16 +229,16 @@ def main(argv: list[str] | None = None) -> int:
                     "files but the markdown pages and captions moved by hand)")
     ap.add_argument("--check", action="store_true", help="change nothing; exit 1 if a reference is left")
     args = ap.parse_args(argv)
-    names, anchors = targets()
     found = 0
+    pages = re.compile(rf"docs/({SPLIT})\.md")
     for path in args.files or tracked():
         try:
             text = path.read_text()
         except UnicodeDecodeError:
             continue
-        if "reproduction.md" not in text and not any(name in text.lower() for _, name in RENAMED):
+        if not pages.search(text):
             continue
-        new, changes, left = rewrite(text, names, anchors)
+        new, changes, left = rewrite(text)
         rel = path.resolve().relative_to(ROOT) if path.resolve().is_relative_to(ROOT) else path
         for c in changes:
             print(f"{rel}:{c}")
@@ -220,7 +248,7 @@ def main(argv: list[str] | None = None) -> int:
         if changes and not args.check:
             path.write_text(new)
     if args.check and found:
-        print(f"{found} reference(s) to {OLD} to move (python tools/docs-moves.py)", file=sys.stderr)
+        print(f"{found} reference(s) to move (python tools/docs-moves.py)", file=sys.stderr)
         return 1
     return 0
 

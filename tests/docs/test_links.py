@@ -27,9 +27,9 @@ import pytest
 ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 #: the longest a page of docs/ may be (issue 33: one question per page)
 MAX_LINES = 400
-#: pages longer than MAX_LINES from before the split of docs/reproduction.md, each held at its
-#: length of then (it may shrink, never grow) until it is split by its questions too
-LONG_PAGES = {"model.md": 443, "events.md": 486, "numerics.md": 516, "workflow.md": 506}
+#: pages longer than MAX_LINES that issue 33's docs branch could not split (docs/model.md was
+#: being edited on another branch), each held at its length of then: it may shrink, never grow
+LONG_PAGES = {"model.md": 443}
 
 LINK = re.compile(r"!?\[(?:[^\]\n]|\n(?!\n))*\]\((?P<target>[^)\s]+)\)")
 TEXT_REF = re.compile(r"(?<![\w/.])docs/(?P<page>[\w-]+\.md)(?:#(?P<anchor>[\w-]+)"
