@@ -125,7 +125,7 @@ def find_anchor(old: str, anchor: str) -> str | None:
     return next((p for p in pages if anchor in heads(p)[1]), None)
 
 
-SECTION = re.compile(rf"docs/(?P<page>{SPLIT})\.md(?P<sep>,?[ \t]*(?:\"[ \t]*\n[ \t]*f?\")?)"
+SECTION = re.compile(rf"docs/(?P<page>{SPLIT})\.md(?P<sep>(?:,[ \t]*|[ \t]+)(?:\"[ \t]*\n[ \t]*f?\")?)"
                      r"(?P<q>\\?\")(?P<name>[^\"\\]{1,120}?)(?P=q)")
 ANCHOR = re.compile(rf"(?P<pre>docs/|(?<![\w/.]))(?P<page>{SPLIT})\.md#(?P<anchor>[\w-]+)")
 COMMAND = re.compile(r"(?P<cmd>leadercells\.reporting(?:[ \t]+--?[\w-]+)*(?:[ \t]+README\.md)?)"

@@ -33,7 +33,7 @@ LONG_PAGES = {"model.md": 443}
 
 LINK = re.compile(r"!?\[(?:[^\]\n]|\n(?!\n))*\]\((?P<target>[^)\s]+)\)")
 TEXT_REF = re.compile(r"(?<![\w/.])docs/(?P<page>[\w-]+\.md)(?:#(?P<anchor>[\w-]+)"
-                      r"|,?[ \t]*(?:\\?\")(?P<name>[^\"\\]{1,120}?)\\?\")?")
+                      r"|(?:,[ \t]*|[ \t]+)\\?\"(?P<name>[^\"\\]{1,120}?)\\?\")?")
 
 
 def tracked(*patterns: str) -> list[Path]:
