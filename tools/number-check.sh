@@ -5,7 +5,8 @@
 # that a change of the shipped calibration/sensitivity blocks does not move them), and writes
 # OUTDIR/hashes.txt: sha256 of every summary/stats/claims/evidence/events/table1 CSV, the short
 # calibration's trials.csv (without its wall_s column), the screen's indices.csv, and the data of one
-# grid run's netCDF file (xarray, provenance attributes aside) plus its bytes.
+# grid run's netCDF file (xarray, provenance attributes aside) plus its bytes; then the same two
+# hashes of every run file (OUTDIR/runs.txt) and the bytes of every CSV under results (csvs.txt).
 # Compare two commits: diff OUT1/hashes.txt OUT2/hashes.txt
 set -euo pipefail
 commit=$1; out=$(realpath -m "$2"); repo=$(git -C "$(dirname "$0")/.." rev-parse --show-toplevel)
@@ -68,6 +69,20 @@ data = b"".join(ds[v].values.tobytes() + repr(ds[v].attrs).encode() for v in sor
 lines.append(f"{h(data + repr(sorted(attrs.items())).encode())}  {nc} (data and attributes, provenance aside)")
 lines.append(f"{h(open(nc, 'rb').read())}  {nc} (bytes)")
 lines.append("# dropped attrs: " + ", ".join(k for k in ds.attrs if k not in attrs))
+# every run file and every other CSV, one line each (runs.txt, csvs.txt), and their digests here
+runs, datas, raw = sorted(glob.glob("results/**/runs/*.nc", recursive=True)), [], []
+for f in runs:
+    d = xr.open_dataset(f).load()
+    a = {k: v for k, v in d.attrs.items() if k not in ("commit", "version", "created", "command")}
+    dh = h(b"".join(d[v].values.tobytes() + repr(d[v].attrs).encode() for v in sorted(d.variables))
+           + repr(sorted(a.items())).encode())
+    datas.append(f"{dh}  {f} (data and attributes, provenance aside)")
+    raw.append(f"{h(open(f, 'rb').read())}  {f} (bytes)")
+open(f"{out}/runs.txt", "w").write("\n".join(datas + raw) + "\n")
+lines.append(f"{h(chr(10).join(datas).encode())}  all {len(runs)} run files (data and attributes)")
+lines.append(f"{h(chr(10).join(raw).encode())}  all {len(runs)} run files (bytes)")
+csvs = [f"{h(open(f, 'rb').read())}  {f}" for f in sorted(glob.glob("results/**/*.csv", recursive=True))]
+open(f"{out}/csvs.txt", "w").write("\n".join(csvs) + "\n")
 open(f"{out}/hashes.txt", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY
