@@ -1,5 +1,5 @@
 """The words and tables of the claims (``verdicts``): the verdicts and readings, the paper's
-sentences (``PAPER``), the columns of claims.csv and evidence.csv, and the parts a claim is
+sentences (``PAPER``, from ``definitions``), the columns of claims.csv and evidence.csv, and the parts a claim is
 decided from (``_part``: one evidence row; ``verdict``: a reading's verdict from its parts;
 ``_Tests``: the sweep tests of one experiment, as stats.csv has them)."""
 
@@ -12,26 +12,12 @@ import numpy as np
 import pandas as pd
 
 from .. import stats
+from .definitions import PAPER
 
 REPRODUCED, PARTLY, NOT, NOT_TESTABLE = "reproduced", "partly", "not reproduced", "not testable"
 WORDED, STRICT, UNMATCHED = "as worded", "strict", "unmatched"
 SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
 
-PAPER = {
-    1: "Leader % at 16 h is highest on 21 kPa; 9.4 and 33 kPa do not differ significantly",
-    2: "Normalised area at 16 h is greatest on 33 kPa; 9.4 and 21 kPa are similar",
-    3: "Radial and PIV velocities 50-100 um behind the border are highest on 33 kPa, lowest on 9.4 kPa",
-    4: "Cell count at 16 h is highest on 21 kPa",
-    5: "Fmax 1600-2500 (Fcable 800, 33 kPa): leader % rises with Fmax where no cell detaches and falls "
-       "at high Fmax through detachment, differences not significant; higher Fmax gives faster expansion",
-    6: "Fcable 100-900 (Fmax 1900, 33 kPa): no significant change in leader %",
-    7: "Leader trajectories are straighter on 9.4 and 33 kPa than on 21 kPa; most leaders were border cells",
-    8: "Followers within 100 um are ordered up to 120 min before a leader emerges; ordering highest on "
-       "33 kPa, lowest on 9.4 kPa; the interior less ordered than the edge",
-    9: "Around a division: small negative divergence before, large positive just after, all substrates",
-    10: "Density rises behind a future leader about 2 h before it emerges, all substrates",
-    11: "Seeding statistics match Table 1",
-}
 CLAIM_COLUMNS = ["claim", "paper", "verdict", "p", "verdict_strict", "p_strict", "verdict_unmatched",
                  "test", "test_strict", "ours", "note", "detail"]
 EVIDENCE_COLUMNS = ["claim", "part", "reading", "what", "substrate", "estimate", "ci_low", "ci_high",

@@ -12,13 +12,19 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from .definitions import PARTS, SANITY_CHECKS, SANITY_DEFAULTS, SANITY_LIMITS
+from .definitions import CLAIMS, SANITY_CHECKS, SANITY_DEFAULTS, SANITY_LIMITS
 from .verdicts import NOT_TESTABLE, PARTLY, REPRODUCED, SUBSTRATES, ClaimInputs, evaluate
 
-#: the claims with defined parts (claims.definitions: 1-6) and the seeding (11)
-VARIANT_CLAIMS = tuple(sorted({p.claim for p in PARTS.values()})) + (11,)
+#: the tables a variant gives its claims: its scenes' summaries and Table 1
+VARIANT_TABLES = ("substrates", "fmax", "fcable", "table1")
 #: the per-substrate means the scores report: the sanity columns, then two more
 REPORTED = tuple(s.column for s in SANITY_LIMITS) + ("leader_pct_border", "border_spacing")
+
+
+def variant_claims() -> tuple[int, ...]:
+    """The claims a variant is scored on: every claim of ``claims.definitions.CLAIMS`` that reads
+    only the tables a variant gives (``VARIANT_TABLES``: claims 1-6 and the seeding, 11)."""
+    return tuple(n for n, c in CLAIMS.items() if set(c.reads) <= set(VARIANT_TABLES))
 
 
 def verdict_score(verdicts: Sequence[str]) -> float:
@@ -69,7 +75,7 @@ def variant_scores(summaries: Mapping[str, Mapping[str, pd.DataFrame]], choices:
         subs = scenes["substrates"]
         inp = ClaimInputs(substrates=subs, fmax=scenes.get("fmax"), fcable=scenes.get("fcable"),
                           table1=table1, blocks=dict(blocks or {}), alpha=alpha)
-        wanted = [c for c in VARIANT_CLAIMS if c != 11 or table1 is not None]
+        wanted = [c for c in variant_claims() if table1 is not None or "table1" not in CLAIMS[c].reads]
         table = evaluate(inp, claims=wanted).table
         row = {"variant": name,
                "knobs": ", ".join(f"{k}={v}" for k, v in (choices.get(name) or {}).items())}

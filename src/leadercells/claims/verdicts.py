@@ -21,8 +21,10 @@ row per tested part and reading, ``EVIDENCE_COLUMNS``, with its estimate, interv
 detectable difference). Every p-value comes from ``leadercells.stats`` (the same rows as stats.csv:
 ``anova_bonferroni`` with the experiment's block), every interval from its run bootstrap.
 
-Claims 1-6 are decided in ``at_16h``, 7-10 in ``events``, claim 11 (the seeding) here; the
-verdicts' words and the parts they are decided from in ``evidence``.
+Every claim is defined once, in ``definitions.CLAIMS``: claims 1-6 by their parts, decided by
+the one evaluator by kind (``evaluator``, ``kinds``); claims 7-10 by their evaluators in
+``events``, claim 11 (the seeding) here (``EVALUATORS``); the verdicts' words and the parts they
+are decided from in ``evidence``.
 """
 
 from __future__ import annotations
@@ -31,7 +33,8 @@ from collections.abc import Sequence
 
 import pandas as pd
 
-from .at_16h import claim_1, claim_2, claim_3, claim_4, claim_5, claim_6
+from .definitions import CLAIMS
+from .evaluator import evaluate_claim
 from .events import _events, claim_7, claim_8, claim_9, claim_10
 from .evidence import (
     CLAIM_COLUMNS,
@@ -56,29 +59,9 @@ from .inputs import ClaimInputs
 
 #: the verdicts' words and tables (``evidence``) with the entry point, as the claims table's
 #: readers name them (``claims.verdicts.STRICT``, ...)
-__all__ = ["ALL_CLAIMS", "CLAIM_COLUMNS", "EVIDENCE_COLUMNS", "NOT", "NOT_TESTABLE", "PAPER",
+__all__ = ["EVALUATORS", "CLAIM_COLUMNS", "EVIDENCE_COLUMNS", "NOT", "NOT_TESTABLE", "PAPER",
            "PARTLY", "REPORTED", "REPRODUCED", "STRICT", "SUBSTRATES", "UNMATCHED", "WORDED",
-           "ClaimInputs", "Verdicts", "claim_11", "evaluate", "verdict"]
-
-
-# --------------------------------------------------------------------------------------------
-# Parts and verdicts
-
-
-# --------------------------------------------------------------------------------------------
-# Small helpers on summary tables
-
-
-# --------------------------------------------------------------------------------------------
-# Claims 1-4: the substrates
-
-
-# --------------------------------------------------------------------------------------------
-# Claims 5-6: the sweeps
-
-
-# --------------------------------------------------------------------------------------------
-# Claims 7-10: events
+           "ClaimInputs", "Verdicts", "all_claims", "claim_11", "evaluate", "verdict"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -118,7 +101,32 @@ def _by_seed(df, seeds):
     return df[df["seed"].isin(set(seeds))]
 
 
-ALL_CLAIMS = tuple(range(1, 12))
+class _Events:
+    """The event table of claims 8-10 (``events._events``), built once, on first use."""
+
+    def __init__(self, inp):
+        self.inp, self._table = inp, None
+
+    @property
+    def table(self) -> pd.DataFrame:
+        if self._table is None:
+            self._table = _events(self.inp)
+        return self._table
+
+
+#: the evaluators of the claims defined without parts (``Claim.evaluator``): (inputs, events)
+EVALUATORS = {
+    "trajectories": lambda i, e: claim_7(i),
+    "order before onset": lambda i, e: claim_8(i, e.table),
+    "divergence at division": lambda i, e: claim_9(i, e.table),
+    "density before onset": lambda i, e: claim_10(i, e.table),
+    "seeding": lambda i, e: claim_11(i),
+}
+
+
+def all_claims() -> tuple[int, ...]:
+    """The numbers of every defined claim (``definitions.CLAIMS``)."""
+    return tuple(CLAIMS)
 
 
 def evaluate(inputs: ClaimInputs, seeds: Sequence[int] | None = None,
@@ -131,14 +139,13 @@ def evaluate(inputs: ClaimInputs, seeds: Sequence[int] | None = None,
         inp = ClaimInputs(**{**inputs.__dict__, **{
             k: _by_seed(getattr(inputs, k), seeds)
             for k in ("substrates", "fmax", "fcable", "onsets", "per_run", "regions")}})
-    wanted = list(claims) if claims is not None else list(ALL_CLAIMS)
-    et = _events(inp) if any(c in wanted for c in (8, 9, 10)) else pd.DataFrame()
-    makers = {1: claim_1, 2: claim_2, 3: claim_3, 4: claim_4, 5: claim_5, 6: claim_6, 7: claim_7,
-              8: lambda i: claim_8(i, et), 9: lambda i: claim_9(i, et), 10: lambda i: claim_10(i, et),
-              11: claim_11}
+    wanted = list(claims) if claims is not None else list(CLAIMS)
+    events = _Events(inp)
     rows, evidence = [], []
     for c in wanted:
-        row, parts = makers[c](inp)
+        claim = CLAIMS[c]
+        row, parts = (evaluate_claim(claim, inp) if claim.parts
+                      else EVALUATORS[claim.evaluator](inp, events))
         rows.append(row)
         evidence += parts
     return Verdicts(pd.DataFrame(rows, columns=CLAIM_COLUMNS),
