@@ -124,6 +124,16 @@ def test_every_definition_is_a_part_of_its_claims_verdict():
         assert set(mine["reading"]) >= {C.WORDED, C.STRICT}, p.name
 
 
+def redefine(monkeypatch, name, **changes):
+    """Change one part's definition where it is written (its claim in D.CLAIMS) and in PARTS."""
+    old = D.PARTS[name]
+    claim = D.CLAIMS[old.claim]
+    new = dataclasses.replace(old, **changes)
+    groups = tuple(tuple(new if p.name == name else p for p in g) for g in claim.parts)
+    monkeypatch.setitem(D.CLAIMS, claim.number, dataclasses.replace(claim, parts=groups))
+    monkeypatch.setitem(D.PARTS, name, new)
+
+
 def test_the_verdicts_read_the_definitions(monkeypatch):
     """Change a definition and the verdict follows: the groups are not restated in the claims."""
     t = tables(0, n=6)
@@ -139,18 +149,21 @@ def test_the_verdicts_read_the_definitions(monkeypatch):
 
     r = top_part(1)
     assert (r["substrate"], bool(r["holds"])) == ("21kPa", True)
-    monkeypatch.setitem(D.PARTS, "claim1_top", dataclasses.replace(D.PARTS["claim1_top"], top="33kPa"))
+    redefine(monkeypatch, "claim1_top", top="33kPa")
     r = top_part(1)
     assert (r["substrate"], bool(r["holds"])) == ("33kPa", False)
-    # and the margin reads the same changed definition
+    # and the margin and the claim's words read the same changed definition
     assert mg.margin("claim1_top", t) < 0 < old_margin(OLD_SPECS["claim1_top"], t)
+    assert C.evaluate(inp, claims=[1]).table["test"].iloc[0].startswith(
+        "leader % of border cells: mean highest on 33kPa;")
     # claim 3's order reversed: each velocity's worded part flips
     before = C.evaluate(inp, claims=[3]).evidence
     for name in ("claim3_radial", "claim3_piv"):
-        monkeypatch.setitem(D.PARTS, name, dataclasses.replace(D.PARTS[name], order=D.PARTS[name].order[::-1]))
+        redefine(monkeypatch, name, order=D.PARTS[name].order[::-1])
     after = C.evaluate(inp, claims=[3]).evidence
     w = [(e[e["reading"] == C.WORDED].set_index("part")["holds"]) for e in (before, after)]
     assert w[0].all() and not w[1].any() and len(w[0]) == 2
+    assert "9.4 > 21 > 33 kPa" in C.evaluate(inp, claims=[3]).table["test"].iloc[0]
 
 
 def sanity_table(means, n=3):

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from leadercells.claims.definitions import CLAIMS, CLAIMS_DOC, documented
 from leadercells.config.params import MODEL_KEYS, SUBSTRATE_KEYS, default_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,6 +51,13 @@ def test_model_doc_states_every_equation_and_knob():
             assert re.search(rf"^\| {k} \|", MODEL_DOC, re.M), f"Table 2 has no row {k}"
     for claim in range(1, 12):
         assert re.search(rf"^{claim}\. ", MODEL_DOC, re.M), f"claim {claim}"
+
+
+def test_every_claim_has_its_line_in_the_claims_document():
+    """One line per defined claim in the claims' document (claims.definitions.CLAIMS_DOC, the
+    table "claim | as worded | strict"), and no line for a claim that is not defined."""
+    lines = documented((ROOT / CLAIMS_DOC).read_text())
+    assert sorted(lines) == sorted(CLAIMS), (sorted(lines), sorted(CLAIMS))
 
 
 def _table_rows(first_cell):

@@ -177,32 +177,6 @@ def test_a_claims_block_with_six_seed_shares_is_judged_on_the_rest_by_a_run_with
     assert R.stale(doc, {"claims": other_shares}) == ["claims"]   # with shares, shares count
 
 
-def test_side_by_side_claims_pair_each_claim_with_its_calibrated_verdicts(tmp_path):
-    """The README's two claims tables: each claim's verdicts from the default run beside those of
-    the calibrated run (matched by claim, not by row), and every moved parameter with its factor."""
-    default = pd.DataFrame({"claim": [1, 2], "verdict": ["not reproduced", "reproduced"],
-                            "verdict_strict": ["not reproduced", "partly"]})
-    calibrated = pd.DataFrame({"claim": [2, 1], "verdict": ["partly", "reproduced"],
-                               "verdict_strict": ["not testable", "partly"]})
-    moved = pd.DataFrame({"parameter": ["Fmax"], "substrate": ["33kPa"], "table2": [1900.0],
-                          "calibrated": [3800.0], "log2_ratio": [1.0]})
-    md = R.claims_side_by_side_markdown(default, calibrated, moved).splitlines()
-    assert md[2] == "| 1 | no | no | yes | partly |"
-    assert md[3] == "| 2 | yes | partly | partly | n/t |"
-    assert md[-1] == "| Fmax | 33kPa | 1900 | 3800 | 2.00 |"
-    # through the command line: only with --calibrated, read from that folder
-    (tmp_path / "res" / "reproduction").mkdir(parents=True)
-    (tmp_path / "res" / "calibration").mkdir()
-    (tmp_path / "cal" / "reproduction").mkdir(parents=True)
-    default.assign(paper=["a", "b"], p=[0.5, 0.01], p_strict=[1.0, 0.02], verdict_unmatched="",
-                   ours="", detail="", note="").to_csv(tmp_path / "res" / "reproduction" / "claims.csv", index=False)
-    moved.to_csv(tmp_path / "res" / "calibration" / "moves.csv", index=False)
-    calibrated.to_csv(tmp_path / "cal" / "reproduction" / "claims.csv", index=False)
-    assert "claims-calibrated" not in R.sections(tmp_path / "res")
-    both = R.sections(tmp_path / "res", tmp_path / "cal")["claims-calibrated"]
-    assert "| 1 | no | no | yes | partly |" in both
-
-
 def test_heldout_block_pairs_verdicts_and_reads_similar_parts_as_equivalence():
     rob = pd.DataFrame({"claim": [1, 2], "verdict": ["not reproduced", "partly"], "share": [0.8, 0.5],
                         "verdict_strict": ["not reproduced", "partly"], "share_strict": [1.0, 0.5],

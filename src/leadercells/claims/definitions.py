@@ -37,9 +37,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["CLAIMS", "CLAIMS_DOC", "EXPERIMENTS", "KINDS", "PAPER", "PARTS", "SANITY_CHECKS",
+__all__ = ["CLAIMS", "CLAIMS_DOC", "DOC_HEAD", "EXPERIMENTS", "KINDS", "PAPER", "PARTS", "SANITY_CHECKS",
            "SANITY_DEFAULTS", "SANITY_LIMITS", "Claim", "ClaimPart", "SanityLimit", "claim_part",
-           "parts_of", "register"]
+           "documented", "parts_of", "register"]
 
 #: the kinds with a margin, in the order a claim's parts are listed in ``PARTS``
 KINDS = ("highest", "order", "similar", "slope", "flat")
@@ -270,6 +270,30 @@ def register(claim: Claim) -> None:
 
 for _c in _CLAIMS:
     register(_c)
+
+
+#: the head of the claims' table in ``CLAIMS_DOC``: one row per claim, "| N | as worded | strict |"
+DOC_HEAD = "| claim | as worded | strict |"
+
+
+def documented(text: str) -> dict[int, str]:
+    """The claims' lines of a document (``CLAIMS_DOC``): number -> row of the table under
+    ``DOC_HEAD`` (generated blocks skipped)."""
+    out, inside, generated = {}, False, False
+    for line in text.splitlines():
+        generated = (generated or line.startswith("<!-- begin generated")) and not \
+            line.startswith("<!-- end generated")
+        if generated:
+            continue
+        if line == DOC_HEAD:
+            inside = True
+        elif inside and line.startswith("|"):
+            first = line.split("|")[1].strip()
+            if first.isdigit():
+                out[int(first)] = line
+        else:
+            inside = False
+    return out
 
 
 def claim_part(name: str) -> ClaimPart:

@@ -13,7 +13,6 @@ the blocks that differ. From the shell::
 
     python -m leadercells.reporting README.md docs/reproduction.md          # rewrite them
     python -m leadercells.reporting --check README.md docs/reproduction.md  # exit 1 if stale
-    python -m leadercells.reporting README.md --calibrated ../calibrated/results  # + both claims tables
 
 The tables themselves (markdown from result tables): ``tables``. The workflow's rule
 ``docs_tables`` writes the same tables to results/reproduction/tables.md, and
@@ -49,7 +48,6 @@ from .tables import (
     claims_heldout_short_markdown,
     claims_markdown,
     claims_short_markdown,
-    claims_side_by_side_markdown,
     heldout_margins,
     heldout_markdown,
     matched_markdown,
@@ -63,7 +61,7 @@ from .tables import (
 #: the tables (``tables``) and the documents' blocks (this module), as their readers name them
 __all__ = ["MARK", "SECTIONS", "SUBSTRATES", "balance_markdown", "blocks", "claims_detail_markdown",
            "claims_heldout_short_markdown", "claims_markdown",
-           "claims_short_markdown", "claims_side_by_side_markdown",
+           "claims_short_markdown",
            "heldout_margins", "heldout_markdown", "main", "matched_markdown", "moves_markdown",
            "robustness_detail_markdown", "robustness_markdown", "sections", "stale",
            "summary_markdown", "tables_markdown", "update", "variants_markdown",
@@ -108,8 +106,7 @@ def _heldout(t, config):
                             float(loss.get("alpha", 0.05)))
 
 
-#: Files named "calibrated:<path>" are read under the calibrated run's results (--calibrated),
-#: "ledger:<path>" from the working directory (the repository's held-out ledger).
+#: Files named "ledger:<path>" are read from the working directory (the repository's held-out ledger).
 #: name -> (files under results/ it needs, how the table is made from them)
 SECTIONS = {
     "summary": (("substrates/summary.csv",), lambda t: summary_markdown(t[0])),
@@ -123,9 +120,6 @@ SECTIONS = {
     "variants": (("variants/scores.csv",), lambda t: variants_markdown(t[0])),
     "robustness": (("reproduction/robustness.csv",), lambda t: robustness_markdown(t[0])),
     "robustness-detail": (("reproduction/robustness.csv",), lambda t: robustness_detail_markdown(t[0])),
-    "claims-calibrated": (("reproduction/claims.csv", "calibrated:reproduction/claims.csv",
-                           "calibration/moves.csv"),
-                          lambda t: claims_side_by_side_markdown(t[0], t[1], t[2])),
     # Table 2 against the calibrated overlay on the held-out seeds (robustness, robustness_calibrated)
     "heldout-calibrated": (("reproduction/robustness.csv", "reproduction/robustness_calibrated.csv",
                             *(f"robustness/{e}/summary.csv" for e in ("substrates", "fmax_sweep", "fcable_sweep")),
@@ -154,11 +148,9 @@ SECTIONS = {
 }
 
 
-def sections(results: str | Path = "results", calibrated: str | Path | None = None,
-             config: str | Path = "config/config.yaml") -> dict:
-    """Every table of ``SECTIONS`` whose input files exist under ``results`` (and, for the files
-    named ``calibrated:...``, under ``calibrated``: the results folder of the pipeline run with the
-    calibrated overlay; without it those tables are not made): name -> markdown. `config`: the
+def sections(results: str | Path = "results", config: str | Path = "config/config.yaml") -> dict:
+    """Every table of ``SECTIONS`` whose input files exist under ``results`` (the files named
+    ``ledger:...`` under the working directory): name -> markdown. `config`: the
     config whose calibration margins the held-out block reads (skipped where it is missing)."""
     root = Path(results)
     out = {}
@@ -171,11 +163,7 @@ def sections(results: str | Path = "results", calibrated: str | Path | None = No
             cfg = yaml.safe_load(Path(config).read_text())
             how = _final if name == "heldout-final" else _heldout
             make = (lambda c, h: (lambda t: h(t, c)))(cfg, how)
-        if calibrated is None and any(f.startswith("calibrated:") for f in files):
-            continue
-        paths = [Path(calibrated) / f.split(":", 1)[1] if f.startswith("calibrated:")
-                 else Path(f.split(":", 1)[1]) if f.startswith("ledger:") else root / f
-                 for f in files]
+        paths = [Path(f.split(":", 1)[1]) if f.startswith("ledger:") else root / f for f in files]
         if all(p.is_file() for p in paths):
             table = make([pd.read_csv(p, dtype=str, keep_default_na=False) if str(f).startswith("ledger:")
                           else pd.read_csv(p, sep="\t" if str(p).endswith(".tsv") else ",")
@@ -247,13 +235,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m leadercells.reporting", description=__doc__.split("\n\n")[0])
     ap.add_argument("files", nargs="+", help="documents with generated blocks (README.md, docs/*.md)")
     ap.add_argument("--results", default="results", help="the results folder (default: results)")
-    ap.add_argument("--calibrated", default=None,
-                    help="the results folder of the pipeline run with the calibrated overlay "
-                         "(snakemake --cores 2 --configfile config/calibrated.yaml in a second "
-                         "checkout): makes the side-by-side claims table")
     ap.add_argument("--check", action="store_true", help="only report stale blocks (exit 1 if any)")
     args = ap.parse_args(argv)
-    tables = sections(args.results, args.calibrated)
+    tables = sections(args.results)
     if not tables:
         print(f"no result tables under {args.results}/", file=sys.stderr)
         return 2

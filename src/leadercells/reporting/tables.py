@@ -1,6 +1,6 @@
 """The documents' tables as markdown, each from result tables (``leadercells.reporting`` puts
-them into README.md and docs/*.md): the 16 h summary, the claims (full, short, detail, side by
-side with the calibrated set), robustness on held-out seeds, matched controls and their balance,
+them into README.md and docs/*.md): the 16 h summary, the claims (full, short, detail, held-out
+beside the calibrated set), robustness on held-out seeds, matched controls and their balance,
 the variant scores, the calibration's moves and its held-out margins."""
 
 from __future__ import annotations
@@ -225,25 +225,6 @@ def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
                                    per(r, "psi6", "{:.2f}"), per(r, "facet", "{:.3f}"),
                                    per(r, "normalised_area", "{:.2f}"),
                                    per(r, "leader_pct_border", "{:.1f}")]) + " |")
-    return "\n".join(lines)
-
-
-def claims_side_by_side_markdown(default: pd.DataFrame, calibrated: pd.DataFrame,
-                                 moved: pd.DataFrame | None = None) -> str:
-    """Two claims tables (results/reproduction/claims.csv of the default run and of the run with
-    the calibrated overlay), claim by claim: the verdict as worded and strict of each, then (from
-    results/calibration/moves.csv) every calibrated parameter with its Table 2 value and its move."""
-    cal = calibrated.set_index("claim")
-    lines = ["| claim | Table 2: as worded | strict | calibrated: as worded | strict |",
-             "|---|---|---|---|---|"]
-    for _, r in default.iterrows():
-        c = cal.loc[r["claim"]] if r["claim"] in cal.index else None
-        other = (f"{_SHORT.get(c['verdict'], c['verdict'])} | "
-                 f"{_SHORT.get(c['verdict_strict'], c['verdict_strict'])}") if c is not None else "- | -"
-        lines.append(f"| {r['claim']} | {_SHORT.get(r['verdict'], r['verdict'])} | "
-                     f"{_SHORT.get(r['verdict_strict'], r['verdict_strict'])} | {other} |")
-    if moved is not None and len(moved):
-        lines += ["", moves_markdown(moved)]
     return "\n".join(lines)
 
 
