@@ -1,8 +1,10 @@
-"""The paper's claims, each defined once (docs/reproduction.md).
+"""The paper's claims, each defined once, as data (docs/reproduction.md).
 
-``definitions`` holds what each tested part of claims 1-6 is (experiment, observable, kind,
-groups) and the sanity limits of the monolayer; the verdicts of claims.csv (``verdicts``), the
-calibration's continuous margins (``margins``) and the variant study's scores
-(``variant_scores``) are derived from it. ``inputs`` builds the tables the verdicts read
-(``ClaimInputs``).
+``definitions`` holds every claim (``CLAIMS``: its sentence, words and parts, each part's
+experiment, observable, kind and groups; claims 7-11 name their own evaluator) and the sanity
+limits of the monolayer. ``kinds`` is the one evaluator by kind: the calibration's continuous
+margins (``margins``, made of ``effects``) and the evidence rows of the verdicts
+(``evaluator``; claims.csv and evidence.csv from ``verdicts``), which the variant study's scores
+(``variant_scores``) and the report's rows read too. ``inputs`` builds the tables the verdicts
+read (``ClaimInputs``).
 """
