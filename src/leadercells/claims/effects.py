@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from itertools import pairwise
 
 import numpy as np
 import pandas as pd
@@ -96,7 +97,7 @@ def order(df: pd.DataFrame, value: str, levels: Sequence, group: str = "substrat
     """min over consecutive pairs of d(levels[i], levels[i + 1]) (or its lower bound): positive
     iff the means fall in the order given."""
     return min(standardised_difference(df, value, a, b, group, alpha)
-               for a, b in zip(levels, levels[1:]))
+               for a, b in pairwise(levels))
 
 
 def similar(df: pd.DataFrame, value: str, pair: Sequence, tolerance: float,
