@@ -212,8 +212,8 @@ _CLAIMS = (
           test_strict=("leader % ANOVA p >= {alpha} and its detectable difference <= the substrate "
                        "effect on leader %; area slope > 0 with p < {alpha}; detached % slope > 0 with "
                        "p < {alpha} and fewer leaders in runs with detachment (t-test p < {alpha})"),
-          ours=("leader %: {not_significant.describe}; area: {expansion.describe}; detached %: "
-                "{detachment.describe}",),
+          ours=("leader %: {not_significant.describe}", "area: {expansion.describe}",
+                "detached %: {detachment.describe}"),
           detail=("leader % slope without detachment {rises.slope:.3g} per um/h^2 (n={rises.n}); "
                   "ANOVA p = {not_significant.p:.3g}{not_significant.detectable}; area slope "
                   "{expansion.slope:.3g}, p = {expansion.p:.3g}"),
