@@ -128,7 +128,7 @@ def test_no_verdict_from_nothing():
     assert all(scores.loc[0, f"claim{c}"] == C.NOT_TESTABLE for c in (1, 3, 4, 5, 6))   # 3, 4: no columns
     assert scores.loc[0, "not_testable"] == 5
     assert scores.loc[0, "score"] == {C.REPRODUCED: 1.0, C.PARTLY: 0.5}[scores.loc[0, "claim2"]]
-    assert C.verdict([C._part(1, "a", C.WORDED, "", None)]) == C.NOT_TESTABLE
+    assert C.verdict([C.part_row(1, "a", C.WORDED, "", None)]) == C.NOT_TESTABLE
     # a missing experiment says so
     r = row(C.evaluate(inputs(substrates=zero, missing={"fcable": "the config has no fcable_sweep "
                                                         "experiment"}), claims=[6]), 6)
