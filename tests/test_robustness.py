@@ -198,7 +198,7 @@ def test_table1_of_any_subset_of_runs_comes_from_the_per_run_seeding_table():
 
 
 def _ev(claim, part, reading, holds, **kw):
-    return C._part(claim, part, reading, "test", holds, **kw)
+    return C.part_row(claim, part, reading, "test", holds, **kw)
 
 
 def test_settling_on_hand_built_evidence():
