@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 import yaml
 from conftest import CONFIG, ROOT
-from test_workflow import snakemake, workdir
+from testkit.workflow import snakemake, workdir
 
 from leadercells import ConfigError
 from leadercells.planning import ledger

@@ -27,7 +27,7 @@ from leadercells.planning.experiments import (
 )
 from leadercells.planning.validation import validate_experiments
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 
 
 @pytest.fixture()

@@ -123,13 +123,11 @@ def test_leader_settings_fill_defaults_and_name_a_bad_key():
 
 
 def test_shipped_leaders_block_schema_and_readme_agree():
-    from pathlib import Path
 
     import yaml
+    from testkit import ROOT as root
 
     from leadercells.studies.leaders.study import LEADER_KEYS
-
-    root = Path(__file__).resolve().parents[1]
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())
     schema = yaml.safe_load((root / "workflow" / "schemas" / "config.schema.yaml").read_text())
     assert set(schema["properties"]["leaders"]["properties"]) == set(LEADER_KEYS)

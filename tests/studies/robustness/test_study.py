@@ -171,7 +171,7 @@ def test_share_of_six_seed_sets_on_a_claim_that_holds_in_exactly_half_of_them():
 
 
 def _seeded_run(substrate, seed, jitter):
-    from test_figures import synthetic_run
+    from testkit.runs import synthetic_run
 
     ds = synthetic_run(substrate, seed=seed)
     rng = np.random.default_rng(seed)

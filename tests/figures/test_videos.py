@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import copy
 
-import eventdata
 import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from testkit import eventdata
 
 from leadercells import ConfigError
 from leadercells.figures import video_plan, videos

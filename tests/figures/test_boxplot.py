@@ -29,7 +29,7 @@ from leadercells.measure.reference import (
     validate_reference,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 SUBSTRATES = ["9.4kPa", "21kPa", "33kPa"]
 MEASUREMENTS = list(boxplot.DEFAULT_MEASUREMENTS)
 

@@ -2,20 +2,21 @@
 
 from __future__ import annotations
 
-import copy
 import re
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 import yaml
+from testkit import ROOT
+from testkit.workflow import (
+    is_png,
+    planned_jobs,
+    simulate_jobs,
+    snakemake,
+    tiny_config,
+    workdir,
+)
 
 import leadercells
-
-ROOT = Path(__file__).resolve().parents[1]
-TINY = ROOT / "tests" / "data" / "tiny_config.yaml"
 
 # The workflow calls the simulator API (docs/api.md) at parse time (validate_experiments) and in
 # every simulate job. Skip only while that API has not landed.
@@ -23,65 +24,9 @@ if not callable(getattr(leadercells, "simulate", None)):
     pytest.skip("leadercells.simulate (the simulator API of docs/api.md) is not there yet",
                 allow_module_level=True)
 
-from leadercells.measure.morphology import MORPHOLOGY, TESTED  # noqa: E402
-from leadercells.measure.observables import MEASUREMENTS  # noqa: E402
-from leadercells.planning.experiments import expand_experiments, meta_columns  # noqa: E402
-
-
-def workdir(tmp_path: Path, config: dict | None = None) -> Path:
-    """A fresh working directory laid out like the checkout's: config/config.yaml (the default or
-    `config`), config/reference.yaml, config/calibrated.yaml (the robustness study's overlay) and
-    config/calibration_start*.yaml (the calibrations' starts), no results/. Runs there neither see nor touch the checkout's own results/ and .snakemake/."""
-    work = tmp_path / "work"
-    (work / "config").mkdir(parents=True)
-    for name in ("reference.yaml", "calibrated.yaml", "calibration_start.yaml", "calibration_start3.yaml"):
-        shutil.copy(ROOT / "config" / name, work / "config" / name)
-    if config is None:
-        shutil.copy(ROOT / "config" / "config.yaml", work / "config" / "config.yaml")
-    else:
-        (work / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-    return work
-
-
-def snakemake(work: Path, *args, timeout=300):
-    """The checkout's Snakefile run in `work`."""
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(work), *args]
-    return subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=timeout)
-
-
-def planned_jobs(output: str) -> dict[str, int]:
-    """The 'Job stats' table of a dry run: rule -> job count."""
-    table = output.split("Job stats:", 1)[1]
-    counts = {}
-    for line in table.splitlines()[3:]:
-        m = re.match(r"^(\w+)\s+(\d+)$", line.strip())
-        if not m:
-            break
-        counts[m.group(1)] = int(m.group(2))
-    return counts
-
-
-def simulate_jobs(counts: dict[str, int]) -> int:
-    """Jobs of the simulate rules (one rule per seed tuple, simulate_<first>_<last>; one job per
-    grid point, all its seeds)."""
-    return sum(v for k, v in counts.items() if re.fullmatch(r"simulate_\d+(_\d+)?", k))
-
-
-def _merge(base: dict, over: dict) -> dict:
-    out = copy.deepcopy(base)
-    for k, v in over.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
-
-
-def tiny_config() -> dict:
-    """config/config.yaml with tests/data/tiny_config.yaml merged in, experiments replaced."""
-    base = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    tiny = yaml.safe_load(TINY.read_text())
-    merged = _merge({k: v for k, v in base.items() if k != "experiments"}, tiny)
-    merged["experiments"] = tiny["experiments"]
-    return merged
+from leadercells.measure.morphology import MORPHOLOGY, TESTED
+from leadercells.measure.observables import MEASUREMENTS
+from leadercells.planning.experiments import expand_experiments, meta_columns
 
 
 def test_dry_run_plans_every_default_job(tmp_path):
@@ -163,10 +108,6 @@ def test_bad_grid_level_stops_with_the_key_named(tmp_path):
     assert "experiments.fmax_sweep.grid.Fmax" in out and "Job stats" not in out
 
 
-def _is_png(path: Path) -> bool:
-    return path.stat().st_size > 1000 and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
 def test_tiny_workflow_end_to_end(tmp_path):
     """The real workflow (simulator, measurements, statistics, figures) on a tiny config.
 
@@ -225,15 +166,15 @@ def test_tiny_workflow_end_to_end(tmp_path):
         assert (len({r.stream for r in exp_runs}) == 1) == (crn or exp == "substrates"), exp
         ns = stats[stats["p"].notna() & ~stats["significant"].astype(bool)]
         assert ns["min_detectable"].notna().all(), exp
-        assert _is_png(work / "results" / exp / "boxplot.png")
+        assert is_png(work / "results" / exp / "boxplot.png")
 
     figures = work / "results" / "figures"
     for n in (1, 2, 3, 4):
-        assert _is_png(figures / f"fig{n}.png"), n
+        assert is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
-    assert _is_png(figures / "sheet_16h.png")   # the README's picture (here at measure_time)
+    assert is_png(figures / "sheet_16h.png")   # the README's picture (here at measure_time)
     for n in (5, 6, 7, 8):  # the event figures, "no events" panels where a tiny run has none
-        assert _is_png(figures / f"fig{n}.png"), n
+        assert is_png(figures / f"fig{n}.png"), n
         assert (figures / f"fig{n}.pdf").read_bytes()[:5] == b"%PDF-", n
     import imageio.v2 as imageio
 

@@ -3,13 +3,13 @@ drawn, maps drawn the right way up, empty inputs as "no events" panels, bad inpu
 
 from __future__ import annotations
 
-import eventdata
 import matplotlib.colors as mcolors
 import numpy as np
 import pandas as pd
 import pytest
 from matplotlib.image import AxesImage
 from matplotlib.text import Text
+from testkit import eventdata
 
 from leadercells.figures import eventmaps, fig5, fig6, fig7, fig8
 

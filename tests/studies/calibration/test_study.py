@@ -276,7 +276,7 @@ def test_the_shipped_calibrated_overlay_is_a_valid_config_of_calibrated_values()
     workflow makes at start, moves only what the study calibrates, within the study's ranges,
     and leaves the verdict seeds alone."""
     import jsonschema
-    from test_workflow import _merge
+    from testkit.workflow import merge_config as _merge
 
     from leadercells.planning.seeds import validate_seed_ranges
     from leadercells.planning.validation import validate_experiments as validate_all

@@ -8,7 +8,7 @@ import pytest
 
 from leadercells import reporting as R
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 DOCS = [ROOT / "README.md", ROOT / "docs" / "reproduction.md", ROOT / "docs" / "events.md"]
 
 

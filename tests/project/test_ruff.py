@@ -7,7 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from testkit import ROOT
+
 CHECKED = ("src", "tests", "workflow/scripts", "benchmarks")
 
 

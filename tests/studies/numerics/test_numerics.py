@@ -306,7 +306,7 @@ def test_exponential_pathwise_error_falls_with_dt_on_a_shared_noise_path():
 def test_dry_run_plans_the_study_from_the_config_block(tmp_path):
     """The study is its own target (snakemake --cores 2 numerics), planned from the config block;
     the default run plans none of it."""
-    from test_workflow import planned_jobs, snakemake, workdir
+    from testkit.workflow import planned_jobs, snakemake, workdir
 
     work = workdir(tmp_path)
     result = snakemake(work, "-n", "--cores", "2")
@@ -332,7 +332,7 @@ def test_dry_run_plans_the_study_from_the_config_block(tmp_path):
 
 def test_tiny_numerics_study_end_to_end(tmp_path):
     """The numerics rules on tests/data/tiny_config.yaml: every output, the table's contract."""
-    from test_workflow import _is_png, snakemake, tiny_config, workdir
+    from testkit.workflow import is_png, snakemake, tiny_config, workdir
 
     work = workdir(tmp_path, tiny_config())
     targets = ["results/numerics/table.csv", "results/numerics/step_cost.txt",
@@ -356,7 +356,7 @@ def test_tiny_numerics_study_end_to_end(tmp_path):
     assert {"largest_stable_dt", "bound_dt", "graph_bound_dt"} <= set(stability.columns)
     assert "ms per step" in (out / "numerics" / "step_cost.txt").read_text()
     for fig in ("speed_accuracy", "stability"):
-        assert _is_png(out / "figures" / f"{fig}.png")
+        assert is_png(out / "figures" / f"{fig}.png")
         assert (out / "figures" / f"{fig}.pdf").read_bytes()[:5] == b"%PDF-"
     assert not [p for p in out.rglob(".*tmp*")]
 

@@ -27,8 +27,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from test_search_workflow import tiny_search_config
-from test_workflow import ROOT, planned_jobs, snakemake, tiny_config, workdir
+from testkit import ROOT
+from testkit.workflow import planned_jobs, snakemake, tiny_config, tiny_search_config, workdir
 
 pytestmark = pytest.mark.cluster
 

@@ -11,7 +11,7 @@ import pytest
 
 from leadercells.config.params import MODEL_KEYS, SUBSTRATE_KEYS, default_config
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 MODEL_DOC = (ROOT / "docs" / "model.md").read_text()
 # spelled in pieces so that this file does not match itself
 OUTSIDE = ["../" + "shared", "MODEL" + ".md", "paper" + ".md"]

@@ -10,25 +10,8 @@ import copy
 import pandas as pd
 import pytest
 import yaml
-from test_workflow import ROOT, _merge, planned_jobs, snakemake, tiny_config, workdir
-
-SEARCH = ROOT / "tests" / "data" / "tiny_search.yaml"
-
-
-def tiny_search_config() -> dict:
-    """tiny_config() with tests/data/tiny_search.yaml merged in; its ranges and parameters
-    replace the default ones whole."""
-    cfg = tiny_config()
-    search = yaml.safe_load(SEARCH.read_text())
-    for key, block in search.items():
-        cfg[key] = _merge(cfg[key], block)
-    cfg["sensitivity"]["ranges"] = search["sensitivity"]["ranges"]
-    cfg["calibration"]["parameters"] = search["calibration"]["parameters"]
-    cfg["calibration"]["loss"]["claims"] = search["calibration"]["loss"]["claims"]
-    cfg["calibration"].pop("start", None)         # from Table 2 (the start is unit-tested)
-    cfg["calibration"].pop("first_seed", None)    # from the search range's first seed,
-    cfg["calibration"]["race"].pop("first_seed", None)   # the race right after
-    return cfg
+from testkit import ROOT
+from testkit.workflow import planned_jobs, snakemake, tiny_search_config, workdir
 
 
 def test_sensitivity_and_calibrate_end_to_end(tmp_path):
