@@ -1,73 +1,15 @@
-"""Tests of leadercells.measure.observables and .seeding_stats on hand-built data with known answers."""
+"""leadercells.measure.observables: the border polygon, the 50-100 um band, the leader
+percentage, the normalised area, the radial and PIV velocities, the frame lookup and measure_run
+on hand-built runs with known answers."""
 
 import math
 
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import brute_sector_neighbours, hex_disc
+from testkit import SQUARE, circle
 
-from leadercells import geometry
 from leadercells.measure import observables as obs
-from leadercells.measure import seeding_stats as ss
-
-
-def circle(radius, n, centre=(0.0, 0.0), phase=0.0):
-    a = phase + 2 * np.pi * np.arange(n) / n
-    return np.column_stack([centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a)])
-
-
-# -------------------------------------------------------------------------------------------------
-# Geometry
-# -------------------------------------------------------------------------------------------------
-
-SQUARE = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
-
-
-def test_distance_to_polyline_square_known_answers():
-    pts = np.array([[5, 5], [5, -3], [13, 14], [2, 5], [10, 5], [-4, 13], [0, 0], [7, 10.5]], float)
-    want = np.array([5, 3, 5, 2, 0, 5, 0, 0.5])
-    np.testing.assert_allclose(obs.distance_to_polyline(pts, SQUARE), want, atol=1e-12)
-
-
-def test_distance_to_polyline_closes_the_loop_and_chunks(monkeypatch):
-    # (-1, 5) is 1 um from the closing edge (0,10)-(0,0); an open polyline would give sqrt(26)
-    assert obs.distance_to_polyline([[-1.0, 5.0]], SQUARE)[0] == pytest.approx(1.0)
-    rng = np.random.default_rng(0)
-    loop = circle(50, 37) + rng.normal(0, 3, (37, 2))
-    pts = rng.uniform(-80, 80, (300, 2))
-    brute = np.array([min(_seg_dist(p, loop[k], loop[(k + 1) % 37]) for k in range(37)) for p in pts])
-    monkeypatch.setattr(geometry.polygons, "_CHUNK", 100)   # forces many chunks
-    np.testing.assert_allclose(obs.distance_to_polyline(pts, loop), brute, rtol=1e-12, atol=1e-12)
-
-
-def _seg_dist(p, a, b):
-    ab, ap = b - a, p - a
-    u = min(1.0, max(0.0, float(ap @ ab) / float(ab @ ab)))
-    return float(np.hypot(*(ap - u * ab)))
-
-
-def test_polygon_area_disc_and_orientation():
-    r = 150.0
-    disc = circle(r, 2000)
-    assert obs.polygon_area(disc) == pytest.approx(np.pi * r**2, rel=5e-3)
-    assert obs.polygon_area(disc[::-1]) == pytest.approx(-np.pi * r**2, rel=5e-3)
-    assert obs.polygon_area(SQUARE) == pytest.approx(100.0)
-    assert obs.polygon_area(SQUARE[:2]) == 0.0
-
-
-def test_points_in_polygon_square_and_concave():
-    pts = np.array([[5, 5], [11, 5], [-1, 5], [5, 11], [9.9, 0.1]], float)
-    assert obs.points_in_polygon(pts, SQUARE).tolist() == [True, False, False, False, True]
-    # a U shape: the notch (5, 8) is outside
-    u = np.array([[0, 0], [10, 0], [10, 10], [7, 10], [7, 3], [3, 3], [3, 10], [0, 10]], float)
-    assert obs.points_in_polygon([[5, 8], [1, 8], [5, 1]], u).tolist() == [False, True, True]
-
-
-def test_border_polygon_sorts_by_rank_and_skips_interior():
-    xy = np.array([[0, 0], [5, 5], [10, 0], [10, 10], [0, 10]], float)
-    rank = np.array([0, -1, 1, 2, 3])
-    np.testing.assert_array_equal(obs.border_polygon(xy[[3, 1, 0, 4, 2]], rank[[3, 1, 0, 4, 2]]), SQUARE)
 
 
 def rings_disc(spacing=10.0, n_rings=15, r_border=150.0):
@@ -84,6 +26,57 @@ def rings_disc(spacing=10.0, n_rings=15, r_border=150.0):
     return np.vstack(pts), np.array(radii), nb
 
 
+C_RATE = 0.05  # 1/h: positions x(t) = (1 + C_RATE t) x0, so v = C_RATE x0
+
+
+def expanding_disc_dataset(times=(0.0, 16 - 1 / 6, 16.0)):
+    """A run file per docs/netcdf.md: a rings disc expanding radially, one detached cell, one
+    division between the last two frames, five leaders at the last frame."""
+    xy0, radii, nb = rings_disc()
+    n_seed = len(xy0)
+    mother = int(np.flatnonzero(radii == 25)[0])       # divides between the last two frames
+    n = n_seed + 3                                     # + detached cell + two daughters
+    T = len(times)
+    x = np.full((T, n), np.nan, np.float32)
+    y, vx, vy = x.copy(), x.copy(), x.copy()
+    border = np.zeros((T, n), np.int8)
+    rank = np.full((T, n), -1, np.int16)
+    leader, detached = border.copy(), border.copy()
+    for k, t in enumerate(times):
+        s = 1 + C_RATE * t
+        p = np.vstack([xy0 * s, [[600.0 + 10 * t, 0.0]]])
+        v = np.vstack([xy0 * C_RATE, [[10.0, 0.0]]])
+        x[k, :n_seed + 1], y[k, :n_seed + 1] = p[:, 0], p[:, 1]
+        vx[k, :n_seed + 1], vy[k, :n_seed + 1] = v[:, 0], v[:, 1]
+        detached[k, n_seed] = 1
+        border[k, n_seed - nb:n_seed] = 1
+        rank[k, n_seed - nb:n_seed] = np.arange(nb)
+        if k == T - 1:
+            m = xy0[mother] * s
+            for d, sign in ((n_seed + 1, 1), (n_seed + 2, -1)):
+                x[k, d], y[k, d] = m[0] + sign * 2.5, m[1]
+                vx[k, d], vy[k, d] = xy0[mother] * C_RATE
+            x[k, mother] = y[k, mother] = vx[k, mother] = vy[k, mother] = np.nan
+            leader[k, n_seed - nb:n_seed - nb + 5] = 1
+    dims = ("time", "cell")
+    H = np.where(border == 1, -1 / 150, np.nan).astype(np.float32)
+    ds = xr.Dataset(
+        {"x": (dims, x), "y": (dims, y), "vx": (dims, vx), "vy": (dims, vy), "border": (dims, border),
+         "border_rank": (dims, rank), "leader": (dims, leader), "detached": (dims, detached),
+         "H": (dims, H), "density": (dims, np.full((T, n), 0.004, np.float32)),
+         "parent": ("cell", np.r_[np.full(n_seed + 1, -1), mother, mother].astype(np.int64)),
+         "birth_time": ("cell", np.r_[np.zeros(n_seed + 1), times[-1], times[-1]])},
+        coords={"time": np.array(times, float), "cell": np.arange(n)},
+    )
+    return ds, xy0, radii, nb
+
+
+def test_border_polygon_sorts_by_rank_and_skips_interior():
+    xy = np.array([[0, 0], [5, 5], [10, 0], [10, 10], [0, 10]], float)
+    rank = np.array([0, -1, 1, 2, 3])
+    np.testing.assert_array_equal(obs.border_polygon(xy[[3, 1, 0, 4, 2]], rank[[3, 1, 0, 4, 2]]), SQUARE)
+
+
 def test_band_mask_picks_exactly_the_rings_50_to_100_um_from_the_edge():
     xy, radii, nb = rings_disc()
     loop = xy[-nb:]
@@ -95,10 +88,6 @@ def test_band_mask_picks_exactly_the_rings_50_to_100_um_from_the_edge():
     assert mask[:-12].sum() == (np.isin(radii, [55, 65, 75, 85, 95])).sum()
     assert not obs.band_mask(xy, loop[:2]).any()      # degenerate loop: empty band
 
-
-# -------------------------------------------------------------------------------------------------
-# Scalar observables
-# -------------------------------------------------------------------------------------------------
 
 def test_leader_percentage_hand_built():
     border = np.array([1, 1, 1, 1, 0, 0, 0, 0, 0, 0], bool)
@@ -192,55 +181,6 @@ def test_piv_field_matches_brute_force_and_matches_by_id():
         obs.piv_field(xy0, xy1, ids0, ids1, 0.0)
 
 
-# -------------------------------------------------------------------------------------------------
-# Dataset level
-# -------------------------------------------------------------------------------------------------
-
-C_RATE = 0.05  # 1/h: positions x(t) = (1 + C_RATE t) x0, so v = C_RATE x0
-
-
-def expanding_disc_dataset(times=(0.0, 16 - 1 / 6, 16.0)):
-    """A run file per docs/netcdf.md: a rings disc expanding radially, one detached cell, one
-    division between the last two frames, five leaders at the last frame."""
-    xy0, radii, nb = rings_disc()
-    n_seed = len(xy0)
-    mother = int(np.flatnonzero(radii == 25)[0])       # divides between the last two frames
-    n = n_seed + 3                                     # + detached cell + two daughters
-    T = len(times)
-    x = np.full((T, n), np.nan, np.float32)
-    y, vx, vy = x.copy(), x.copy(), x.copy()
-    border = np.zeros((T, n), np.int8)
-    rank = np.full((T, n), -1, np.int16)
-    leader, detached = border.copy(), border.copy()
-    for k, t in enumerate(times):
-        s = 1 + C_RATE * t
-        p = np.vstack([xy0 * s, [[600.0 + 10 * t, 0.0]]])
-        v = np.vstack([xy0 * C_RATE, [[10.0, 0.0]]])
-        x[k, :n_seed + 1], y[k, :n_seed + 1] = p[:, 0], p[:, 1]
-        vx[k, :n_seed + 1], vy[k, :n_seed + 1] = v[:, 0], v[:, 1]
-        detached[k, n_seed] = 1
-        border[k, n_seed - nb:n_seed] = 1
-        rank[k, n_seed - nb:n_seed] = np.arange(nb)
-        if k == T - 1:
-            m = xy0[mother] * s
-            for d, sign in ((n_seed + 1, 1), (n_seed + 2, -1)):
-                x[k, d], y[k, d] = m[0] + sign * 2.5, m[1]
-                vx[k, d], vy[k, d] = xy0[mother] * C_RATE
-            x[k, mother] = y[k, mother] = vx[k, mother] = vy[k, mother] = np.nan
-            leader[k, n_seed - nb:n_seed - nb + 5] = 1
-    dims = ("time", "cell")
-    H = np.where(border == 1, -1 / 150, np.nan).astype(np.float32)
-    ds = xr.Dataset(
-        {"x": (dims, x), "y": (dims, y), "vx": (dims, vx), "vy": (dims, vy), "border": (dims, border),
-         "border_rank": (dims, rank), "leader": (dims, leader), "detached": (dims, detached),
-         "H": (dims, H), "density": (dims, np.full((T, n), 0.004, np.float32)),
-         "parent": ("cell", np.r_[np.full(n_seed + 1, -1), mother, mother].astype(np.int64)),
-         "birth_time": ("cell", np.r_[np.zeros(n_seed + 1), times[-1], times[-1]])},
-        coords={"time": np.array(times, float), "cell": np.arange(n)},
-    )
-    return ds, xy0, radii, nb
-
-
 def test_frame_picks_nearest_alive_cells_and_errors_clearly():
     ds, xy0, radii, nb = expanding_disc_dataset()
     f = obs.frame(ds, 15.8333)
@@ -313,70 +253,3 @@ def test_measure_run_missing_frames_is_a_clear_error():
     ds, *_ = expanding_disc_dataset(times=(0.0, 9.8333, 10.0))
     with pytest.raises(ValueError, match="t = 16"):
         obs.measure_run(ds, t=16.0)
-
-
-# -------------------------------------------------------------------------------------------------
-# Seeding statistics (Table 1)
-# -------------------------------------------------------------------------------------------------
-
-
-@pytest.mark.parametrize("rotation", [30.0, 17.0])
-def test_sector_neighbours_hexagonal_lattice(rotation):
-    a = 18.0
-    xy = hex_disc(a, 8 * a * 0.8, rotation)
-    idx, dist = ss.sector_neighbours(xy, 35.0, return_distance=True)
-    interior = np.hypot(*xy.T) < 8 * a * 0.8 - 2.5 * a
-    assert interior.sum() > 30
-    np.testing.assert_allclose(dist[interior], a, rtol=1e-12)
-    # each interior cell's six neighbours are distinct
-    assert all(len(set(row)) == 6 for row in idx[interior])
-    only_interior = np.where(interior[:, None], idx, -1)
-    ang = ss.neighbour_angles(xy, only_interior)
-    assert ang.size == 6 * interior.sum()
-    np.testing.assert_allclose(ang, 60.0, atol=1e-9)
-    # with r_cut below the second shell (sqrt(3) a), every neighbour of every cell is at distance a
-    st = ss.neighbour_stats(xy, r_cut=25.0)
-    assert st["distance_mean"] == pytest.approx(a) and st["distance_sd"] == pytest.approx(0, abs=1e-9)
-    assert st["angle_mean"] == pytest.approx(60) and st["angle_sd"] == pytest.approx(0, abs=1e-9)
-    assert st["n_full_cells"] >= interior.sum()
-
-
-
-def test_sector_neighbours_equal_brute_force_on_random_points():
-    rng = np.random.default_rng(5)
-    xy = rng.uniform(0, 150, (160, 2))
-    idx = ss.sector_neighbours(xy, 35.0)
-    np.testing.assert_array_equal(idx, brute_sector_neighbours(xy, 35.0))
-    st = ss.neighbour_stats(xy, 35.0)
-    assert st["distances"].size == (idx >= 0).sum()
-    full = (idx >= 0).all(axis=1).sum()
-    assert full > 10 and st["angles"].size == 6 * full
-    np.testing.assert_allclose(st["angles"].reshape(-1, 6).sum(axis=1), 360.0)
-    assert st["distance_sd"] == pytest.approx(np.std(st["distances"]))
-
-
-def test_neighbour_stats_empty_and_single():
-    st = ss.neighbour_stats(np.array([[0.0, 0.0]]))
-    assert math.isnan(st["distance_mean"]) and st["distances"].size == 0 and st["n_full_cells"] == 0
-
-
-def test_sector_neighbours_of_a_hand_built_star():
-    # cell 0 at the origin; in sector k a near cell at 30 + 60 k degrees, 10 + k um away, and a
-    # farther decoy in the same sector; sector 5's only cell is beyond r_cut = 35 um
-    pts, expected = [[0.0, 0.0]], []
-    for k in range(5):
-        near, far = np.radians(60 * k + 30), np.radians(60 * k + 50)
-        expected.append(len(pts))
-        pts += [[(10 + k) * np.cos(near), (10 + k) * np.sin(near)],
-                [(20 + k) * np.cos(far), (20 + k) * np.sin(far)]]
-    pts.append([36.0 * np.cos(np.radians(330)), 36.0 * np.sin(np.radians(330))])
-    xy = np.array(pts)
-    idx, dist = ss.sector_neighbours(xy, 35.0, return_distance=True)
-    np.testing.assert_array_equal(idx[0], expected + [-1])
-    np.testing.assert_allclose(dist[0, :5], [10, 11, 12, 13, 14])
-    assert np.isnan(dist[0, 5])
-    # the near cell of sector 0 (at 30 degrees from the origin) sees the origin at 210 degrees
-    assert idx[1, 3] == 0 and dist[1, 3] == pytest.approx(10.0)
-    # every neighbour's angle lies in its sector
-    ang = np.degrees(np.arctan2(*(xy[idx[0, :5]] - xy[0]).T[::-1])) % 360
-    np.testing.assert_array_equal(ang // 60, np.arange(5))

@@ -17,6 +17,17 @@ CONFIG = ROOT / "config" / "config.yaml"
 DATA = ROOT / "tests" / "data"
 
 
+#: a 10 um square, counter-clockwise from the origin (um)
+SQUARE = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+
+
+def circle(radius, n, centre=(0.0, 0.0), phase=0.0):
+    """(n, 2) um: n points evenly spaced counter-clockwise on a circle of `radius` um about
+    `centre`, the first at angle `phase` (rad)."""
+    a = phase + 2 * np.pi * np.arange(n) / n
+    return np.column_stack([centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a)])
+
+
 def quiet_overrides(**extra):
     """Overrides that switch off noise, border forces and division (for known-answer tests)."""
     base = dict(sigma0=0.0, sigma1=0.0, Fmax=0.0, Fcable=0.0, F0=0.0, bending=False, T0=1e12)
