@@ -8,7 +8,9 @@ import time
 
 import pandas as pd
 import pytest
+from testkit import CONFIG
 
+import leadercells as lc
 from leadercells.core import io
 
 
@@ -75,3 +77,17 @@ def test_sigterm_during_a_write_leaves_no_file_and_no_temporary(tmp_path):
     assert proc.wait(timeout=30) == 128 + signal.SIGTERM
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ready", "run.nc"]
     assert out.read_text() == "old"
+
+
+def test_truncated_run_file_is_one_error_naming_it(tmp_path):
+    ds = lc.simulate("9.4kPa", 0, hours=0.1, config=CONFIG, record=[0.0, 0.1])
+    path = lc.io.write_dataset(ds, tmp_path / "run.nc")
+    whole = path.read_bytes()
+    for name, data in (("cut.nc", whole[: len(whole) // 2]), ("junk.nc", b"not netcdf")):
+        (tmp_path / name).write_bytes(data)
+        with pytest.raises(lc.io.RunFileError) as err:
+            lc.io.read_dataset(tmp_path / name)
+        msg = str(err.value)
+        assert "\n" not in msg and msg.startswith(str(tmp_path / name)) and "truncated" in msg
+    with pytest.raises(lc.io.RunFileError, match="missing.nc"):
+        lc.io.read_dataset(tmp_path / "missing.nc")

@@ -1,18 +1,15 @@
-"""The finger measure (leadercells.measure.finger_measure, finger_run) on planted shapes and
-fields with known answers: k fingers of given length and width, a one-cell spike, broad lobes, a
-finger on a lobe, noisy discs, rigid motions, a velocity field of known correlation length."""
+"""leadercells.measure.finger_measure: fingers, spikes and lobes by length, width and cells on
+planted shapes, invariance under rotation and translation, the thresholds, tip speeds and tracks."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from testkit.fingers import length, noisy_circle, polar
 
-from leadercells.config.params import ConfigError
 from leadercells.geometry import alpha_shape_loops, outward_normals
 from leadercells.measure import finger_measure as fm
-from leadercells.measure import finger_run as fr
 from leadercells.measure import front
-from leadercells.measure.columns import FINGER_COLUMNS
 
 
 def finger_disc(k, L=100.0, W=60.0, R=250.0, step=5.0, phase=0.0):
@@ -34,24 +31,8 @@ def finger_disc(k, L=100.0, W=60.0, R=250.0, step=5.0, phase=0.0):
     return np.array(pts)
 
 
-def circle(R=250.0, n=90, noise=0.0, seed=0):
-    th = 2 * np.pi * np.arange(n) / n
-    xy = R * np.stack([np.cos(th), np.sin(th)], axis=1)
-    return xy + np.random.default_rng(seed).normal(0.0, noise, xy.shape)
-
-
-def polar(r_of_theta, n=720):
-    th = 2 * np.pi * np.arange(n) / n
-    r = r_of_theta(th)
-    return np.stack([r * np.cos(th), r * np.sin(th)], axis=1)
-
-
 def kinds(prots):
     return sorted(p["kind"] for p in prots)
-
-
-def length(p):
-    return p["L"]
 
 
 def rigid(xy, phi, shift):
@@ -59,7 +40,15 @@ def rigid(xy, phi, shift):
     return xy @ np.array([[c, -s], [s, c]]).T + np.asarray(shift)
 
 
-# --- fingers, spikes and lobes ------------------------------------------------------------------
+def lobed_disc(R=250.0, c=230.0, rho=110.0, n=2880):
+    """The union of a disc of radius R and a disc of radius rho centred at (c, 0): a broad lobe
+    with two concave feet, the outline r(theta) = max(R, the small circle's outer crossing)."""
+    def r(th):
+        s = np.sin(th)
+        reach = c * np.cos(th) + np.sqrt(np.clip(rho ** 2 - (c * s) ** 2, 0.0, None))
+        return np.where((np.abs(s) <= rho / c) & (np.cos(th) > 0), np.maximum(R, reach), R)
+    return polar(r, n=n)
+
 
 @pytest.mark.parametrize("k", [1, 2, 3, 5, 8])
 @pytest.mark.parametrize("L, W", [(100.0, 60.0), (60.0, 45.0), (200.0, 45.0)])
@@ -108,22 +97,12 @@ def test_fingers_of_cells_on_a_lattice_hold_their_cells():
 
 
 def test_a_one_cell_spike_is_a_spike_not_a_finger():
-    loop = circle(250.0, 90)
+    loop = noisy_circle(250.0, 90)
     loop[10] *= 290.0 / 250.0                               # one border cell 40 um proud
-    prots = fm.protrusions(loop, circle(200.0, 60), d=20.0)
+    prots = fm.protrusions(loop, noisy_circle(200.0, 60), d=20.0)
     assert kinds(prots) == ["spike"]
     assert prots[0]["N"] == 1 and prots[0]["L"] == pytest.approx(40.0, abs=4.0)
     assert prots[0]["W"] < 40.0
-
-
-def lobed_disc(R=250.0, c=230.0, rho=110.0, n=2880):
-    """The union of a disc of radius R and a disc of radius rho centred at (c, 0): a broad lobe
-    with two concave feet, the outline r(theta) = max(R, the small circle's outer crossing)."""
-    def r(th):
-        s = np.sin(th)
-        reach = c * np.cos(th) + np.sqrt(np.clip(rho ** 2 - (c * s) ** 2, 0.0, None))
-        return np.where((np.abs(s) <= rho / c) & (np.cos(th) > 0), np.maximum(R, reach), R)
-    return polar(r, n=n)
 
 
 def test_a_broad_bump_and_a_polygon_corner_are_lobes():
@@ -164,7 +143,7 @@ def test_a_finger_on_a_lobe_is_measured_from_the_lobes_flank():
 @pytest.mark.parametrize("noise", [3.0, 5.0])
 def test_a_noisy_disc_has_no_protrusion(noise):
     for seed in range(20):
-        assert fm.protrusions(circle(250.0, 90, noise, seed), circle(200.0, 60)) == [], seed
+        assert fm.protrusions(noisy_circle(250.0, 90, noise, seed), noisy_circle(200.0, 60)) == [], seed
 
 
 def test_rotating_or_translating_a_sheet_changes_nothing():
@@ -173,7 +152,7 @@ def test_rotating_or_translating_a_sheet_changes_nothing():
     th = np.arctan2(loop[:, 1], loop[:, 0])
     loop *= (1 - 0.05 * np.sin(1.5 * (th - 0.2)) ** 2)[:, None]
     loop = np.concatenate([loop[:100], loop[100:101] * 1.2, loop[101:]])      # and a spike
-    inner = circle(150.0, 50)
+    inner = noisy_circle(150.0, 50)
     ref = fm.protrusions(loop, inner)
     assert kinds(ref) == ["finger"] * 3 + ["spike"]
     for phi, shift in [(0.7, (0.0, 0.0)), (2.1, (1234.5, -987.0)), (0.0, (333.0, 17.0))]:
@@ -194,8 +173,6 @@ def test_classify_thresholds():
     assert fm.classify(60.0, 45.0, 4, d) == "spike"         # too few cells
     assert fm.classify(60.0, 60.1, 9, d) == "lobe"          # wider than long
 
-
-# --- the per-frame numbers ---------------------------------------------------------------------
 
 def test_tip_speed_against_the_front_and_leaders_at_the_tips():
     loop = finger_disc(2, 100.0, 60.0, step=10.0)
@@ -220,15 +197,6 @@ def test_tip_speed_against_the_front_and_leaders_at_the_tips():
     assert per["finger_L"] == pytest.approx(100.0, rel=0.1)
 
 
-def test_roughness_of_a_cosine_outline():
-    R, a, k = 250.0, 0.04, 5
-    rr = front.roughness(polar(lambda th: R * (1 + a * np.cos(k * th)), n=2000))
-    assert rr["mode"] == k
-    assert rr["mode_amp"] == pytest.approx(a, rel=0.05)
-    assert rr["w"] == pytest.approx(R * a / np.sqrt(2), rel=0.05)
-    assert front.roughness(circle(250.0, 720))["w"] < 0.01
-
-
 def test_tracks_follow_tips_and_end_when_they_vanish():
     frames = [(0.5 * i, np.array([[100.0 + 2 * i, 0.0]] + ([[0.0, 200.0 + 3 * i]] if i < 4 else [])))
               for i in range(10)]
@@ -238,94 +206,6 @@ def test_tracks_follow_tips_and_end_when_they_vanish():
     assert sorted(t["lifetime"] for t in tracks) == [2.0, 5.0]
     # a tip that jumps farther than the radius starts a new track
     assert len(fm.track_tips([(0.0, [[0.0, 0.0]]), (0.5, [[50.0, 0.0]])], 40.0)) == 2
-
-
-# --- the velocity correlation length ------------------------------------------------------------
-
-def planted_field(sigma, half=400.0, grid=16.0, seed=0, expansion=0.05):
-    """Bins of side `grid` over a disc of radius `half`: a random velocity field whose two
-    components are white noise smoothed by a Gaussian of sd `sigma` um, so that
-    C(R) = exp(-R^2 / (4 sigma^2)) and C falls to 1/e at R = 2 sigma; plus a radial expansion
-    v = expansion x r (1/h), which the measure must subtract."""
-    from scipy.ndimage import gaussian_filter
-
-    fine = 4.0
-    n = int(2 * half / fine) + 1
-    rng = np.random.default_rng(seed)
-    comp = [gaussian_filter(rng.normal(size=(n, n)), sigma / fine, mode="wrap") for _ in range(2)]
-    x = -half + fine * np.arange(n)
-    step = int(round(grid / fine))
-    X, Y = np.meshgrid(x[::step], x[::step])
-    V = np.stack([c[::step, ::step] for c in comp], axis=-1)
-    V /= V.std()
-    keep = np.hypot(X, Y) <= half
-    xy = np.column_stack([X[keep], Y[keep]])
-    return xy, V[keep] * 5.0 + expansion * xy
-
-
-@pytest.mark.parametrize("sigma", [12.0, 25.0, 40.0])
-def test_a_planted_velocity_correlation_length_is_recovered(sigma):
-    got = [front.velocity_correlation_length(*planted_field(sigma, half=700.0, seed=s),
-                                          centre=(0.0, 0.0), r_max=250.0)["length"]
-           for s in range(2)]
-    assert np.mean(got) == pytest.approx(2 * sigma, rel=0.10)
-
-
-def test_a_sheet_400_um_across_cannot_show_a_200_um_correlation_length():
-    """The bound docs/morphology.md states: on a disc 400 um across, a planted 1/e length of
-    50 um reads within 10 %, one of 200 um (MDCK's, Petitjean et al. 2010) reads below 110 um."""
-    short = [front.velocity_correlation_length(*planted_field(25.0, half=200.0, seed=s),
-                                            centre=(0.0, 0.0))["length"] for s in range(4)]
-    long = [front.velocity_correlation_length(*planted_field(100.0, half=200.0, seed=s),
-                                           centre=(0.0, 0.0))["length"] for s in range(4)]
-    assert np.mean(short) == pytest.approx(50.0, rel=0.10)
-    assert max(long) < 110.0
-
-
-def test_the_radial_expansion_is_subtracted():
-    xy, v = planted_field(12.0, expansion=0.0)
-    base = front.velocity_correlation_length(xy, v, (0.0, 0.0))["length"]
-    swell = front.velocity_correlation_length(xy, v + 0.3 * xy, (0.0, 0.0))["length"]
-    assert swell == pytest.approx(base, rel=0.05)
-
-
-# --- the run columns ---------------------------------------------------------------------------
-
-def test_fingers_of_run_equals_the_array_functions_on_its_frame():
-    import leadercells as lc
-    from leadercells.measure.observables import border_polygon, frame
-
-    ds = lc.simulate("21kPa", seed=3, hours=1.0, record=[0.0, 5 / 6, 1.0])
-    analysis = {"piv_interval": 1 / 6, "piv_grid": 16.0, "finger_cell_length": 15.0}
-    got = fr.fingers_of_run(ds, 1.0, analysis)
-    assert tuple(got) == FINGER_COLUMNS
-    f = frame(ds, 1.0)
-    loop = border_polygon(f["xy"], f["border_rank"])
-    inner = f["xy"][(f["border_rank"] < 0) & ~f["detached"]]
-    prots = fm.protrusions(loop, inner, 15.0)
-    assert got["spike_count"] + got["finger_count"] + got["lobe_count"] == len(prots)
-    assert got["front_roughness"] == front.roughness(loop)["w"]
-    with pytest.raises(ConfigError, match="finger_cell_length"):
-        fr.fingers_of_run(ds, 1.0, {**analysis, "finger_cell_length": 0})
-
-
-def test_the_summary_adds_the_finger_columns_after_the_old_ones_and_leaves_them_alone():
-    import leadercells as lc
-    from leadercells.config.params import default_config
-    from leadercells.measure.morphology import morphology_of_run
-    from leadercells.measure.observables import measure_run
-    from leadercells.measure.summary import measure_summary
-    from leadercells.planning.experiments import snapshot_times
-
-    cfg = default_config()
-    a = {**cfg["analysis"], "measure_time": 1.0}
-    ds = lc.simulate("9.4kPa", seed=1, hours=1.0, record=snapshot_times({"analysis": a}, 1.0))
-    got = measure_summary(ds, a)
-    old = measure_run(ds, 1.0, tuple(a["band"]), float(a["piv_interval"]), float(a["piv_grid"]))
-    old.update(morphology_of_run(ds, 1.0, a))
-    assert list(got)[: len(old)] == list(old) and list(got)[len(old):] == list(FINGER_COLUMNS)
-    for k, v in old.items():
-        assert got[k] == v or (np.isnan(got[k]) and np.isnan(v)), k
 
 
 def test_a_finger_on_the_flat_side_of_an_elongated_sheet_is_found():

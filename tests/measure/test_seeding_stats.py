@@ -4,10 +4,12 @@ on lattices, random points and a hand-built star."""
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from testkit import brute_sector_neighbours, hex_disc
 
 from leadercells.measure import seeding_stats as ss
+from leadercells.measure.seeding_stats import seeding_runs, table1, table1_from_seeding
 
 
 @pytest.mark.parametrize("rotation", [30.0, 17.0])
@@ -69,3 +71,26 @@ def test_sector_neighbours_of_a_hand_built_star():
     # every neighbour's angle lies in its sector
     ang = np.degrees(np.arctan2(*(xy[idx[0, :5]] - xy[0]).T[::-1])) % 360
     np.testing.assert_array_equal(ang // 60, np.arange(5))
+
+
+def _seeded_run(substrate, seed, jitter):
+    from testkit.runs import synthetic_run
+
+    ds = synthetic_run(substrate, seed=seed)
+    rng = np.random.default_rng(seed)
+    for v in ("x", "y"):
+        ds[v].values[0] += (jitter * rng.standard_normal(ds[v].shape[1])).astype(np.float32)
+    return ds
+
+
+def test_table1_of_any_subset_of_runs_comes_from_the_per_run_seeding_table():
+    runs = [_seeded_run(s, k, 1.5) for s in ("21kPa", "33kPa") for k in range(3)]
+    seeding = seeding_runs(runs)
+    assert list(seeding["seed"]) == [0, 1, 2, 0, 1, 2]
+    pd.testing.assert_frame_equal(table1_from_seeding(seeding), table1(runs), check_exact=False,
+                                  rtol=1e-12)
+    part = table1_from_seeding(seeding[seeding["seed"].isin([0, 2])])
+    direct = table1([r for r in runs if int(r.attrs["seed"]) in (0, 2)])
+    pd.testing.assert_frame_equal(part, direct, check_exact=False, rtol=1e-12)
+    assert part["n_seeds"].tolist() == [2, 2]
+    assert part["distance_sd_um"].iloc[0] != table1(runs)["distance_sd_um"].iloc[0]

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from testkit import CONFIG, state_at
 
 import leadercells as lc
 from leadercells import geometry as g
@@ -151,3 +152,26 @@ def test_random_frame_runs_are_reproducible_and_differ_from_lab():
     np.testing.assert_array_equal(a.x.values, b.x.values)
     np.testing.assert_array_equal(a.x.values[0], lab.x.values[0])    # the same seeding
     assert not np.allclose(a.x.values[-1], lab.x.values[-1], equal_nan=True)
+
+
+def test_verlet_list_holds_every_close_pair_through_repeated_divisions():
+    # successive divisions without a rebuild: the second event's daughters must find the first
+    # event's daughters (absent from the stored tree) and the moved mothers (stale in it)
+    from leadercells.geometry import candidate_pairs
+    from leadercells.model.neighbours import extend_for_division, find_neighbours
+
+    p = lc.resolve_params(CONFIG, "21kPa", {"neighbour_skin": 6.0})
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0, 300, (300, 2))
+    st = state_at(x)
+    _, cache = find_neighbours(st.x, p, None)
+    radius = p.r_cut + p.neighbour_skin
+    for event in range(6):
+        near = np.argsort(np.hypot(*(st.x - st.x[-1]).T))[:3]     # next to the newest cell
+        mothers = np.unique(near)
+        n_before = st.n
+        st = divide(st, mothers, p, rng)
+        cache = extend_for_division(cache, st.x, mothers, n_before, radius)
+        have = {tuple(sorted(pr)) for pr in cache.pairs.tolist()}
+        need = {tuple(pr) for pr in candidate_pairs(st.x, p.r_cut).tolist()}
+        assert need <= have, f"event {event}: {len(need - have)} close pairs missing"

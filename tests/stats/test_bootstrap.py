@@ -1,8 +1,10 @@
 """leadercells.stats.bootstrap: the run bootstrap resamples runs, not cells."""
 
+
 import numpy as np
 import pytest
 
+from leadercells import stats as st
 from leadercells.stats.bootstrap import bootstrap_difference, run_weights
 
 
@@ -15,3 +17,11 @@ def test_bootstrap_resamples_runs_not_cells():
     assert got["ci_low"] == 0.0 and got["ci_high"] == 1.0
     none = bootstrap_difference([0.0], [0], [1.0], [1], run_weights(1, 10, np.random.default_rng(0)))
     assert np.isnan(none["event_mean"]) and np.isnan(none["ci_low"])
+
+
+def test_the_bootstrap_has_its_own_stream_per_label():
+    a = st.bootstrap_rng(0, "9.4kPa").integers(0, 2**32, 3)
+    assert (a == st.bootstrap_rng(0, "9.4kPa").integers(0, 2**32, 3)).all()
+    assert not (a == st.bootstrap_rng(0, "21kPa").integers(0, 2**32, 3)).all()
+    assert not (a == st.bootstrap_rng(1, "9.4kPa").integers(0, 2**32, 3)).all()
+    assert not (a == np.random.default_rng([0, 1]).integers(0, 2**32, 3)).all()   # the old stream

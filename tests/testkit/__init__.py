@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from leadercells.model.state import State
 
@@ -15,6 +16,11 @@ ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml"
 CONFIG = ROOT / "config" / "config.yaml"
 #: the tests' own inputs (tiny_config.yaml, tiny_search.yaml)
 DATA = ROOT / "tests" / "data"
+
+
+def shipped_config() -> dict:
+    """config/config.yaml as read by yaml.safe_load: a fresh dict each call, free to edit."""
+    return yaml.safe_load(CONFIG.read_text())
 
 
 #: a 10 um square, counter-clockwise from the origin (um)

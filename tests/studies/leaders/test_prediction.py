@@ -1,12 +1,11 @@
-"""The leader prediction study (leadercells.studies.leaders.study, studies.leaders.prediction): the metrics against
-sklearn, a planted rule recovered, shuffled labels scored at chance, the config checked."""
+"""leadercells.studies.leaders.prediction: the metrics against sklearn with run multiplicities,
+a planted rule recovered, shuffled labels and an uninformative score at chance."""
 
 import numpy as np
 import pandas as pd
 import pytest
 from sklearn.metrics import average_precision_score, roc_auc_score
 
-from leadercells.config.params import ConfigError
 from leadercells.studies.leaders.precursors import FEATURES, label_column
 from leadercells.studies.leaders.prediction import (
     pair_counts,
@@ -15,27 +14,10 @@ from leadercells.studies.leaders.prediction import (
     score_summary,
     weighted_ap,
 )
-from leadercells.studies.leaders.study import DEFAULTS, MODELS, leader_settings, study_cell
+from leadercells.studies.leaders.study import DEFAULTS, MODELS, study_cell
 
 SETTINGS = {**DEFAULTS, "horizons_min": [120.0], "bootstrap": 400,
             "boosting": {**DEFAULTS["boosting"], "max_iter": 30}}
-
-
-def test_pooled_auc_and_weighted_ap_equal_sklearn_with_run_multiplicities():
-    rng = np.random.default_rng(0)
-    S = 3000
-    g = rng.integers(0, 5, S)
-    y = (rng.random(S) < 0.1).astype(int)
-    s = np.round(rng.normal(y * 0.8 + 0.1 * g, 1.0), 1)        # ties on purpose
-    U, P, N = pair_counts(s, y, g, 5)
-    assert pooled_auc(U, P, N) == pytest.approx(roc_auc_score(y, s), abs=1e-12)
-    w = run_weights(5, 4, rng)
-    for wb, auc, ap in zip(w, pooled_auc(U, P, N, w), weighted_ap(s, y, g, w)):
-        assert auc == pytest.approx(roc_auc_score(y, s, sample_weight=wb[g]), abs=1e-12)
-        assert ap == pytest.approx(average_precision_score(y, s, sample_weight=wb[g]), abs=1e-12)
-    same = np.eye(5, dtype=bool)                                 # within-group pairs only
-    within = [roc_auc_score(y[g == r], s[g == r]) for r in range(5)]
-    assert pooled_auc(U, P, N, same=same) == pytest.approx(np.average(within, weights=P * N))
 
 
 def _table(n_runs=8, per_run=600, seed=1, planted=True):
@@ -57,6 +39,23 @@ def _table(n_runs=8, per_run=600, seed=1, planted=True):
 def _auc(out, model):
     row = out["scores"].set_index("model").loc[model]
     return row["auc"], row["auc_low"], row["auc_high"]
+
+
+def test_pooled_auc_and_weighted_ap_equal_sklearn_with_run_multiplicities():
+    rng = np.random.default_rng(0)
+    S = 3000
+    g = rng.integers(0, 5, S)
+    y = (rng.random(S) < 0.1).astype(int)
+    s = np.round(rng.normal(y * 0.8 + 0.1 * g, 1.0), 1)        # ties on purpose
+    U, P, N = pair_counts(s, y, g, 5)
+    assert pooled_auc(U, P, N) == pytest.approx(roc_auc_score(y, s), abs=1e-12)
+    w = run_weights(5, 4, rng)
+    for wb, auc, ap in zip(w, pooled_auc(U, P, N, w), weighted_ap(s, y, g, w)):
+        assert auc == pytest.approx(roc_auc_score(y, s, sample_weight=wb[g]), abs=1e-12)
+        assert ap == pytest.approx(average_precision_score(y, s, sample_weight=wb[g]), abs=1e-12)
+    same = np.eye(5, dtype=bool)                                 # within-group pairs only
+    within = [roc_auc_score(y[g == r], s[g == r]) for r in range(5)]
+    assert pooled_auc(U, P, N, same=same) == pytest.approx(np.average(within, weights=P * N))
 
 
 def test_a_planted_curvature_rule_is_recovered_and_a_random_feature_is_not(tmp_path):
@@ -107,32 +106,3 @@ def test_an_uninformative_score_is_at_chance_even_when_folds_differ_in_their_ons
     within = score_summary(score, y, g, 6, w, 0.95, fold=np.arange(6))
     assert pooled["auc"] < 0.4
     assert within["auc"] == pytest.approx(0.5)
-
-
-def test_leader_settings_fill_defaults_and_name_a_bad_key():
-    s = leader_settings({})
-    assert s["horizons_min"] == [30.0, 60.0, 120.0] and s["folds"] == 6
-    with pytest.raises(ConfigError, match=r"leaders\.folds"):
-        leader_settings({"leaders": {"folds": 1}})
-    with pytest.raises(ConfigError, match=r"leaders\.horizon: unknown key"):
-        leader_settings({"leaders": {"horizon": [30]}})
-    with pytest.raises(ConfigError, match=r"leaders\.boosting\.max_iter"):
-        leader_settings({"leaders": {"boosting": {"max_iter": 0}}})
-    with pytest.raises(ConfigError, match=r"leaders\.horizons_min"):
-        leader_settings({"leaders": {"horizons_min": [30, -5]}})
-
-
-def test_shipped_leaders_block_schema_and_readme_agree():
-
-    import yaml
-    from testkit import ROOT as root
-
-    from leadercells.studies.leaders.study import LEADER_KEYS
-    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
-    schema = yaml.safe_load((root / "workflow" / "schemas" / "config.schema.yaml").read_text())
-    assert set(schema["properties"]["leaders"]["properties"]) == set(LEADER_KEYS)
-    s = leader_settings(config)
-    assert {k: s[k] for k in LEADER_KEYS} == {**DEFAULTS, "horizons_min": [30.0, 60.0, 120.0]}
-    readme = (root / "config" / "README.md").read_text()
-    part = readme[readme.index("## `leaders:`"):]
-    assert all(f"| `{k}` |" in part for k in LEADER_KEYS)

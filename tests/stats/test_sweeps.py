@@ -1,4 +1,5 @@
-"""Tests of leadercells.stats: ANOVA F and p by hand, Bonferroni, degenerate inputs."""
+"""leadercells.stats.sweeps: ANOVA F and p by hand, Bonferroni, degenerate inputs, the
+repeated-measures (blocked) version, the smallest detectable differences and their power."""
 
 import itertools
 import math
@@ -8,6 +9,7 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
+from leadercells import stats as st
 from leadercells.stats import COLUMNS, anova_bonferroni, stats_table
 
 GROUPS = {"9.4kPa": [3.0, 4.5, 5.0, 4.0, 3.5, 4.2],
@@ -27,6 +29,18 @@ def hand_anova(groups):
     dfb, dfw = len(groups) - 1, len(allv) - len(groups)
     F = (ssb / dfb) / (ssw / dfw)
     return F, dfb, dfw, sps.f.sf(F, dfb, dfw)
+
+
+SEED_EFFECT = np.array([0.0, 3.0, -2.0, 5.0, 1.0, -4.0])          # shared by every level
+
+
+def blocked_table(shifts=(0.0, 0.6, 1.0), noise=0.3, seed=0):
+    """Runs of 6 seeds x 3 levels: a large seed effect, small level shifts, small noise."""
+    rng = np.random.default_rng(seed)
+    rows = [{"Fmax": 1600 + 100 * k, "seed": s, "leader_pct_border":
+             10 + SEED_EFFECT[s] + d + noise * rng.standard_normal()}
+            for k, d in enumerate(shifts) for s in range(6)]
+    return pd.DataFrame(rows)
 
 
 def test_anova_matches_hand_computation_and_f_oneway():
@@ -131,22 +145,6 @@ def test_stats_table_concatenates_measurements():
     assert tab.iloc[4]["statistic"] == pytest.approx(tab.iloc[0]["statistic"], rel=1e-10)
     with pytest.raises(KeyError, match="nope"):
         stats_table(df, "substrate", ["nope"])
-
-
-# --- blocked by seed (common random numbers) and the smallest detectable differences -------------
-
-from leadercells import stats as st  # noqa: E402
-
-SEED_EFFECT = np.array([0.0, 3.0, -2.0, 5.0, 1.0, -4.0])          # shared by every level
-
-
-def blocked_table(shifts=(0.0, 0.6, 1.0), noise=0.3, seed=0):
-    """Runs of 6 seeds x 3 levels: a large seed effect, small level shifts, small noise."""
-    rng = np.random.default_rng(seed)
-    rows = [{"Fmax": 1600 + 100 * k, "seed": s, "leader_pct_border":
-             10 + SEED_EFFECT[s] + d + noise * rng.standard_normal()}
-            for k, d in enumerate(shifts) for s in range(6)]
-    return pd.DataFrame(rows)
 
 
 def test_repeated_measures_anova_matches_hand_computation():
@@ -256,46 +254,3 @@ def test_detectable_t_test_difference_has_80_percent_power_at_the_corrected_alph
     b = delta + rng.standard_normal((trials, n))
     p = sps.ttest_ind(a, b, axis=1).pvalue
     assert (p < alpha).mean() == pytest.approx(0.8, abs=0.02)
-
-
-def test_one_sample_known_answers_and_its_power():
-    v = np.array([0.6, 0.7, 0.8, 0.9, 0.75, 0.65])
-    out = st.one_sample(v, 0.5, alternative="greater")
-    assert out["p"] == pytest.approx(sps.ttest_1samp(v, 0.5, alternative="greater").pvalue)
-    assert (out["n"], out["df"]) == (6, 5) and out["mean"] == pytest.approx(v.mean())
-    assert np.isnan(st.one_sample(np.full(4, 0.7), 0.5)["p"])            # no spread: no t
-    assert "zero variance" in st.one_sample(np.full(4, 0.7), 0.5)["note"]
-    assert np.isnan(st.one_sample([1.0], 0.5)["p"])
-    rng = np.random.default_rng(2)
-    n, trials = 6, 6000
-    # one_sample's detectable shift of a one-sided test at alpha is the two-sided one at 2 alpha
-    shift = st.detectable_paired(n, 1.0, 0.1)
-    assert st.one_sample(np.array([0.1, -0.2, 0.3, 0.0, 0.4, -0.1]), 0.0, "greater", 0.05)[
-        "min_detectable"] == pytest.approx(shift * np.std([0.1, -0.2, 0.3, 0.0, 0.4, -0.1], ddof=1))
-    x = shift + rng.standard_normal((trials, n))
-    p = sps.ttest_1samp(x, 0.0, axis=1, alternative="greater").pvalue
-    assert (p < 0.05).mean() == pytest.approx(0.8, abs=0.02)
-
-
-def test_trend_slope_and_its_blocked_version():
-    x = np.repeat([1.0, 2.0, 3.0, 4.0], 5)
-    seed = np.tile(np.arange(5), 4)
-    rng = np.random.default_rng(0)
-    y = 2.0 * x + 10.0 * seed + 0.1 * rng.standard_normal(x.size)     # a large seed effect
-    df = pd.DataFrame({"x": x, "y": y, "seed": seed})
-    free = st.trend(df, "x", "y")
-    blocked = st.trend(df, "x", "y", block="seed")
-    import statsmodels.api as sm
-    fit = sm.OLS(y, sm.add_constant(x)).fit()
-    assert free["slope"] == pytest.approx(fit.params[1]) and free["p"] == pytest.approx(fit.pvalues[1])
-    assert blocked["slope"] == pytest.approx(2.0, abs=0.02) and blocked["p"] < 1e-10 < free["p"]
-    assert st.trend(df.assign(y=1.0), "x", "y")["slope"] == 0.0
-    assert np.isnan(st.trend(df.iloc[:2], "x", "y")["p"])
-
-
-def test_the_bootstrap_has_its_own_stream_per_label():
-    a = st.bootstrap_rng(0, "9.4kPa").integers(0, 2**32, 3)
-    assert (a == st.bootstrap_rng(0, "9.4kPa").integers(0, 2**32, 3)).all()
-    assert not (a == st.bootstrap_rng(0, "21kPa").integers(0, 2**32, 3)).all()
-    assert not (a == st.bootstrap_rng(1, "9.4kPa").integers(0, 2**32, 3)).all()
-    assert not (a == np.random.default_rng([0, 1]).integers(0, 2**32, 3)).all()   # the old stream
