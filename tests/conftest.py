@@ -37,6 +37,14 @@ def _heldout_ledger(tmp_path_factory):
         os.environ[ENV] = old
 
 
+@pytest.fixture(scope="module")
+def loaded_config():
+    """The shipped config as leadercells.load_config reads it (defaults merged), once per module."""
+    import leadercells as lc
+
+    return lc.load_config(CONFIG)
+
+
 @pytest.fixture
 def config_path():
     return CONFIG

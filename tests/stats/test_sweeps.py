@@ -10,7 +10,7 @@ import pytest
 from scipy import stats as sps
 
 from leadercells import stats as st
-from leadercells.stats import COLUMNS, anova_bonferroni, stats_table
+from leadercells.stats import COLUMNS, anova_bonferroni, pooled_sd, stats_table
 
 GROUPS = {"9.4kPa": [3.0, 4.5, 5.0, 4.0, 3.5, 4.2],
           "21kPa": [6.0, 7.5, 6.8, 7.1, 5.9, 6.6],
@@ -254,3 +254,12 @@ def test_detectable_t_test_difference_has_80_percent_power_at_the_corrected_alph
     b = delta + rng.standard_normal((trials, n))
     p = sps.ttest_ind(a, b, axis=1).pvalue
     assert (p < alpha).mean() == pytest.approx(0.8, abs=0.02)
+
+
+def test_the_pooled_sd_is_the_t_tests():
+    a, b = np.array([1.0, 2.0, 3.0]), np.array([2.0, 4.0])       # s^2 = 1 and 2
+    assert pooled_sd(a, b) == pytest.approx(math.sqrt((2 * 1 + 1 * 2) / 3))
+    rng = np.random.default_rng(5)
+    a, b = rng.normal(size=7), rng.normal(size=9)
+    assert pooled_sd(a, b) == 1.068167191506004                 # the time-step check's, before
+    assert math.isnan(pooled_sd(np.array([1.0]), b))

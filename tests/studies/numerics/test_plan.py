@@ -7,6 +7,7 @@ import pytest
 
 import leadercells as lc
 from leadercells.studies import numerics as nm
+from leadercells.studies.numerics.plan import dt_label
 
 
 def test_parse_dt_numbers_and_fractions():
@@ -26,3 +27,9 @@ def test_refresh_steps_hold_the_physical_interval():
     assert nm.refresh_steps(five_min, 1 / 24) == 2
     assert nm.refresh_steps(five_min, 1 / 6) == 1        # at least one step
     assert nm.refresh_steps(five_min, 1 / 40) == 3       # nearest whole number of steps
+
+
+def test_the_dt_label_is_todays():
+    assert [dt_label(d) for d in (1 / 60, 1 / 24, 0.002, 1 / 7.5, 0.05)] == \
+        ["1/60", "1/24", "1/500", "0.133333", "1/20"]
+    assert dt_label(1 / 60, "-") == "1-60"
