@@ -1,11 +1,11 @@
-# A tiny version of config/config.yaml for the end-to-end workflow test (tests/test_workflow.py):
+# A tiny version of config/config.yaml for the end-to-end workflow test (tests/workflow/test_workflow.py):
 # every experiment of the default config with 2 seeds, 2 levels per sweep, 2-2.5 simulated hours
 # and about 120 cells per monolayer (discs shrunk to keep the Table 1 seeding density).
 #
 # It is an overlay: `substrates:` and `analysis:` are merged key by key into config/config.yaml
 # (so the model and Table 2 values stay the default ones), `experiments:` replaces the default
 # block whole. The test writes the merged file; by hand:
-#   python -c "from tests.test_workflow import tiny_config; import yaml; print(yaml.safe_dump(tiny_config()))"
+#   PYTHONPATH=tests python -c "from testkit.workflow import tiny_config; import yaml; print(yaml.safe_dump(tiny_config()))"
 substrates:
   9.4kPa: {n_cells: 120, diameter: 201.0}
   21kPa:  {n_cells: 120, diameter: 185.0}

@@ -1,4 +1,4 @@
-# The searches in miniature, for tests/test_search_workflow.py and by hand: merged key by key into
+# The searches in miniature, for tests/workflow/test_search_workflow.py and by hand: merged key by key into
 # config/config.yaml together with tests/data/tiny_config.yaml (120-cell discs, measure_time 2 h).
 # The sensitivity screen: 3 parameters, 2 trajectories, 2 substrates, 1 seed: 2 x 4 x 2 = 16 runs
 # of 2 h in 2 chunks. The calibration: 4 dimensions, 3 trials in two stages (Fmax, then all), 2

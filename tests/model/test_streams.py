@@ -7,6 +7,7 @@ list of observables. The other homes of issue 23 are tested with their modules: 
 fingerprint (tests/planning/test_fingerprint.py)."""
 
 
+import numpy as np
 
 from leadercells.measure import columns
 from leadercells.measure.events.controls import control_rng
@@ -95,3 +96,15 @@ def test_one_list_of_observables():
     assert set(columns.IN_EVERY_RUN + columns.TESTED) <= set(columns.OBSERVABLES)
     # the schema's list of what a search may read is the same list
     assert tuple(load_schema()["$defs"]["observable"]["enum"]) == columns.OBSERVABLES
+
+
+def test_generator_words_continue_the_draws():
+    from leadercells.model import streams
+
+    g = np.random.default_rng(11)
+    g.random(5)
+    g.integers(0, 7, size=3, dtype=np.uint32)           # leaves a cached 32-bit half
+    h = streams.generator_from_words(streams.generator_words(g))
+    assert np.array_equal(g.integers(0, 2 ** 31, 9, dtype=np.uint32),
+                          h.integers(0, 2 ** 31, 9, dtype=np.uint32))
+    assert np.array_equal(g.standard_normal(7), h.standard_normal(7))

@@ -38,7 +38,6 @@ NOT_YET = {
     # claims-as-data branch is merged)
     "claims/at_16h.py", "claims/events.py", "claims/evidence.py", "claims/inputs.py",
     "claims/variant_scores.py",
-    "core/checkpoint.py",      # tests/core/test_restart.py (the checkpoints a restart reads)
     # tested in tests/figures/test_boxplot.py, test_eventmaps.py, test_videos.py (was
     # tests/test_figures.py, test_figures_events.py; split when the observables branch is merged),
     # the leaders figure in tests/studies/leaders/test_prediction.py

@@ -137,7 +137,7 @@ def no_temporaries(work: Path) -> list[Path]:
 
 
 def workflow_config() -> dict:
-    """The tiny workflow of tests/test_workflow.py::test_tiny_workflow_end_to_end."""
+    """The tiny workflow of tests/workflow/test_workflow.py::test_tiny_workflow_end_to_end."""
     cfg = tiny_config()
     del cfg["numerics"]
     cfg["videos"] = {"video1": cfg["videos"]["video1"]}

@@ -1,7 +1,8 @@
 """The search targets of the workflow end to end on a tiny config (tests/data/tiny_search.yaml):
 `snakemake --cores 2 sensitivity calibrate`, the best trial's overlay planned by the default
 pipeline, and bad blocks stopped before any job with the key named. (Resume is tested in process,
-tests/test_calibration.py; the pool of a trial's runs in tests/test_search_evaluate.py.)"""
+tests/studies/calibration/test_study.py; the pool of a trial's runs in
+tests/studies/search/test_evaluate.py.)"""
 
 from __future__ import annotations
 

@@ -111,7 +111,7 @@ def test_bad_grid_level_stops_with_the_key_named(tmp_path):
 def test_tiny_workflow_end_to_end(tmp_path):
     """The real workflow (simulator, measurements, statistics, figures) on a tiny config.
 
-    Without the numerics study (tests/test_numerics.py runs it end to end on the same tiny
+    Without the numerics study (tests/studies/numerics/test_numerics.py runs it end to end on the same tiny
     config) and with one of the three videos (the same rule): each job costs seconds."""
     cfg = tiny_config()
     del cfg["numerics"]
