@@ -34,9 +34,13 @@ WITHOUT_BEHAVIOUR = {
 #: Modules with behaviour that have no tests/<layer>/test_<module>.py yet; where their tests are
 #: today. This list must shrink: move or write the tests, then delete the line.
 NOT_YET = {
+    # new homes of issue 33, tested through the modules they came from:
+    "claims/effects.py",              # the margins' arithmetic: tests/claims/test_margins.py
+    "reporting/formats.py",           # number formats: tests/reporting/test_reporting.py
+    "studies/calibration/block.py",   # the calibration block: tests/studies/calibration/test_racing.py
     # tested in tests/claims/test_verdicts.py (was tests/test_claims.py; split when issue 33's
     # claims-as-data branch is merged)
-    "claims/at_16h.py", "claims/events.py", "claims/evidence.py", "claims/inputs.py",
+    "claims/events.py", "claims/evidence.py", "claims/inputs.py",
     "claims/variant_scores.py",
     # tested in tests/figures/test_boxplot.py, test_eventmaps.py, test_videos.py (was
     # tests/test_figures.py, test_figures_events.py; split when the observables branch is merged),
@@ -65,6 +69,8 @@ NOT_A_MODULE = {
     "project/test_calibration_docs.py", "project/test_docs.py",   # the docs against the code
     "project/test_layers.py",     # the import-linter contract
     "project/test_layout.py",     # this file
+    "project/test_imports.py",    # no import circle, no private name across modules (ast)
+    "project/test_links.py",      # every link, anchor and docs reference resolves; page lengths
     "project/test_ruff.py",       # the lint
     "workflow/test_cluster.py", "workflow/test_search_workflow.py",
     "workflow/test_workflow.py",  # the Snakefile, run by Snakemake
