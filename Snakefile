@@ -6,11 +6,14 @@
 #   snakemake --cores 2                      # everything (or --profile workflow/profiles/default)
 #   snakemake -n --cores 2                   # plan only
 #   snakemake --cores 2 results/figures/fig2.png   # one target and what it needs
+from pathlib import Path
+
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 import leadercells
 from leadercells.planning.experiments import expand_experiments
+from leadercells.planning.schema import PACKAGE_SCHEMA
 from leadercells.studies.numerics import validate_numerics
 from leadercells.config.parameter_sets import validate_parameter_sets
 from leadercells.studies.robustness.study import validate_robustness
@@ -29,7 +32,9 @@ configfile: "config/config.yaml"
 # Structure and types first, by the schema alone (stops on an unknown experiment key before any
 # job), then what only the package knows (leadercells.planning.validation): parameter names
 # (leadercells.config.params.MODEL_KEYS), per-substrate types, substrates, hours, file-name levels.
-validate(config, "workflow/schemas/config.schema.yaml")
+# The packaged schema (the file the package reads; workflow/schemas/ links to it); set_default=False:
+# its `default:` values stay out of the config and so out of every job's fingerprint.
+validate(config, str(PACKAGE_SCHEMA), set_default=False)
 try:
     validate_seed_ranges(config)  # verdict seeds held out from every search (leadercells.planning.seeds)
     validate_parameter_sets(config)
@@ -47,20 +52,13 @@ except leadercells.ConfigError as err:
 report: "workflow/report/workflow.rst"
 
 
+# common.smk first (the names every rule file reads), then every rule file in name order: a new
+# study's rule file is included (and runs its own validation) without an edit here.
 include: "workflow/rules/common.smk"
-include: "workflow/rules/simulate.smk"
-include: "workflow/rules/analysis.smk"
-include: "workflow/rules/figures.smk"
-include: "workflow/rules/events.smk"
-include: "workflow/rules/figures_events.smk"
-include: "workflow/rules/numerics.smk"
-include: "workflow/rules/variants.smk"
-include: "workflow/rules/reproduction.smk"
-include: "workflow/rules/robustness.smk"
-include: "workflow/rules/sensitivity.smk"
-include: "workflow/rules/calibration.smk"
-include: "workflow/rules/leaders.smk"
-include: "workflow/rules/fingers.smk"
+for _rules in sorted(Path(workflow.basedir, "workflow", "rules").glob("*.smk")):
+    if _rules.name != "common.smk":
+
+        include: str(_rules)
 
 
 rule all:

@@ -360,6 +360,6 @@ def test_scheme_names_are_written_once():
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     names = list(integrators.SCHEMES)
     assert schema["$defs"]["scheme"]["enum"] == names
-    assert schema["$defs"]["model_keys"]["properties"]["integrator"] == {"$ref": "#/$defs/scheme"}
+    assert schema["$defs"]["model_keys"]["properties"]["integrator"]["$ref"] == "#/$defs/scheme"
     assert list(params._CHOICES["integrator"]) == names == list(numerics.SCHEMES)
     assert list(fig.SCHEME_COLORS) == names and list(fig.SCHEME_LABELS) == names

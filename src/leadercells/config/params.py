@@ -14,7 +14,7 @@ import json
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import field, fields
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -58,110 +58,144 @@ def parse_number(value: Any, where: str) -> float:
     return out
 
 
-# --- the parameter set -------------------------------------------------------------------------
+# --- the parameter set, from the packaged schema -----------------------------------------------
+
+#: The config's JSON schema, shipped in the package (read through importlib.resources, so that an
+#: installed package validates a config from any directory). The Snakefile validates against this
+#: same file (leadercells.planning.schema.PACKAGE_SCHEMA; workflow/schemas/config.schema.yaml is a
+#: symlink to it for readers).
+SCHEMA_RESOURCE = "leadercells/data/config.schema.yaml"
+
+
+@functools.lru_cache(maxsize=1)
+def packaged_schema() -> dict:
+    """The packaged JSON schema, parsed once (shared: do not modify it)."""
+    text = resources.files("leadercells").joinpath("data", "config.schema.yaml").read_text()
+    return _yaml_mapping(text, SCHEMA_RESOURCE)
+
+
+def _yaml_mapping(text: str, name: str) -> Any:
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"config: expected valid YAML in {name!r}, got a parse error: "
+                          f"{str(exc).splitlines()[0]}") from None
+
+
+_KINDS = {"number": float, "integer": int, "boolean": bool, "string": str}
+
+
+def _resolved(entry: Mapping, defs: Mapping) -> dict:
+    """``entry`` with its $ref followed (the entry's own keys win) and a oneOf of a number and a
+    fraction string reduced to the number's branch (fractions go through `parse_number`)."""
+    out = dict(entry)
+    while "$ref" in out:
+        target = defs[out.pop("$ref").rsplit("/", 1)[-1]]
+        out = {**target, **out}
+    if "oneOf" in out:
+        numbers = [b for b in out.pop("oneOf") if b.get("type") in ("number", "integer")]
+        out = {**numbers[0], **out}
+    return out
+
+
+def _spec(name: str, entry: Mapping, defs: Mapping):
+    """The dataclass field of one parameter's schema entry: its type, default and metadata (doc,
+    group, bounds, choices)."""
+    e = _resolved(entry, defs)
+    where = f"{SCHEMA_RESOURCE}: parameter {name}"
+    choices = tuple(e["enum"]) if "enum" in e else None
+    if choices:
+        kinds = {type(c) for c in choices}
+        if len(kinds) != 1 or kinds - {str, int}:
+            raise ConfigError(f"{where}: expected an enum of strings or of integers, got {choices}")
+        kind = kinds.pop()
+    elif e.get("type") in _KINDS:
+        kind = _KINDS[e["type"]]
+    else:
+        raise ConfigError(f"{where}: expected a type (number, integer, boolean) or an enum")
+    if "default" not in e or "x-group" not in e:
+        raise ConfigError(f"{where}: expected a default: and an x-group:")
+    lo, strict = ((e["minimum"], False) if "minimum" in e else
+                  (e["exclusiveMinimum"], True) if "exclusiveMinimum" in e else (None, False))
+    hi = e.get("maximum")
+    if kind is float:
+        lo, hi = (None if b is None else float(b) for b in (lo, hi))
+    meta = {"doc": e.get("description", ""), "group": e["x-group"], "min": lo, "strict": strict,
+            "max": hi, "choices": choices}
+    return name, kind, meta, e["default"]
+
+
+def _parameter_entries() -> dict:
+    """name -> schema entry of every model parameter: the substrate keys, then the model knobs."""
+    defs = packaged_schema()["$defs"]
+    return {**defs["substrate_keys"]["properties"], **defs["model_keys"]["properties"]}
+
+
+_DEFS = packaged_schema()["$defs"]
+_SPECS = [_spec(name, entry, _DEFS) for name, entry in _parameter_entries().items()]
 
 #: The integrators' config names (leadercells.core.integrators.SCHEMES, in this order, as the docs
-#: and figures list them).
-SCHEME_NAMES = ("exponential", "euler_maruyama", "heun")
-
-_CHOICES = {
-    "neighbours": ("sectors", "delaunay"),
-    "sector_frame": ("lab", "velocity", "random"),
-    "cable_direction": ("outward", "inward"),
-    "curvature_method": ("circle", "tangent"),
-    "integrator": SCHEME_NAMES,
-    "density_method": ("grid", "pairs"),
-    "border_method": ("band", "full"),
-}
-
-
-def _f(default, doc, minimum=None, strict_min=False, maximum=None):
-    return field(default=default, metadata={"doc": doc, "min": minimum, "strict": strict_min,
-                                            "max": maximum})
+#: and figures list them): the schema's `scheme` enum.
+SCHEME_NAMES = tuple(_DEFS["scheme"]["enum"])
+#: parameter -> its allowed values, for the parameters the schema gives an enum
+_CHOICES = {name: meta["choices"] for name, kind, meta, _ in _SPECS if kind is str}
+#: The parameters a substrate block must set (Table 1 seeding, Table 2): the schema's substrate_keys.
+SUBSTRATE_KEYS = tuple(_DEFS["substrate_keys"]["properties"])
+#: group -> its parameters, as the schema's `x-group:` sorts them (seeding: the t = 0 sheet;
+#: model: the physics; numerics: how a run is integrated and recorded), in the schema's order.
+GROUPS: dict[str, tuple[str, ...]] = {}
+for _name, _kind, _meta, _ in _SPECS:
+    GROUPS[_meta["group"]] = (*GROUPS.get(_meta["group"], ()), _name)
 
 
-@dataclass(frozen=True)
-class Params:
-    """All model parameters of one run (Table 1, Table 2 and the knobs of docs/model.md).
-    Units: um, h."""
+def _default(name: str, kind: type, meta: Mapping, value: Any) -> Any:
+    # the schema's default, checked and converted as a config value would be (dt: '1/60')
+    if kind is float:
+        return parse_number(value, f"{SCHEMA_RESOURCE}: {name}.default")
+    return value
 
-    # Table 1: seeding
-    diameter: float = _f(354.0, "um, diameter of the seeded disc", 0.0, True)
-    n_cells: int = _f(406, "cells seeded at t = 0", 1)
-    # Table 2: pair force (Eq 2)
-    U0: float = _f(660.0, "1/h^2, short-range repulsion strength")
-    A0: float = _f(7.0, "um, short-range repulsion length", 0.0, True)
-    U1: float = _f(3.0, "1/h^2, linear attraction strength")
-    A1: float = _f(2.0, "um, linear attraction onset")
-    U2: float = _f(2.0, "um/h^2, exponential repulsion strength")
-    A2: float = _f(25.0, "um, exponential repulsion length", 0.0, True)
-    U3: float = _f(0.6, "1/(um h^2), quadratic attraction strength")
-    A3: float = _f(10.0, "um, quadratic attraction onset")
-    # Table 2: bulk dynamics
-    alpha: float = _f(21.3, "1/h, substrate friction", 0.0)
-    tau: float = _f(1.39, "h, noise correlation time (Eq 4)", 0.0, True)
-    beta: float = _f(50.0, "1/h, Vicsek alignment strength", 0.0)
-    T0: float = _f(28.0, "h, division time at zero density (Eq 7)", 0.0, True)
-    kappa: float = _f(2.5, "um^4/h^2, bending modulus (Eq 5)", 0.0)
-    Fcable: float = _f(800.0, "um/h^2, acto-myosin cable force on concave border", 0.0)
-    Fmax: float = _f(1900.0, "um/h^2, maximal motility force (Eq 6)", 0.0)
-    Hmax: float = _f(0.045, "1/um, curvature of full motility and of a leader", 0.0, True)
-    sigma0: float = _f(250.0, "um/h^(3/2), noise amplitude at rho = rho0 (Eq 3)", 0.0)
-    sigma1: float = _f(400.0, "um/h^(3/2), noise amplitude at rho = 0 (Eq 3)", 0.0)
-    rho0: float = _f(0.004, "1/um^2, reference (seeding) density", 0.0, True)
-    sigma_G: float = _f(35.0, "um, width of the Gaussian density kernel", 0.0, True)
-    # the choices the paper leaves open (docs/model.md section 11)
-    neighbours: str = _f("sectors", "sectors | delaunay")
-    sector_frame: str = _f("random", "lab | velocity | random: where each cell's sectors start (random: docs/reproduction.md)")
-    r_cut: float = _f(45.0, "um, neighbour cutoff", 0.0, True)
-    symmetric: bool = _f(True, "symmetrise the sector-neighbour relation (true: docs/reproduction.md)")
-    u1_sign: int = _f(-1, "-1 (U1 attractive, default) or +1 (Eq 2 as printed)")
-    F0: float = _f(0.0, "um/h^2, Eq 6 force where H > 0")
-    cable_direction: str = _f("outward", "outward | inward")
-    cable_flat_eps: float = _f(0.0, "1/um, cable also acts where |H| < eps", 0.0)
-    curvature_method: str = _f("circle", "circle | tangent")
-    curvature_stencil: int = _f(1, "loop cells each side in the curvature stencil", 1)
-    curvature_smoothing: int = _f(0, "moving-average width over loop cells (0 = none)", 0)
-    bending: bool = _f(True, "include the Eq 5 bending force")
-    border_edge_max: float = _f(45.0, "um, alpha-shape edge length for the border", 0.0, True)
-    division_distance: float = _f(5.0, "um, separation of two daughters", 0.0, True)
-    clip_density_ratio: bool = _f(False, "clip rho/rho0 to [0, 1] in sigma(rho)")
-    dt: float = _f(1.0 / 60.0, "h, time step", 0.0, True)
-    integrator: str = _f("exponential", "exponential | euler_maruyama | heun")
-    record_interval: float = _f(1.0 / 12.0, "h, interval of recorded frames and summaries", 0.0, True)
-    checkpoint_interval: float = _f(1.0, "h between the checkpoints a run file keeps (0 = none)", 0.0)
-    max_step_fraction: float = _f(0.5, "guard: max per-step displacement / spacing", 0.0, True)
-    density_method: str = _f("grid", "grid (CIC + Gaussian filter) | pairs (exact sum)")
-    density_grid: float = _f(8.0, "um, grid spacing of density_method grid", 0.0, True)
-    density_interval: int = _f(20, "steps between density refreshes", 1)
-    border_interval: int = _f(5, "steps between alpha-shape border refreshes", 1)
-    border_method: str = _f("band", "band (triangulate the cells near an edge) | full")
-    neighbour_skin: float = _f(5.0, "um, Verlet skin of the candidate pair list", 0.0)
-    seed_min_distance: float = _f(0.75, "RSA minimum distance / hexagonal spacing", 0.0, True, 0.9)
-    seed_relax_time: float = _f(0.0, "h, relaxation under F_int and friction after seeding", 0.0)
 
-    def to_json(self) -> str:
-        return json.dumps(dataclasses.asdict(self), sort_keys=True)
+def _to_json(self) -> str:
+    return json.dumps(dataclasses.asdict(self), sort_keys=True)
 
-    def replace(self, **changes) -> Params:
-        return resolve_overrides(self, changes)
 
+def _replace(self, **changes) -> Params:
+    """These parameters with ``changes`` applied after the type and bound checks (`coerce`)."""
+    return resolve_overrides(self, changes)
+
+
+def _group(self, name: str) -> dict:
+    """The values of one group (``GROUPS``: seeding, model, numerics), name -> value."""
+    if name not in GROUPS:
+        raise ConfigError(f"group: expected one of {', '.join(GROUPS)}, got {name!r}")
+    return {k: getattr(self, k) for k in GROUPS[name]}
+
+
+_DOC = ("All model parameters of one run (Table 1, Table 2 and the knobs of docs/model.md), built "
+        "from the packaged schema's substrate_keys and model_keys: one frozen field per entry, "
+        "its type, default, bounds and choices the schema's. Units: um, h.\n\nGroups (the "
+        "schema's x-group; ``p.group(name)`` gives one as a dict, attribute access is flat, "
+        "``p.dt``):\n" + "\n".join(f"    {g}: {', '.join(keys)}" for g, keys in GROUPS.items()))
+
+Params = dataclasses.make_dataclass(
+    "Params",
+    [(name, kind, field(default=_default(name, kind, meta, value), metadata=meta))
+     for name, kind, meta, value in _SPECS],
+    frozen=True,
+    namespace={"__doc__": _DOC, "__module__": __name__, "to_json": _to_json, "replace": _replace,
+               "group": _group})
 
 FIELDS = {f.name: f for f in fields(Params)}
-SUBSTRATE_KEYS = ("diameter", "n_cells", "U0", "A0", "U1", "A1", "U2", "A2", "U3", "A3", "alpha",
-                  "tau", "beta", "T0", "kappa", "Fcable", "Fmax", "Hmax", "sigma0", "sigma1",
-                  "rho0", "sigma_G")
 MODEL_KEYS = tuple(FIELDS)
 #: Keys an older config may still set, with why they went: refused with that reason.
 REMOVED_KEYS = {
     "division_clock": "removed: nothing read it; division is always the Eq 7 clock (probability "
                       "dt/T(rho) per step). Delete the key",
 }
-_TYPES = {"float": float, "int": int, "bool": bool, "str": str}
 
 
 def _type_of(name: str) -> type:
-    return _TYPES[FIELDS[name].type] if isinstance(FIELDS[name].type, str) else FIELDS[name].type
+    return FIELDS[name].type
 
 
 def coerce(name: str, value: Any, where: str = "") -> Any:
@@ -183,17 +217,17 @@ def coerce(name: str, value: Any, where: str = "") -> Any:
         value = int(value)
     elif kind is float:
         value = parse_number(value, key)
-    elif kind is str:
-        if not isinstance(value, str) or value not in _CHOICES[name]:
-            raise ConfigError(f"{key}: expected one of {', '.join(_CHOICES[name])}, got {value!r}")
+    elif kind is str and not isinstance(value, str):
+        raise ConfigError(f"{key}: expected one of {', '.join(meta['choices'])}, got {value!r}")
+    if meta.get("choices") is not None and value not in meta["choices"]:
+        raise ConfigError(f"{key}: expected one of {', '.join(map(str, meta['choices']))}, "
+                          f"got {value!r}")
     lo, hi = meta.get("min"), meta.get("max")
     if lo is not None and (value < lo or (meta.get("strict") and value <= lo)):
         rel = ">" if meta.get("strict") else ">="
         raise ConfigError(f"{key}: expected a value {rel} {lo}, got {value!r}")
     if hi is not None and value > hi:
         raise ConfigError(f"{key}: expected a value <= {hi}, got {value!r}")
-    if name == "u1_sign" and value not in (-1, 1):
-        raise ConfigError(f"{key}: expected -1 or +1, got {value!r}")
     return value
 
 
@@ -213,20 +247,13 @@ def resolve_overrides(base: Params, overrides: Mapping[str, Any], where: str = "
 
 # --- config files --------------------------------------------------------------------------------
 
-TOP_KEYS = ("model", "substrates", "analysis", "experiments", "numerics", "variants", "videos",
-            "seed_ranges", "parameter_sets", "sensitivity", "calibration", "robustness", "leaders")
+#: The config's top-level keys: the schema's properties (a new study's block is a new property
+#: there, and nothing here changes).
+TOP_KEYS = tuple(packaged_schema()["properties"])
 #: The packaged defaults (model, substrates and analysis blocks), read through importlib.resources
 #: so that `leadercells simulate` works from any directory. config/config.yaml repeats these blocks
 #: for the workflow; tests/test_params.py asserts that they are equal.
 DEFAULT_CONFIG = "leadercells/data/config.yaml"
-
-
-def _yaml_mapping(text: str, name: str) -> Any:
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"config: expected valid YAML in {name!r}, got a parse error: "
-                          f"{str(exc).splitlines()[0]}") from None
 
 
 def default_config() -> dict:

@@ -14,6 +14,7 @@ to enumerate runs and to label them in tables; it needs only the config. Checkin
 
 from __future__ import annotations
 
+import fnmatch
 import itertools
 import re
 from collections.abc import Callable, Mapping
@@ -21,14 +22,18 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..config.levels import format_level
-from ..config.params import ConfigError
+from ..config.params import ConfigError, packaged_schema
 from ..core.frames import record_frames as _frames
 from ..model.streams import point_stream
 from .fingerprint import fingerprint, section
+from .schema import result_folders
 from .seeds import block_seeds
 
 __all__ = [
     "EXPERIMENT_KEYS",
+    "RESERVED_NAMES",
+    "WORKFLOW_FOLDERS",
+    "reserved_name",
     "RECORD_MODES",
     "Run",
     "expand_experiments",
@@ -54,17 +59,28 @@ __all__ = [
     "substrates_of",
 ]
 
-#: Keys an experiment block may have (`set` and `grid` are optional).
-EXPERIMENT_KEYS = ("substrate", "seeds", "hours", "record", "set", "grid", "common_random_numbers")
-REQUIRED_KEYS = ("substrate", "seeds", "hours", "record")
+_EXPERIMENT = packaged_schema()["$defs"]["experiment"]
+#: Keys an experiment block may have, and those it must have: the schema's `experiment`.
+EXPERIMENT_KEYS = tuple(_EXPERIMENT["properties"])
+REQUIRED_KEYS = tuple(_EXPERIMENT["required"])
 #: `record: full` keeps every `record_interval` frame; `snapshots` only the frames analysis reads.
-RECORD_MODES = ("full", "snapshots")
+RECORD_MODES = tuple(_EXPERIMENT["properties"]["record"]["enum"])
 
 # Experiment names and string levels become path components: keep them portable.
 SAFE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 SAFE_LEVEL = re.compile(r"^[A-Za-z0-9.+_-]+$")
-#: results/<name>/ folders the workflow uses for other stages.
-RESERVED_NAMES = ("figures", "logs", "benchmarks", "numerics", "robustness")
+#: results/<name>/ folders the default workflow writes whatever the config says (the events,
+#: figures, morphology, reproduction stages, and the logs and benchmarks of every rule).
+WORKFLOW_FOLDERS = ("benchmarks", "events", "figures", "logs", "morphology", "reproduction")
+#: results/<name>/ folders an experiment may not be named after: the workflow's own, then those
+#: each study's schema block declares (`x-results:`; names or patterns such as `robustness_*`),
+#: so that a new study reserves its folder with its schema block alone.
+RESERVED_NAMES = WORKFLOW_FOLDERS + result_folders()
+
+
+def reserved_name(name: str) -> str | None:
+    """The entry of ``RESERVED_NAMES`` that ``name`` matches (a name or a shell pattern), or None."""
+    return next((r for r in RESERVED_NAMES if fnmatch.fnmatchcase(name, r)), None)
 
 
 @dataclass(frozen=True)

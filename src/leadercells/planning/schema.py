@@ -1,35 +1,54 @@
-"""The config's JSON Schema (workflow/schemas/config.schema.yaml, the one statement of every type,
-bound, enum and required key) as the package checks it: the whole config (``check_schema``) or
-one block at a path (``check_block``, for a study that validates its block before any work),
-each error as a ConfigError that names the key, what was expected and what was given."""
+"""The config's JSON Schema (src/leadercells/data/config.schema.yaml, shipped in the package and
+read through importlib.resources: the one statement of every key, type, bound, enum and default;
+the Snakefile validates against the same file, ``PACKAGE_SCHEMA``) as the package checks it: the
+whole config (``check_schema``) or one block at a path (``check_block``, for a study that validates
+its block before any work), each error as a ConfigError that names the key, what was expected and
+what was given."""
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Mapping
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from ..config.checks import describe
+from ..config.params import packaged_schema
 from ..errors import ConfigError
 
-#: where the schema sits in a checkout, relative to its root
+#: where a checkout keeps a link to the schema for its readers (a symlink to the packaged file)
 SCHEMA_IN_CHECKOUT = Path("workflow") / "schemas" / "config.schema.yaml"
-#: the schema of the checkout this package runs from (src/leadercells/planning -> the checkout's root)
-PACKAGE_SCHEMA = Path(__file__).resolve().parents[3] / SCHEMA_IN_CHECKOUT
+#: the packaged schema's file, the one the package reads and the Snakefile validates with
+#: (``validate(config, str(PACKAGE_SCHEMA), set_default=False)``); a real file in an editable and
+#: in a regular (wheel) install alike
+PACKAGE_SCHEMA = Path(str(resources.files("leadercells").joinpath("data", "config.schema.yaml")))
+
+
+def load_schema(path: str | Path = PACKAGE_SCHEMA) -> dict:
+    """The schema at ``path`` (the packaged one by default, parsed once); ConfigError if there is
+    none."""
+    if Path(path) == PACKAGE_SCHEMA:
+        return packaged_schema()
+    return _load_file(str(path))
 
 
 @functools.lru_cache(maxsize=4)
-def load_schema(path: str | Path = PACKAGE_SCHEMA) -> dict:
-    """The schema at ``path`` (parsed once); ConfigError if there is none."""
+def _load_file(path: str) -> dict:
     p = Path(path)
     if not p.is_file():
-        raise ConfigError(f"config: the schema {SCHEMA_IN_CHECKOUT} is not at {p} (the package "
-                          "checks its config against the checkout's schema: install it from a "
-                          "checkout, pip install -e .)")
+        raise ConfigError(f"config: expected a JSON schema file, got {str(p)!r} (not found)")
     return yaml.safe_load(p.read_text())
+
+
+def result_folders(schema: Mapping | None = None) -> tuple[str, ...]:
+    """The results/ folders the config's studies write, as their schema blocks declare them
+    (``x-results:``, names or shell patterns such as ``robustness_*``), in the schema's order."""
+    root = packaged_schema() if schema is None else schema
+    return tuple(name for block in root["properties"].values()
+                 for name in block.get("x-results", ()))
 
 
 def _bound(schema: Mapping) -> str:

@@ -1,5 +1,5 @@
 """Checking a config before any work: its structure against the one JSON schema
-(workflow/schemas/config.schema.yaml, the file the Snakefile validates with), then what a schema
+(the packaged src/leadercells/data/config.schema.yaml, the file the Snakefile validates with), then what a schema
 cannot see: parameter names and types (``leadercells.config.params``), substrates that exist, hours that
 cover the measurements, levels that can go into file names, reserved experiment names.
 
@@ -15,19 +15,8 @@ from pathlib import Path
 
 from ..config.levels import format_level
 from ..config.params import MODEL_KEYS, ConfigError, resolve_params
-from .experiments import RESERVED_NAMES, SAFE_LEVEL, grid_points, substrates_of
-from .schema import SCHEMA_IN_CHECKOUT
+from .experiments import RESERVED_NAMES, SAFE_LEVEL, grid_points, reserved_name, substrates_of
 from .schema import check_schema as _check_schema
-
-
-def schema_for(config_path: str | Path) -> Path:
-    """The schema of the checkout that holds ``config_path`` (config/config.yaml ->
-    workflow/schemas/config.schema.yaml); ConfigError if there is none."""
-    path = Path(config_path).resolve().parent.parent / SCHEMA_IN_CHECKOUT
-    if not path.is_file():
-        raise ConfigError(f"--config: {config_path} is not in a checkout with {SCHEMA_IN_CHECKOUT} "
-                          f"(looked for {path})")
-    return path
 
 
 def check_schema(config: Mapping, schema: str | Path) -> None:
@@ -38,7 +27,7 @@ def check_schema(config: Mapping, schema: str | Path) -> None:
 
 def _check_names(exp: str, block: Mapping, substrates: Mapping, measure_time: float) -> None:
     where = f"experiments.{exp}"
-    if exp in RESERVED_NAMES:
+    if reserved_name(exp):
         raise ConfigError(f"{where}: the experiment name {exp!r} is taken by results/{exp}/ "
                           f"(reserved: {', '.join(RESERVED_NAMES)})")
     for s in substrates_of(block):
