@@ -1,0 +1,110 @@
+"""Moving the parameter contract into the packaged schema moved no fingerprint: the config blocks
+as the Snakefile leaves them after its `validate` line, every run's rerun trigger, the
+calibration study's fingerprint (the key of its stored journal) and the resolved Params of every
+substrate hash to the values main (ecdd260) gives. The digests were computed on main by this
+file's own script, outside pytest: `python tests/planning/test_fingerprints_unchanged.py ROOT`
+with ROOT a checkout of main (it runs ROOT's package and ROOT's Snakefile line)."""
+
+import copy
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+#: computed on main ecdd260 (python tests/planning/test_fingerprints_unchanged.py <main checkout>)
+MAIN = {
+    "block:analysis": "157cb563c01558e6",
+    "block:calibration": "52c8d5cf0545845a",
+    "block:experiments": "96bd4b08c305d4d8",
+    "block:leaders": "e323002d829c90f0",
+    "block:model": "8cb603d363b9a307",
+    "block:numerics": "2b0b735733245014",
+    "block:parameter_sets": "70b85a460f0059d5",
+    "block:robustness": "77a7db46f5ada0cd",
+    "block:seed_ranges": "0de644e409facd07",
+    "block:sensitivity": "38702a7d9a487fd6",
+    "block:substrates": "e784654c37949ec5",
+    "block:variants": "21fe7092f2a92eb9",
+    "block:videos": "5126dc36aca674f8",
+    "calibration": "589ee9e01077887a",
+    "params:21kPa": "3b39e34eb61400aa",
+    "params:33kPa": "789d688e15c7bebc",
+    "params:9.4kPa": "f95d989f2e3d61c9",
+    "params_default": "789d688e15c7bebc",
+    "runs": "18d012adfec61577",
+    "validate_added_nothing": True,
+}
+
+SCRIPT = r'''
+import copy, hashlib, json, re, sys
+from pathlib import Path
+import yaml
+from snakemake.utils import validate
+
+root = Path(sys.argv[1])
+config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+given = copy.deepcopy(config)
+line = re.search(r"^validate\(config, .*\)$", (root / "Snakefile").read_text(), re.M).group(0)
+names = {"validate": validate, "config": config}
+try:
+    from leadercells.planning.schema import PACKAGE_SCHEMA
+    names["PACKAGE_SCHEMA"] = PACKAGE_SCHEMA
+except ImportError:
+    pass
+eval(line, names)
+
+from leadercells.config.params import Params, resolve_params
+from leadercells.planning.experiments import expand_experiments, run_fingerprint
+from leadercells.studies.calibration.study import fingerprint as calibration_fingerprint
+
+def digest(value):
+    return hashlib.sha256(json.dumps(value, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+out = {f"block:{k}": digest(v) for k, v in config.items()}
+out["validate_added_nothing"] = config == given
+out["runs"] = digest([run_fingerprint(r, config) for r in expand_experiments(config)])
+out["calibration"] = digest(calibration_fingerprint(config))
+out["params_default"] = digest(Params().to_json())
+for s in config["substrates"]:
+    out[f"params:{s}"] = digest(resolve_params(config, s).to_json())
+print(json.dumps(out, sort_keys=True))
+'''
+
+
+def digests(root: Path) -> dict:
+    """The digests of the checkout at ``root``, with its own package (PYTHONPATH=root/src)."""
+    env = {**os.environ, "PYTHONPATH": str(root / "src")}
+    out = subprocess.run([sys.executable, "-c", SCRIPT, str(root)], cwd=root, env=env,
+                         capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
+
+
+def test_fingerprints_equal_mains():
+    now = digests(ROOT)
+    assert now["validate_added_nothing"] is True
+    assert now == MAIN
+
+
+
+if __name__ == "__main__":
+    print(json.dumps(digests(Path(sys.argv[1]).resolve()), indent=4, sort_keys=True))
+
+
+def test_the_schemas_defaults_would_enter_a_config_validated_with_set_default():
+    """Why the Snakefile passes set_default=False: Snakemake's validate otherwise writes every
+    parameter's `default:` into the model block and every substrate block (and so into every
+    run's fingerprint)."""
+    import yaml
+    from snakemake.utils import validate
+
+    from leadercells.planning.schema import PACKAGE_SCHEMA
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    filled = copy.deepcopy(config)
+    validate(filled, str(PACKAGE_SCHEMA))
+    assert all(set(filled["substrates"][s]) > set(block) for s, block in config["substrates"].items())
+    validate(config, str(PACKAGE_SCHEMA), set_default=False)
+    assert config == yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
