@@ -1,10 +1,17 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: leadercells workflow configuration
 description: >
-  config/config.yaml (documented key by key in config/README.md). Units: um, h. The Snakefile
-  checks the config against this schema before planning any job, then asks
-  leadercells.planning.validation.validate_experiments for what a schema cannot see (parameter names
-  against leadercells.config.params.MODEL_KEYS, parameter types per substrate x grid combination).
+  config/config.yaml (documented key by key in config/README.md). Units: um, h. This file ships in
+  the package (src/leadercells/data/config.schema.yaml, read through importlib.resources;
+  workflow/schemas/config.schema.yaml links to it) and is the one statement of every key, type,
+  bound, enum and default: leadercells.config.params builds Params from $defs.substrate_keys and
+  $defs.model_keys (each entry's `default:` is the Params default, `x-group:` its group: seeding,
+  model, numerics), TOP_KEYS from the properties below, and
+  leadercells.planning.experiments.RESERVED_NAMES from each study block's `x-results:` (the
+  results/ folders it writes). The Snakefile validates the config against it with
+  set_default=False (no default enters a config, so none enters a fingerprint), then asks
+  leadercells.planning.validation.validate_experiments for what a schema cannot see (parameter
+  types per substrate x grid combination, substrates that exist, reserved names).
 type: object
 additionalProperties: false
 required: [substrates, analysis, experiments]
