@@ -98,9 +98,10 @@ def _resolved(entry: Mapping, defs: Mapping) -> dict:
     return out
 
 
-def _spec(name: str, entry: Mapping, defs: Mapping):
-    """The dataclass field of one parameter's schema entry: its type, default and metadata (doc,
-    group, bounds, choices)."""
+def _spec(name: str, entry: Mapping, defs: Mapping) -> tuple[str, type, dict, Any]:
+    """One parameter's schema entry as (name, type, metadata, default): the metadata its doc,
+    group, bounds (min, strict, max) and choices, which `coerce` enforces; ConfigError for an
+    entry without a type, a default or a group."""
     e = _resolved(entry, defs)
     where = f"{SCHEMA_RESOURCE}: parameter {name}"
     choices = tuple(e["enum"]) if "enum" in e else None
@@ -125,14 +126,11 @@ def _spec(name: str, entry: Mapping, defs: Mapping):
     return name, kind, meta, e["default"]
 
 
-def _parameter_entries() -> dict:
-    """name -> schema entry of every model parameter: the substrate keys, then the model knobs."""
-    defs = packaged_schema()["$defs"]
-    return {**defs["substrate_keys"]["properties"], **defs["model_keys"]["properties"]}
-
-
 _DEFS = packaged_schema()["$defs"]
-_SPECS = [_spec(name, entry, _DEFS) for name, entry in _parameter_entries().items()]
+#: (name, type, metadata, schema default) of every model parameter: the substrate keys, then the
+#: model knobs, in the schema's order
+_SPECS = [_spec(name, entry, _DEFS) for name, entry in
+          {**_DEFS["substrate_keys"]["properties"], **_DEFS["model_keys"]["properties"]}.items()]
 
 #: The integrators' config names (leadercells.core.integrators.SCHEMES, in this order, as the docs
 #: and figures list them): the schema's `scheme` enum.
@@ -146,10 +144,11 @@ SUBSTRATE_KEYS = tuple(_DEFS["substrate_keys"]["properties"])
 GROUPS: dict[str, tuple[str, ...]] = {}
 for _name, _kind, _meta, _ in _SPECS:
     GROUPS[_meta["group"]] = (*GROUPS.get(_meta["group"], ()), _name)
+del _name, _kind, _meta
 
 
-def _default(name: str, kind: type, meta: Mapping, value: Any) -> Any:
-    # the schema's default, checked and converted as a config value would be (dt: '1/60')
+def _default(name: str, kind: type, value: Any) -> Any:
+    # the schema's default as a config value would be read (dt: '1/60' -> 1/60 h)
     if kind is float:
         return parse_number(value, f"{SCHEMA_RESOURCE}: {name}.default")
     return value
@@ -179,7 +178,7 @@ _DOC = ("All model parameters of one run (Table 1, Table 2 and the knobs of docs
 
 Params = dataclasses.make_dataclass(
     "Params",
-    [(name, kind, field(default=_default(name, kind, meta, value), metadata=meta))
+    [(name, kind, field(default=_default(name, kind, value), metadata=meta))
      for name, kind, meta, value in _SPECS],
     frozen=True,
     namespace={"__doc__": _DOC, "__module__": __name__, "to_json": _to_json, "replace": _replace,
