@@ -1,5 +1,5 @@
 """What SLURM adds to the workflow: submission overhead per job, and the tiny workflow's wall time
-through the SLURM executor against a local `--cores 2` run (docs/workflow.md, "Cluster").
+through the SLURM executor against a local `--cores 2` run (docs/cluster.md, "Cluster").
 
     tools/slurm-local.sh start
     python benchmarks/slurm_overhead.py [--empty 10] [--skip-workflow]
@@ -8,7 +8,7 @@ through the SLURM executor against a local `--cores 2` run (docs/workflow.md, "C
 Printed, all from one run:
 1. empty jobs (`sbatch --wrap true`, `--empty` of them, one after the other): the sbatch call's
    own time and the submission-to-end time SLURM records (1 s resolution), medians;
-2. the tiny workflow of tests/test_workflow.py (test_tiny_workflow_end_to_end's config), first
+2. the tiny workflow of tests/workflow/test_workflow.py (test_tiny_workflow_end_to_end's config), first
    locally (`--cores 2`), then through SLURM with workflow/profiles/slurm (and the site profile
    LEADERCELLS_SLURM_PROFILE, default workflow/profiles/slurm-local): both wall times and their
    ratio; per job, SLURM's elapsed time (start to end of the batch job), the job's own work

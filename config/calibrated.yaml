@@ -1,6 +1,6 @@
-# The calibrated parameter set (docs/reproduction.md, "The calibration"). Written by the
+# The calibrated parameter set (docs/calibration.md, "The calibration"). Written by the
 # workflow (rule calibration_tables: results/calibration/calibrated.yaml, from best.yaml);
-# shipped by copying it here. Do not edit: tests/test_calibration_shipped.py compares the two.
+# shipped by copying it here. Do not edit: tests/studies/calibration/test_shipped.py compares the two.
 # Study 'calibration': stages substrate33 64, substrate21 40 (104 trials) from config/calibration_start3.yaml, 8 seeds per condition (10028-10035, search range).
 # Trial 50: the best of the race's last level holding all 5 weighed parts by their bounds, feasible on the means (4 candidates on 24 new seeds 10004-10027, ranked by claims held, then summed margins).
 # At the race's last level (seeds 10004-10027): 5 of 5 weighed parts held by their one-sided 95% bounds, feasible on the means:

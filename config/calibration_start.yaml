@@ -2,7 +2,7 @@
 # trial 119 of a staged CMA-ES from Table 2 (counts T0 6, velocities beta/sigma0/sigma1 30,
 # border Fmax/Fcable 70, cohesion U1/U3/A3 24, joint 70 = 200 trials on seeds 10000-10003, the
 # orders of claims 1-4 weighed, sanity on the means), raced on 12 and 24 new seeds (10004-10027):
-# it holds 4 of the 5 orders there (claim 1 does not). docs/reproduction.md, "The calibration",
+# it holds 4 of the 5 orders there (claim 1 does not). docs/calibration.md, "The calibration",
 # gives that search's block; the shipped search goes on from here, one substrate at a time.
 substrates:
   9.4kPa:

@@ -1,7 +1,7 @@
 # leadercells default configuration. Every key is documented in config/README.md.
 # The model, substrates and analysis blocks are also shipped with the package
 # (src/leadercells/data/config.yaml, the defaults of `leadercells simulate` without --config);
-# keep the two equal (tests/test_params.py checks it).
+# keep the two equal (tests/config/test_params.py checks it).
 # Units: um, h. Values are parsed with yaml.safe_load and type-checked; never evaluated.
 
 # Model knobs shared by every substrate: the choices the paper leaves open (docs/model.md). A
@@ -9,9 +9,9 @@
 # written as fractions 'a/b' (e.g. dt: 1/60); they are parsed, never evaluated.
 model:
   neighbours: sectors          # sectors | delaunay
-  sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/reproduction.md)
+  sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/variants.md)
   r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
-  symmetric: true              # symmetrise the sector-neighbour relation (true: the variant study, docs/reproduction.md)
+  symmetric: true              # symmetrise the sector-neighbour relation (true: the variant study, docs/variants.md)
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells
   cable_direction: outward     # outward | inward
@@ -107,7 +107,7 @@ experiments:
     set: {Fmax: 1900.0, dt: 1/24, border_interval: 2, density_interval: 8}   # as fmax_sweep
     grid: {Fcable: [100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0, 900.0]}
 
-# The variant study (docs/reproduction.md): every open choice of the model run through the same
+# The variant study (docs/variants.md): every open choice of the model run through the same
 # scenes and scored on claims 1-6 and 11 and on the monolayer's look at 16 h. Not part of the
 # default run: `snakemake --cores 2 variants`. Each choice is a set of model overrides ({} = the
 # defaults above); each (choice, scene) pair is an experiment variants/<choice>/<scene>.
@@ -123,7 +123,7 @@ variants:
   choices:
     # Round 1 ran against sector_frame: lab, round 2 against sector_frame: random (directed); round 2's
     # best-scoring choice that passed every sanity check, symmetric: true, is the default now
-    # (docs/reproduction.md). Each choice below changes the current defaults.
+    # (docs/variants.md). Each choice below changes the current defaults.
     default: {}                                  # sector_frame: random, symmetric: true
     directed: {symmetric: false}                 # round 2's default
     lab_frame: {sector_frame: lab, symmetric: false}   # the original default
@@ -142,7 +142,7 @@ variants:
     F0_400: {F0: 400.0}
     flat_eps_0.01: {cable_flat_eps: 0.01}
     parent: {parameter_set: parent}              # Table 2's ref 12 column (parameter_sets: below)
-  score:                       # sanity limits (docs/reproduction.md gives their reasons)
+  score:                       # sanity limits (docs/variants.md gives their reasons)
     min_fingers: 1.0           # fingers per sheet, mean over seeds, on every substrate
     max_off_sheet_pct: 2.0     # % of cells off the main sheet at analysis.contact_distance
     max_psi6: 0.10             # global |<psi6>|: 600 random points 0.020, lab-frame sheets about 0.3
@@ -160,7 +160,7 @@ seed_ranges:
     robustness: {first: 1000, last: 9999}
   search: {first: 10000, last: 19999}
 
-# The robustness study (docs/reproduction.md; `snakemake --cores 2 robustness`, not part of the
+# The robustness study (docs/robustness.md; `snakemake --cores 2 robustness`, not part of the
 # default run): the experiments the claims read, copied from the experiments: blocks above (their
 # substrate, set: and record; of each sweep the ends and the middle), on `seeds` held-out seeds;
 # every claim judged on all of them, and how often a set of `set_size` seeds gives each verdict.
@@ -175,7 +175,7 @@ robustness:
   overlays:                    # config overlays judged on the same seeds, each its own study and target
     calibrated: config/calibrated.yaml   # snakemake --cores 2 robustness_calibrated -> results/robustness_calibrated/
 
-# The leader prediction study (docs/events.md, "What makes a leader"; `snakemake --cores 2 leaders`,
+# The leader prediction study (docs/leader_study.md, "What makes a leader"; `snakemake --cores 2 leaders`,
 # and `leaders_robustness` on the robustness study's substrate runs; not part of the default run):
 # every border cell at every frame a sample, its label whether it becomes a leader within each
 # horizon, models scored on held-out runs. The onset rule, the strip behind a cell and the map grid
@@ -191,10 +191,10 @@ leaders:
   processes: 2
   reliability_bins: 10
   boosting: {max_iter: 100, learning_rate: 0.1, max_leaf_nodes: 15, min_samples_leaf: 50}
-  # replay ensembles and the ceiling (docs/events.md, "Replays"): K replicas from every `every` h
+  # replay ensembles and the ceiling (docs/leader_study.md, "Replays"): K replicas from every `every` h
   # from `first` h (checkpoint frames), scored beside the study's models on the same rows
   replays: {replicas: 20, first: 1.0, every: 2.0, models: [single:H, logit:border, logit:all]}
-  # interventions (docs/events.md, "Interventions"): arm -> doses (push um, noise_out and
+  # interventions (docs/leader_study.md, "Interventions"): arm -> doses (push um, noise_out and
   # order_followers stationary sd, own_density the factor on rho/rho0, remove_behind / add_behind
   # cells), on `cells` cells per frame sampled across curvature
   interventions:
@@ -206,13 +206,13 @@ leaders:
 
 # Named parameter sets (leadercells.config.parameter_sets): alternative Table 2 columns, for every
 # substrate or per substrate, standing where the substrate block's values stand. parent: the ref
-# 12 column of Table 2, the model this paper's model extends (docs/reproduction.md).
+# 12 column of Table 2, the model this paper's model extends (docs/parent_model.md).
 parameter_sets:
   parent: {U0: 2650.0, A0: 8.0, U1: 30.0, A1: 2.0, U2: 2.0, A2: 25.0, U3: 1.0, A3: 26.0,
            alpha: 1.42, tau: 1.39, beta: 60.0, T0: 35.0, kappa: 2.5, Fcable: 350.0, Fmax: 1250.0,
            Hmax: 0.05, sigma0: 150.0, sigma1: 300.0, rho0: 0.0022, sigma_G: 35.0}
 
-# The sensitivity screen (docs/reproduction.md; `snakemake --cores 2 sensitivity`, not part of the
+# The sensitivity screen (docs/sensitivity.md; `snakemake --cores 2 sensitivity`, not part of the
 # default run): Morris elementary effects of every 16 h observable on each substrate. factor:
 # log-uniform between the two multiples of the substrate's Table 2 value; range: uniform between
 # two values. Runs: trajectories x (parameters + 1) x substrates x seeds = 16 x 15 x 3 x 1 = 720.
@@ -245,7 +245,7 @@ sensitivity:
     kappa: {factor: [0.5, 2.0]}
     Hmax: {factor: [0.5, 2.0]}
 
-# The calibration (docs/reproduction.md; `snakemake --cores 2 calibrate`, not part of the default
+# The calibration (docs/calibration.md; `snakemake --cores 2 calibrate`, not part of the default
 # run): an optuna study over the parameters the paper says it tuned. Each trial runs every scene
 # on the same seeds (common random numbers) and scores the claims margins (loss), the sanity
 # checks (constraints) and the log distance from Table 2. The shipped block (search 3) runs one

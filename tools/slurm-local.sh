@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A one-node SLURM cluster on this machine, to try the workflow's cluster path
-# (docs/workflow.md, "Cluster"): munge, slurmctld and slurmd as root, one node on localhost with
+# (docs/cluster.md, "Cluster"): munge, slurmctld and slurmd as root, one node on localhost with
 # this machine's cores and memory, no accounting database.
 #
 #   tools/slurm-local.sh start    install what is missing (Debian packages), write the config,

@@ -161,8 +161,6 @@ def test_the_map_names_every_page():
     assert not missing, missing
 
 
-@pytest.mark.xfail(strict=True, reason="the references in code move with tools/docs-moves.py "
-                   "after the issue-33 branches are merged; then remove this marker")
 def test_every_reference_in_code_resolves():
     """src/, tests/, workflow/, benchmarks/, tools/ and config/*.yaml: each docs/<page>.md
     reference resolves, and none points at docs/reproduction.md (the entry is for readers; code

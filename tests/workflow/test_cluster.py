@@ -1,4 +1,4 @@
-"""The workflow through a real SLURM cluster (docs/workflow.md, "Cluster"): every job submitted
+"""The workflow through a real SLURM cluster (docs/cluster.md, "Cluster"): every job submitted
 with sbatch by snakemake-executor-plugin-slurm with the shipped profile, the outputs identical to a
 local run; two calibration workers as two SLURM jobs sharing one journal; a job cancelled with
 scancel and a worker killed at its time limit rerun by Snakemake, nothing half-written left.

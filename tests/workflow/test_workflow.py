@@ -279,7 +279,7 @@ def _planned_resources(output: str) -> list[tuple[str, dict]]:
 
 
 def test_slurm_profile_plans_the_default_run_with_each_rules_resources(tmp_path):
-    """`snakemake -n --workflow-profile workflow/profiles/slurm` (docs/workflow.md, "Cluster")."""
+    """`snakemake -n --workflow-profile workflow/profiles/slurm` (docs/cluster.md, "Cluster")."""
     import importlib.util
     if importlib.util.find_spec("snakemake_executor_plugin_slurm") is None:
         pytest.skip("snakemake-executor-plugin-slurm is not installed (pip install -e '.[test]')")

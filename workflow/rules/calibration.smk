@@ -1,4 +1,4 @@
-# The calibration (docs/reproduction.md, "Calibration"): an optuna study over the parameters the
+# The calibration (docs/calibration.md, "The calibration"): an optuna study over the parameters the
 # paper says it tuned. Not part of the default run: `snakemake --cores 2 calibrate`. Each worker
 # job runs trials into the shared storage (calibration.storage, not a Snakemake output: it outlives
 # a killed job, and a rerun resumes it) until the study holds calibration.trials complete trials;

@@ -1,4 +1,4 @@
-# The leader prediction study (leadercells.studies.leaders.study; docs/events.md, "What makes a leader"): every
+# The leader prediction study (leadercells.studies.leaders.study; docs/leader_study.md, "What makes a leader"): every
 # border cell at every recorded frame of the substrates experiment's runs, its precursors and
 # whether it becomes a leader within each horizon; models scored on held-out runs. Not part of the
 # default run: `snakemake --cores 2 leaders` (default runs), `snakemake --cores 2

@@ -164,7 +164,7 @@ rule numerics_stability:
         "../scripts/numerics_figure.py"
 
 
-# The time-step check (leadercells.studies.numerics.timestep, docs/numerics.md "Time step per experiment"):
+# The time-step check (leadercells.studies.numerics.timestep, docs/numerics.md "Each scene run no finer than its statistics need: the time-step check"):
 # not part of the default run: snakemake --cores 2 timestep.
 TIMESTEP = timestep_plan(config) if NUMERICS else None
 TIMESTEP_JOBS = (

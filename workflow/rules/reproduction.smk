@@ -1,4 +1,4 @@
-# The claims table (docs/reproduction.md): the paper's claims 1-11, each read as worded and by the
+# The claims table (docs/claims.md): the paper's claims 1-11, each read as worded and by the
 # project's stricter tests on the default pipeline's tables. Generated, never typed. Always
 # planned: a claim whose experiment is not in the config is "not testable" and says why.
 from leadercells.claims.inputs import claims_alpha, claims_bootstrap
@@ -61,9 +61,9 @@ CLAIMS_TARGETS.append("results/reproduction/tables.md")
 
 
 rule docs_tables:
-    """The result tables of README.md and docs/reproduction.md, generated from this run
-    (leadercells.reporting; `python -m leadercells.reporting README.md docs/reproduction.md`
-    copies them into the documents, tests/test_reporting.py checks them)."""
+    """The result tables of README.md and docs/*.md, generated from this run
+    (leadercells.reporting; `python -m leadercells.reporting README.md docs/*.md`
+    copies them into the documents, tests/reporting/test_reporting.py checks them)."""
     input:
         **DOCS_TABLE_INPUTS,
     output:

@@ -1,4 +1,4 @@
-# The robustness study (docs/reproduction.md; leadercells.studies.robustness.study): the experiments the claims
+# The robustness study (docs/robustness.md; leadercells.studies.robustness.study): the experiments the claims
 # read, copied from the experiments: blocks as robustness/<experiment> (their simulate and summary
 # jobs are the experiments' own rules), on the held-out seeds of seed_ranges.verdict.robustness;
 # the events of its substrate runs by the events rule's own script; every claim on all its seeds

@@ -1,4 +1,4 @@
-# The sensitivity screen (docs/reproduction.md, "Sensitivity"): Morris elementary effects of every
+# The sensitivity screen (docs/sensitivity.md, "The sensitivity screen"): Morris elementary effects of every
 # 16 h observable on each substrate over the config's sensitivity.ranges. Not part of the default
 # run: `snakemake --cores 2 sensitivity`. The runs are evaluated in process, a chunk of them per
 # job (leadercells.studies.sensitivity.run_chunk), never written as run files.

@@ -1,4 +1,4 @@
-# The variant study (docs/reproduction.md): every choice of config `variants:` through every scene.
+# The variant study (docs/variants.md): every choice of config `variants:` through every scene.
 # Not part of the default run: `snakemake --cores 2 variants`. The (choice, scene) pairs are
 # ordinary experiments named variants/{choice}/{scene}: the simulate and summary rules of
 # simulate.smk and analysis.smk make their run files and summary.csv.

@@ -1,4 +1,4 @@
-"""The paper's claims, each defined once, as data (docs/reproduction.md).
+"""The paper's claims, each defined once, as data (docs/claims.md).
 
 ``definitions`` holds every claim (``CLAIMS``: its sentence, words and parts, each part's
 experiment, observable, kind and groups; claims 7-11 name their own evaluator) and the sanity

@@ -8,7 +8,7 @@ the name of an evaluator of its own (claims 7-11, on the event tables and Table 
 (``claims.kinds.margin``; config ``calibration.loss.claims`` names the parts of ``PARTS``), the
 variant study (``claims.variant_scores``) and the report's rows (``reporting``) read these
 definitions and nothing else. Each claim has its line in the claims' document, ``CLAIMS_DOC``
-(the table "claim | as worded | strict"; tests/test_docs.py checks both ways).
+(the table "claim | as worded | strict"; tests/project/test_docs.py checks both ways).
 
 A ``ClaimPart`` names the experiment whose summary.csv it reads (``substrates``: the three
 substrates; ``fmax``: the Fmax sweep; ``fcable``: the Fcable sweep; the roles of
@@ -49,7 +49,7 @@ VERDICT_KINDS = ("attached_slope", "detachment")
 EXPERIMENTS = {"substrates": "the substrates experiment", "fmax": "the Fmax sweep",
                "fcable": "the Fcable sweep"}
 #: the document with one line per claim (the table "claim | as worded | strict")
-CLAIMS_DOC = "docs/reproduction.md"
+CLAIMS_DOC = "docs/claims.md"
 _NEEDS = {"highest": "top", "similar": "pair", "order": "order", "flat": "x", "slope": "x",
           "attached_slope": "x", "detachment": "x"}
 

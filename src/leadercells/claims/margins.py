@@ -1,5 +1,5 @@
 """The claims' tests as continuous margins, the monolayer's sanity checks as constraints, and the
-distance from Table 2: what the calibration minimises (docs/reproduction.md, "Calibration").
+distance from Table 2: what the calibration minimises (docs/calibration.md, "The calibration").
 
 Plain functions on summary tables (pandas DataFrames with the columns of
 results/<experiment>/summary.csv: `substrate`, the grid keys, the measurements). A margin is

@@ -1,4 +1,4 @@
-"""The variant study's scores (docs/reproduction.md): each choice's claims 1-6 and 11 (as worded
+"""The variant study's scores (docs/variants.md): each choice's claims 1-6 and 11 (as worded
 and strict, ``claims.verdicts``) and the sanity of its monolayer's look.
 
 ``sanity(subs, limits)`` checks the morphology columns of a substrates summary.csv;

@@ -1,4 +1,4 @@
-"""The paper's claims 1-11, each read two ways on our tables (docs/reproduction.md).
+"""The paper's claims 1-11, each read two ways on our tables (docs/claims.md).
 
 * **as worded**: what the paper's sentence says, no more: "highest" is the order of the means,
   "not significantly different" a test at alpha, "rises" the sign of a change, "ordered" a

@@ -251,7 +251,7 @@ def resolve_overrides(base: Params, overrides: Mapping[str, Any], where: str = "
 TOP_KEYS = tuple(packaged_schema()["properties"])
 #: The packaged defaults (model, substrates and analysis blocks), read through importlib.resources
 #: so that `leadercells simulate` works from any directory. config/config.yaml repeats these blocks
-#: for the workflow; tests/test_params.py asserts that they are equal.
+#: for the workflow; tests/config/test_params.py asserts that they are equal.
 DEFAULT_CONFIG = "leadercells/data/config.yaml"
 
 

@@ -8,7 +8,7 @@ step does not recompute at its start (the step counter, the density between its 
 border loop with its pinch repeats and the detached mask) and the summary's values at that step
 (the largest displacement and the clipped count since the previous summary). The Verlet list is
 not in a run file's checkpoints: it only proposes candidate pairs, and the neighbour relation a
-step uses is the same from any valid list (tests/test_restart.py shows the continuation bit for
+step uses is the same from any valid list (tests/core/test_restart.py shows the continuation bit for
 bit without it); a restarted run rebuilds it at its first step. The side file of a running job
 (`write_side_file`) keeps it too, so that a killed run resumed from it counts the same rebuilds.
 

@@ -4,7 +4,7 @@ time, for `hours` more) and `continue_run`, the engine it shares with the replay
 re-seeding, no re-validation of the parameters (they are the parent run's) and no file read.
 
 A restart continues the straight run exactly: its frames, summaries and lineage equal the parent
-run's from the checkpoint on, bit for bit, divisions included (tests/test_restart.py). What it
+run's from the checkpoint on, bit for bit, divisions included (tests/core/test_restart.py). What it
 counts of its own: the attributes ``steps`` (its steps), ``neighbour_rebuilds`` (it rebuilds the
 Verlet list at its first step) and ``border_band_fallbacks``. Units: h.
 """

@@ -104,7 +104,7 @@ properties:
     additionalProperties: {$ref: "#/$defs/experiment"}
 
   variants:
-    description: "The variant study (docs/reproduction.md; leadercells.studies.variants): each choice through each scene. Not part of the default run: snakemake --cores 2 variants."
+    description: "The variant study (docs/variants.md; leadercells.studies.variants): each choice through each scene. Not part of the default run: snakemake --cores 2 variants."
     x-results: [variants]
     type: object
     additionalProperties: false
@@ -149,7 +149,7 @@ properties:
           alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
 
   robustness:
-    description: "The robustness study (docs/reproduction.md; leadercells.studies.robustness.study): the claims' experiments on many held-out seeds, and how often six of them give each verdict. Not part of the default run: snakemake --cores 2 robustness."
+    description: "The robustness study (docs/robustness.md; leadercells.studies.robustness.study): the claims' experiments on many held-out seeds, and how often six of them give each verdict. Not part of the default run: snakemake --cores 2 robustness."
     x-results: [robustness, "robustness_*"]
     type: object
     additionalProperties: false
@@ -616,9 +616,9 @@ $defs:
     description: Model knobs (docs/model.md sections 2-8); config/README.md gives defaults and units.
     properties:
       neighbours: {enum: [sectors, delaunay], default: sectors, x-group: model, description: "neighbour rule: sectors (nearest in each of six sectors) | delaunay"}
-      sector_frame: {enum: [lab, velocity, random], default: random, x-group: model, description: "where each cell's six sectors start (random: docs/reproduction.md)"}
+      sector_frame: {enum: [lab, velocity, random], default: random, x-group: model, description: "where each cell's six sectors start (random: docs/variants.md)"}
       r_cut: {type: number, exclusiveMinimum: 0.0, default: 45.0, x-group: model, description: "um, neighbour cutoff"}
-      symmetric: {type: boolean, default: true, x-group: model, description: "symmetrise the sector-neighbour relation (true: docs/reproduction.md)"}
+      symmetric: {type: boolean, default: true, x-group: model, description: "symmetrise the sector-neighbour relation (true: docs/variants.md)"}
       u1_sign: {enum: [-1, 1], default: -1, x-group: model, description: "-1 (U1 attractive, default) or +1 (Eq 2 as printed)"}
       F0: {type: number, default: 0.0, x-group: model, description: "um h^-2, Eq 6 force on concave border cells (H > 0)"}
       cable_direction: {enum: [outward, inward], default: outward, x-group: model, description: "direction of the cable force on concave border cells"}

@@ -1,7 +1,7 @@
 # leadercells packaged defaults: the model, substrates and analysis blocks that
 # `leadercells simulate` and `leadercells.simulate()` use when no --config / config is given.
 # config/config.yaml (the workflow's config) carries the same three blocks plus the experiments
-# and the numerics study; tests/test_params.py asserts that its blocks equal these.
+# and the numerics study; tests/config/test_params.py asserts that its blocks equal these.
 # Units: um, h. Every key is documented in config/README.md; docs/model.md explains the model.
 
 # Model knobs shared by every substrate: the choices the paper leaves open (docs/model.md). A
@@ -9,9 +9,9 @@
 # written as fractions 'a/b' (e.g. dt: 1/60); they are parsed, never evaluated.
 model:
   neighbours: sectors          # sectors | delaunay
-  sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/reproduction.md)
+  sector_frame: random         # lab | velocity | random: where each cell's six sectors start (random: the variant study, docs/variants.md)
   r_cut: 45.0                  # um, neighbour cutoff (35 um at first; why 45: docs/model.md)
-  symmetric: true              # symmetrise the sector-neighbour relation (true: the variant study, docs/reproduction.md)
+  symmetric: true              # symmetrise the sector-neighbour relation (true: the variant study, docs/variants.md)
   u1_sign: -1                  # -1: U1 term attractive (Table 2 label); +1: as printed
   F0: 0.0                      # um/h^2, Eq 6 force on concave border cells
   cable_direction: outward     # outward | inward

@@ -195,7 +195,7 @@ def held_figure(trials: pd.DataFrame, moves: pd.DataFrame, races: pd.DataFrame |
             ax.text(0.5, 0.5, "Claim 1 against claim 6: not drawn.\n"
                     f"This search weighs no part {' or '.join(missing)}\n"
                     "(calibration.loss.claims), so its trials carry no such estimate;\n"
-                    "docs/reproduction.md, \"Which claims conflict\", gives the plane\n"
+                    "docs/calibration.md, \"Which claims conflict\", gives the plane\n"
                     "of a search that weighed claims 1-6.",
                     ha="center", va="center", fontsize=8, transform=ax.transAxes)
 

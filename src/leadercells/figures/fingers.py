@@ -16,7 +16,7 @@ KIND_COLOR = {"finger": "#d62728", "spike": "#ff7f0e", "lobe": "#1f77b4"}
 SET_LABEL = {"table2": "Table 2", "calibrated": "calibrated", "parent": "parent"}
 #: MDCK's velocity correlation length (Petitjean et al. 2010, abstract: "approximately 200 um").
 MDCK_CORRELATION_UM = 200.0
-#: What a disc 400 um across can show of a planted 200 um length (tests/test_fingers.py).
+#: What a disc 400 um across can show of a planted 200 um length (tests/measure/test_finger_measure.py).
 DISC_400_BOUND_UM = 110.0
 
 

@@ -13,7 +13,7 @@ run Dataset (docs/netcdf.md) and returns the summary columns ``MORPHOLOGY``:
   piece by Delaunay edges shorter than ``contact_distance`` um; and the median distance between
   consecutive border cells (``border_spacing``).
 
-The known values on synthetic shapes are in docs/morphology.md (tests/test_morphology.py).
+The known values on synthetic shapes are in docs/morphology.md (tests/measure/test_morphology.py).
 """
 
 from __future__ import annotations

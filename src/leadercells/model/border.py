@@ -57,7 +57,7 @@ def detect_border(x: np.ndarray, p: Params, neighbours: np.ndarray | None = None
     band of cells near an edge (`border_band`) is triangulated and the pieces come from the
     sector graph (`geometry.neighbour_components`); a band whose outer loop reaches its frontier
     (too thin to hold the true border) falls back to the full triangulation, as does any setting
-    where the band does not apply (`band_applies`). Both give the same loop (tests/test_border.py).
+    where the band does not apply (`band_applies`). Both give the same loop (tests/model/test_border.py).
     """
     n = len(x)
     if n == 0:

@@ -3,7 +3,7 @@
 rho_i = sum_j exp(-r_ij^2 / (2 sigma_G^2)) / (2 pi sigma_G^2), over all cells, itself included; in a
 uniform sheet it returns the number density. Two evaluations: `pair_density` (the sum, truncated at
 5 sigma_G, relative error < 4e-6) and `grid_density` (cloud-in-cell deposit on a grid, a Gaussian
-filter, bilinear read-back; measured against the sum in tests/test_density.py).
+filter, bilinear read-back; measured against the sum in tests/model/test_density.py).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The result tables a reader sees in README.md, docs/reproduction.md and docs/events.md,
+"""The result tables a reader sees in README.md and docs/*.md,
 generated from a run's results, never typed.
 
 Each generated table sits in its document between two marker lines::
@@ -11,12 +11,12 @@ Each generated table sits in its document between two marker lines::
 ``update(text, tables)`` rewrites the marked blocks of a document; ``stale(text, tables)`` names
 the blocks that differ. From the shell::
 
-    python -m leadercells.reporting README.md docs/reproduction.md          # rewrite them
-    python -m leadercells.reporting --check README.md docs/reproduction.md  # exit 1 if stale
+    python -m leadercells.reporting README.md docs/*.md          # rewrite them
+    python -m leadercells.reporting --check README.md docs/*.md  # exit 1 if stale
 
 The tables themselves (markdown from result tables): ``tables``. The workflow's rule
 ``docs_tables`` writes the same tables to results/reproduction/tables.md, and
-tests/test_reporting.py checks the documents against the results of the checkout.
+tests/reporting/test_reporting.py checks the documents against the results of the checkout.
 """
 
 from __future__ import annotations

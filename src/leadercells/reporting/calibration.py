@@ -1,4 +1,4 @@
-"""The calibration's tables for docs/reproduction.md and the README, each from a result table of
+"""The calibration's tables for docs/calibration.md and the README, each from a result table of
 `snakemake --cores 2 calibrate` (results/calibration/: trials.csv, race.csv, race_means.csv,
 curse.csv), of the final held-out look (results/reproduction/robustness_calibrated.csv and that
 study's summaries) or of the held-out ledger (docs/heldout_ledger.csv)."""

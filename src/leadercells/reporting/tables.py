@@ -63,14 +63,14 @@ def claims_markdown(table: pd.DataFrame) -> str:
     if six:
         runs = sorted({str(v) for v in table["robustness_run"].dropna()})
         lines += ["", SIX_SEEDS_NOTE + " the share of the six-seed sets of the last robustness run "
-                  f"({'; '.join(runs)}) that give this table's verdict (docs/reproduction.md, "
+                  f"({'; '.join(runs)}) that give this table's verdict (docs/robustness.md, "
                   "\"Verdicts on many seeds\")."]
     return "\n".join(lines)
 
 
 def claims_short_markdown(table: pd.DataFrame) -> str:
     """The README's claims table (results/reproduction/claims.csv): one row per claim, its
-    verdict as worded and strict, nothing else (docs/reproduction.md has the long one)."""
+    verdict as worded and strict, nothing else (docs/claims.md has the long one)."""
     lines = ["| claim | as worded | strict |", "|---|---|---|"]
     lines += [f"| {r['claim']}. {r['paper']} | {r['verdict']} | {r['verdict_strict']} |"
               for _, r in table.iterrows()]
@@ -80,7 +80,7 @@ def claims_short_markdown(table: pd.DataFrame) -> str:
 def claims_heldout_short_markdown(rob: pd.DataFrame, rob_cal: pd.DataFrame) -> str:
     """The README's held-out claims table (results/reproduction/robustness.csv and
     robustness_calibrated.csv): per claim, Table 2's and the calibrated set's verdicts, as worded
-    and strict, on the robustness study's held-out seeds (docs/reproduction.md has the shares,
+    and strict, on the robustness study's held-out seeds (docs/calibration.md has the shares,
     the margins and the means)."""
     cal = rob_cal.set_index("claim")
     lines = ["| claim | Table 2: as worded | strict | calibrated: as worded | strict |",

@@ -1,5 +1,5 @@
 # The one-node cluster of tools/slurm-local.sh (no accounting database, no accounts), used
-# together with the workflow's SLURM profile (docs/workflow.md, "Cluster"):
+# together with the workflow's SLURM profile (docs/cluster.md, "Cluster"):
 #   tools/slurm-local.sh start
 #   snakemake --profile workflow/profiles/slurm-local --workflow-profile workflow/profiles/slurm
 # A real site sets its own: slurm_account / slurm_partition (default-resources), and the status

@@ -3,10 +3,10 @@
 #             --default-resources slurm_account=ACCOUNT slurm_partition=PARTITION
 # or uncomment slurm_account / slurm_partition below. Every job is one core (threads: 1);
 # runtime in minutes, memory in MB. The values come from the default pipeline's measured costs
-# (results/benchmarks/ and Snakemake's job records, 2 cores, docs/workflow.md "Cluster"): the
+# (results/benchmarks/ and Snakemake's job records, 2 cores, docs/cluster.md "Cluster"): the
 # longest job took 19 s and the largest used 172 MB, so 10 min and 1000 MB leave a wide margin
 # for slower nodes; scale them with hours x cells for bigger runs. Measured on a one-node cluster
-# (tools/slurm-local.sh, docs/workflow.md "Cluster"): the tiny workflow's jobs through sbatch.
+# (tools/slurm-local.sh, docs/cluster.md "Cluster"): the tiny workflow's jobs through sbatch.
 #
 # A job that fails, is cancelled (scancel) or hits its time limit is submitted once more
 # (retries: 1) with twice the runtime (`attempt` is 2 on the retry); an output left by a killed

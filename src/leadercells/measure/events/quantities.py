@@ -1,7 +1,7 @@
 """The numbers each sample gives (docs/events.md, "The event table"): means of its maps over parts
 of the map disc, and two that read the cells themselves: the followers' density directly behind
 the cell and the divergence of the cells' own displacements around it. Plain arrays in, plain
-numbers out; the known-answer tests are in tests/test_events.py."""
+numbers out; the known-answer tests are in tests/measure/events/."""
 
 from __future__ import annotations
 

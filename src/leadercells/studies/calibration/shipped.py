@@ -3,7 +3,7 @@ calibration_tables): best.yaml's overlay under a header generated from the study
 saying which set it is, how it was chosen, and, for each weighed claim part, its one-sided bound
 at the race's last level and whether it holds by that bound or only by its estimate. Shipping
 the set is a copy (`cp results/calibration/calibrated.yaml config/calibrated.yaml`);
-tests/test_calibration_shipped.py checks the shipped copy against the study's where results/
+tests/studies/calibration/test_shipped.py checks the shipped copy against the study's where results/
 holds one."""
 
 from __future__ import annotations
@@ -53,9 +53,9 @@ def shipped_text(config: Mapping, best: pd.Series, races: pd.DataFrame | None,
     plan = ", ".join(f"{st['name']} {st['trials']}" for st in stages)
     start = block.get("start")
     head = [
-        "# The calibrated parameter set (docs/reproduction.md, \"The calibration\"). Written by the",
+        "# The calibrated parameter set (docs/calibration.md, \"The calibration\"). Written by the",
         "# workflow (rule calibration_tables: results/calibration/calibrated.yaml, from best.yaml);",
-        "# shipped by copying it here. Do not edit: tests/test_calibration_shipped.py compares the two.",
+        "# shipped by copying it here. Do not edit: tests/studies/calibration/test_shipped.py compares the two.",
         f"# Study {block.get('study_name', 'calibration')!r}: stages {plan} "
         f"({sum(int(st['trials']) for st in stages)} trials) from "
         f"{start if start else 'Table 2'}, {block['seeds']} seeds per condition "

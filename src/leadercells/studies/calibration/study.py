@@ -2,7 +2,7 @@
 stage (`stages:`, the paper's order: counts, velocities, border forces, cohesion, then jointly;
 CMA-ES from Table 2 by default), ranking trials by the claim margins they hold (`objective:
 held`) with the sanity checks as constraints; the race (`leadercells.studies.calibration.racing`) then re-runs
-the best on new seeds before one is chosen (docs/reproduction.md, "The calibration"; the config's
+the best on new seeds before one is chosen (docs/calibration.md, "The calibration"; the config's
 `calibration:` block, config/README.md).
 
 One trial (its runs and its score): ``trial``; the block's checks: ``validation``; the trials

@@ -148,7 +148,7 @@ def overlay_text(config: Mapping, best: pd.Series, overlay: Mapping) -> str:
 
     seeds = study_seeds(config, "calibration")
     head = [
-        "# The calibrated parameter set (leadercells.studies.calibration.study; docs/reproduction.md).",
+        "# The calibrated parameter set (leadercells.studies.calibration.study; docs/calibration.md).",
         f"# Trial {int(best['trial'])} of study {calibration_block(config).get('study_name', 'calibration')!r}: "
         f"{best['best_reason']}.",
     ]

@@ -9,7 +9,7 @@ a dose and the parameters:
 
 * ``control``: the state as recorded;
 * ``sham``: ``push`` by 0 um, through the same code as a treatment: it must give exactly the
-  control's bytes (tests/test_interventions.py);
+  control's bytes (tests/studies/leaders/test_interventions.py);
 * ``push``: the positive control, the target moved outward along its normal by ``dose`` um;
 * ``remove_behind``: ``dose`` cells removed from the strip directly behind the target
   (`measure.events.quantities.in_strip_behind`: claim 10's strip, ``behind_width`` x

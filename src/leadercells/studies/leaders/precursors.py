@@ -1,5 +1,5 @@
 """What precedes a leader: the features of every border cell at every recorded frame, and whether
-it becomes a leader within a horizon (docs/events.md, "What makes a leader").
+it becomes a leader within a horizon (docs/leader_study.md, "What makes a leader").
 
 A *sample* is a border cell (on the loop, not detached) at a recorded frame k that is not a leader
 then (H >= -Hmax). Its label for a horizon h is whether it, or a daughter born since, starts a

@@ -8,7 +8,7 @@ no band, no cached frames). The forces, the noise, the integrator and the divisi
 simulator's own. It serves two purposes:
 
 * an exactness oracle: a run of `reference_step` equals a run of `step.step` byte for byte
-  (tests/test_reference.py), so every shortcut the fast search takes is proved to change no
+  (tests/studies/numerics/test_reference.py), so every shortcut the fast search takes is proved to change no
   number on the knobs tested;
 * the yardstick of benchmarks/step_cost.py, in two readings: with the shipped refresh
   intervals and density method (`plain_params(p)` returns p: the cost of the plain search
