@@ -71,6 +71,11 @@ NOT_A_MODULE = {
     "project/test_layout.py",     # this file
     "project/test_imports.py",    # no import circle, no private name across modules (ast)
     "project/test_links.py",      # every link, anchor and docs reference resolves; page lengths
+    "project/test_new_force_term_path.py",  # a new force term in a copy: 3 files, bit-identical at 0
+    "planning/test_new_study_path.py",      # a new study in a copy: module, rule file, schema (+ config)
+    "planning/test_fingerprints_unchanged.py",  # config fingerprints as on main after validate
+    "planning/test_reserved_folders.py",    # every results/ folder of the rules is reserved
+    "config/test_params_schema.py",         # Params are the schema's entries, bound by bound
     "project/test_ruff.py",       # the lint
     "workflow/test_cluster.py", "workflow/test_search_workflow.py",
     "workflow/test_workflow.py",  # the Snakefile, run by Snakemake

@@ -29,7 +29,7 @@ ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml"
 MAX_LINES = 400
 #: pages longer than MAX_LINES that issue 33's docs branch could not split (docs/model.md was
 #: being edited on another branch), each held at its length of then: it may shrink, never grow
-LONG_PAGES = {"model.md": 443}
+LONG_PAGES: dict[str, int] = {}
 
 LINK = re.compile(r"!?\[(?:[^\]\n]|\n(?!\n))*\]\((?P<target>[^)\s]+)\)")
 TEXT_REF = re.compile(r"(?<![\w/.])docs/(?P<page>[\w-]+\.md)(?:#(?P<anchor>[\w-]+)"

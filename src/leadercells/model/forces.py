@@ -256,7 +256,7 @@ def _noise(x, v, eta, inp: Inputs, p: Params) -> np.ndarray:
     return inp.sigma[:, None] * eta
 
 
-#: The terms of Eq 1 in the order the step sums them (docs/model.md section 1 lists them).
+#: The terms of Eq 1 in the order the step sums them (docs/force_terms.md lists them).
 TERMS: tuple[Term, ...] = (
     Term("friction", "rate", ("alpha",), _friction, "section 3"),
     Term("alignment_self", "rate", ("beta",), _alignment_self, "section 3"),
