@@ -64,8 +64,8 @@ def main(argv=None):
         }
         m1, m2 = args.steps
         for name, fn in ways.items():
-            t1 = _median_time(lambda: fn(m1 * p.dt), args.repeats)
-            t2 = _median_time(lambda: fn(m2 * p.dt), args.repeats)
+            t1 = _median_time(lambda fn=fn: fn(m1 * p.dt), args.repeats)
+            t2 = _median_time(lambda fn=fn: fn(m2 * p.dt), args.repeats)
             per_step = (t2 - t1) / (m2 - m1)
             over = t1 - m1 * per_step
             print(f"  {name:22s} {m1} steps {1e3 * t1:7.1f} ms, {m2} steps {1e3 * t2:7.1f} ms: "

@@ -122,7 +122,7 @@ def workflow() -> None:
 
         bench = benchmark_seconds(work)
         rows = []
-        for jid, j in jobs.items():
+        for j in jobs.values():
             m = re.match(r"rule_(\w+?)(?:_wildcards_(.*))?$", j["comment"])
             rule, wc = m.group(1), m.group(2) or ""
             elapsed = (j["end"] - j["start"]).total_seconds()

@@ -299,7 +299,9 @@ def test_sheet_states_its_run_and_the_seeding_beside_table1(tmp_path, monkeypatc
 
     titles = []
     for cls, name in ((matplotlib.figure.Figure, "suptitle"), (matplotlib.axes.Axes, "set_title")):
-        def spy(self, t, *a, _orig=getattr(cls, name), **kw):
+        orig = getattr(cls, name)
+
+        def spy(self, t, *a, _orig=orig, **kw):
             titles.append(t)
             return _orig(self, t, *a, **kw)
         monkeypatch.setattr(cls, name, spy)

@@ -129,14 +129,15 @@ def sanity_constraints(subs: pd.DataFrame, limits: Mapping | None = None,
     out = {}
     for s in SANITY_LIMITS:
         if s.bound == "min":
-            out[s.constraint] = worst(col(s.column, +1), lambda v: float(lim[s.key]) - v.min())
+            out[s.constraint] = worst(col(s.column, +1), lambda v, s=s: float(lim[s.key]) - v.min())
         elif s.bound == "max":
-            out[s.constraint] = worst(col(s.column, -1), lambda v: v.max() - float(lim[s.key]))
+            out[s.constraint] = worst(col(s.column, -1), lambda v, s=s: v.max() - float(lim[s.key]))
         else:
             lo, hi = (float(v) for v in lim[s.key])
             top = col(s.column, -1)
             out[s.constraint] = worst(col(s.column, +1),
-                                      lambda v: max(lo - v.min(), float(np.max(top)) - hi))
+                                      lambda v, lo=lo, hi=hi, top=top:
+                                      max(lo - v.min(), float(np.max(top)) - hi))
     return out
 
 

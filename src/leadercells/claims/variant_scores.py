@@ -53,7 +53,7 @@ def sanity(subs: pd.DataFrame, limits: Mapping | None = None) -> dict:
         return bool(col in means and all(fn(means[col].get(s, float("nan"))) for s in SUBSTRATES))
 
     for s in SANITY_LIMITS:             # a check of two limits passes where both do
-        ok = every(s.column, lambda v: s.passes(v, lim[s.key]))
+        ok = every(s.column, lambda v, s=s: s.passes(v, lim[s.key]))
         out[s.check] = out.get(s.check, True) and ok
     out["sane"] = all(out[k] for k in SANITY_CHECKS)
     return out

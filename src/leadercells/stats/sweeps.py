@@ -229,8 +229,7 @@ def _pairwise(groups: dict, levels: list, measurement: str) -> list[dict]:
         else:
             res = ttest_ind(va, vb, equal_var=True)
             row.update(statistic=float(res.statistic), df=float(len(va) + len(vb) - 2), p=float(res.pvalue))
-            row["_power"] = lambda alpha, na=len(va), nb=len(vb), sd=pooled_sd(va, vb): \
-                detectable_ttest(na, nb, sd, alpha)
+            row["_power"] = functools.partial(detectable_ttest, len(va), len(vb), pooled_sd(va, vb))
         rows.append(row)
     return rows
 
@@ -252,8 +251,7 @@ def _pairwise_paired(wide: pd.DataFrame, measurement: str) -> list[dict]:
         else:
             res = ttest_rel(va, vb)
             row.update(statistic=float(res.statistic), df=float(n - 1), p=float(res.pvalue))
-            row["_power"] = lambda alpha, sd=float(np.std(va - vb, ddof=1)): \
-                detectable_paired(n, sd, alpha)
+            row["_power"] = functools.partial(detectable_paired, n, float(np.std(va - vb, ddof=1)))
         rows.append(row)
     return rows
 

@@ -82,7 +82,7 @@ def test_the_table_and_the_claims_tables_columns():
     # the default table (its own verdicts) takes the share of ITS verdict
     assert 0 < r4["share_worded_reproduced"] < 1
     for verdict in (C.REPRODUCED, C.PARTLY):
-        default = out["claims"].assign(verdict=lambda t: np.where(t["claim"] == 4, verdict,
+        default = out["claims"].assign(verdict=lambda t, verdict=verdict: np.where(t["claim"] == 4, verdict,
                                                                     t["verdict"]))
         with_six = R.six_seed_columns(default, rob)
         assert list(with_six.columns) == C.CLAIM_COLUMNS + R.SIX_SEED_COLUMNS

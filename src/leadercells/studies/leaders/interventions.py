@@ -294,7 +294,7 @@ def effect_table(table: pd.DataFrame, horizons_min, n_boot: int, confidence: flo
             c = ctrl.loc[g.index]
             r = np.searchsorted(runs, g.index.get_level_values("run"))
 
-            def mean_ci(diff):       # pairs with a finite difference (H: the target on the loop)
+            def mean_ci(diff, r=r, runs=runs, w=w):  # pairs with a finite difference (H: target on loop)
                 diff = np.asarray(diff, float)
                 ok = np.isfinite(diff)
                 s = np.bincount(r[ok], weights=diff[ok], minlength=runs.size)

@@ -34,7 +34,7 @@ def with_statistical_errors(table: pd.DataFrame, plan: Plan) -> pd.DataFrame:
     st = table[table["part"] == "statistical"]
     ref = st[st["setting"] == plan.stat_reference.name]
     M = len(plan.measurements)
-    for name, g in st.groupby("setting", sort=False):
+    for _name, g in st.groupby("setting", sort=False):
         res, consistent = [], True
         for m in plan.measurements:
             r = statistical_error(g[m].to_numpy(float) if m in g else [],
@@ -62,7 +62,7 @@ def settings_table(table: pd.DataFrame, plan: Plan) -> pd.DataFrame:
     """
     keep = [c for c in SETTING_COLUMNS if c in table]
     rows = []
-    for name, g in table.groupby("setting", sort=False):
+    for _name, g in table.groupby("setting", sort=False):
         rec = {c: g[c].iloc[0] for c in keep
                if c not in ("bound_dt", "predicted_growth", "graph_bound_dt", "graph_growth")}
         pw, st = g[g["part"] == "pathwise"], g[g["part"] == "statistical"]

@@ -216,7 +216,7 @@ def robustness_table(all_seeds: Verdicts, set_table: pd.DataFrame, seeds: Sequen
                                   ("unmatched", "verdict_unmatched", "share_unmatched")):
             v = c[col] if isinstance(c[col], str) else ""
             row[out] = share_of(sh, claim, reading, v) if v else np.nan
-        for reading, col, out in (("worded", "verdict", "disjoint"), ("strict", "verdict_strict", "disjoint_strict")):
+        for _reading, col, out in (("worded", "verdict", "disjoint"), ("strict", "verdict_strict", "disjoint_strict")):
             d = set_table[(set_table["kind"] == DISJOINT) & (set_table["claim"] == claim)]
             row[out] = f"{int((d[col] == c[col]).sum())}/{len(d)}" if len(d) else ""
         row["shares_worded"] = _shares_text(sh, claim, "worded")
