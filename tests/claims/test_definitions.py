@@ -4,22 +4,16 @@ margins equal those of the former per-config specs; one ClaimInputs builder and 
 import dataclasses
 import math
 
-import jsonschema
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
-from conftest import CONFIG
+from testkit.claims import tables
 
 from leadercells.claims import definitions as D
 from leadercells.claims import margins as mg
 from leadercells.claims import verdicts as C
 from leadercells.claims.inputs import (
-    ALPHA,
     ClaimInputs,
-    claim_inputs,
-    claims_alpha,
-    claims_bootstrap,
 )
 from leadercells.claims.variant_scores import sanity
 from leadercells.studies.search.evaluate import OBSERVABLES
@@ -56,28 +50,6 @@ def old_margin(spec, tables, tolerance=1.0, alpha=None):
     if kind == "flat":
         return mg.flat(df, value, spec["x"], tolerance, alpha=alpha)
     return mg.slope(df, value, spec["x"], alpha=alpha)
-
-
-def tables(seed, n=4, holes=False):
-    """A substrates table with every observable and two sweeps; holes: NaNs, one substrate with
-    a single finite run, and a sweep level where every run ties."""
-    rng = np.random.default_rng(seed)
-    cols = ("leader_pct_border", "normalised_area", "radial_velocity", "piv_velocity", "n_cells")
-    rows = [{"substrate": s, "seed": k, **{c: rng.normal(i, 1.0 + i) for c in cols}}
-            for i, s in enumerate(SUBS) for k in range(n)]
-    subs = pd.DataFrame(rows)
-    fmax = pd.DataFrame([{"substrate": "33kPa", "seed": k, "Fmax": lv,
-                          "leader_pct_border": rng.normal(j, 1.0), "normalised_area": rng.normal(2 + j, 0.3)}
-                         for j, lv in enumerate((1600.0, 2000.0, 2500.0)) for k in range(n)])
-    fcable = pd.DataFrame([{"substrate": "33kPa", "seed": k, "Fcable": lv,
-                            "leader_pct_border": rng.normal(0.5 * j, 1.0)}
-                           for j, lv in enumerate((100.0, 900.0)) for k in range(n)])
-    if holes:
-        subs.loc[subs["substrate"] == "33kPa", "n_cells"] = [5.0] + [np.nan] * (n - 1)
-        subs.loc[0, "piv_velocity"] = np.nan
-        fcable.loc[fcable["Fcable"] == 100.0, "leader_pct_border"] = 1.0
-        fcable.loc[fcable["Fcable"] == 900.0, "leader_pct_border"] = 1.0
-    return {"substrates": subs, "fmax": fmax, "fcable": fcable}
 
 
 @pytest.mark.parametrize("seed, holes", [(0, False), (1, False), (2, True), (3, True)])
@@ -201,21 +173,3 @@ def test_the_pass_fail_sanity_and_the_constraints_read_one_table():
     assert mg.sanity_constraints(subs, {"min_fingers": 2.0})["fingers"] == pytest.approx(0.5)
 
 
-def test_one_claim_inputs_builder_and_one_alpha():
-    cfg = yaml.safe_load(CONFIG.read_text())
-    assert claims_alpha(cfg) == ALPHA == 0.05
-    assert claims_alpha({"analysis": {**cfg["analysis"], "alpha": 0.01}}) == 0.01
-    boot = claims_bootstrap(cfg)
-    assert boot == {"bootstrap": cfg["analysis"]["events"]["bootstrap"], "seed": cfg["analysis"]["events"]["seed"]}
-    t = tables(0)
-    inp = claim_inputs(t, 0.01, {"substrates": "seed"}, {"fcable": "why"}, {"bootstrap": None, "seed": 7})
-    assert (inp.alpha, inp.n_boot, inp.boot_seed) == (0.01, 1000, 7)
-    assert inp.blocks == {"substrates": "seed"} and inp.missing == {"fcable": "why"}
-    assert inp.substrates is t["substrates"] and inp.onsets is None
-    with pytest.raises(ValueError, match="unknown tables summary"):
-        claim_inputs({"summary": t["substrates"]}, 0.05)
-    schema = yaml.safe_load((CONFIG.parents[1] / "workflow" / "schemas" / "config.schema.yaml").read_text())
-    ok = {**cfg, "analysis": {**cfg["analysis"], "alpha": 0.01}}
-    jsonschema.Draft202012Validator(schema).validate(ok)
-    with pytest.raises(jsonschema.ValidationError):
-        jsonschema.Draft202012Validator(schema).validate({**cfg, "analysis": {**cfg["analysis"], "alpha": 0.7}})

@@ -38,10 +38,6 @@ NOT_YET = {
     "claims/effects.py",              # the margins' arithmetic: tests/claims/test_margins.py
     "reporting/formats.py",           # number formats: tests/reporting/test_reporting.py
     "studies/calibration/block.py",   # the calibration block: tests/studies/calibration/test_racing.py
-    # tested in tests/claims/test_verdicts.py (was tests/test_claims.py; split when issue 33's
-    # claims-as-data branch is merged)
-    "claims/events.py", "claims/evidence.py", "claims/inputs.py",
-    "claims/variant_scores.py",
     # tested in tests/figures/test_boxplot.py, test_eventmaps.py, test_videos.py (was
     # tests/test_figures.py, test_figures_events.py; split when the observables branch is merged),
     # the leaders figure in tests/studies/leaders/test_prediction.py
