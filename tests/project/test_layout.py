@@ -38,15 +38,13 @@ NOT_YET = {
     "claims/effects.py",              # the margins' arithmetic: tests/claims/test_margins.py
     "reporting/formats.py",           # number formats: tests/reporting/test_reporting.py
     "studies/calibration/block.py",   # the calibration block: tests/studies/calibration/test_racing.py
-    # tested in tests/figures/test_boxplot.py, test_eventmaps.py, test_videos.py (was
-    # tests/test_figures.py, test_figures_events.py; split when the observables branch is merged),
-    # the leaders figure in tests/studies/leaders/test_prediction.py
-    "figures/calibration.py", "figures/fig1.py", "figures/fig2.py", "figures/fig3.py",
-    "figures/fig4.py", "figures/fig5.py", "figures/fig6.py", "figures/fig7.py", "figures/fig8.py",
-    "figures/fingers.py", "figures/leaders.py", "figures/sensitivity.py", "figures/style.py",
-    "figures/variants.py", "figures/video_plan.py",
+    # Figs 4 and 8 drawn in tests/figures/test_fig2.py (test_fig2_fig3_fig4) and
+    # tests/figures/test_eventmaps.py (Fig 8's colour scale); the leaders figure in
+    # tests/studies/leaders/test_prediction.py; the others not written yet
+    "figures/calibration.py", "figures/fig4.py", "figures/fig8.py",
+    "figures/fingers.py", "figures/leaders.py", "figures/sensitivity.py",
+    "figures/variants.py",
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
-    "measure/reference.py",      # tests/figures/test_boxplot.py
     "model/noise.py",            # tests/model/test_forces.py, tests/core/test_step.py
     "planning/validation.py",    # tests/planning/test_experiments.py
     "reporting/tables.py",       # tests/reporting/test_reporting.py

@@ -1,7 +1,4 @@
-"""Tiny run files per docs/netcdf.md for the tests that measure or draw runs.
-
-(figures/test_boxplot.py keeps its own copy of synthetic_run until its owner's branch is merged;
-then it imports this one.)"""
+"""Tiny run files per docs/netcdf.md for the tests that measure or draw runs."""
 
 from __future__ import annotations
 
