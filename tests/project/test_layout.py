@@ -48,11 +48,6 @@ NOT_YET = {
     "model/noise.py",            # tests/model/test_forces.py, tests/core/test_step.py
     "planning/validation.py",    # tests/planning/test_experiments.py
     "reporting/tables.py",       # tests/reporting/test_reporting.py
-    # tested in tests/studies/calibration/test_study.py and test_racing.py (was
-    # tests/test_calibration.py, test_racing.py; split when the observables branch is merged)
-    "studies/calibration/conflicts.py", "studies/calibration/curse.py",
-    "studies/calibration/summaries.py", "studies/calibration/tables.py",
-    "studies/calibration/trial.py", "studies/calibration/validation.py",
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)
     "studies/search/space.py",       # tests/studies/test_sensitivity.py

@@ -2,90 +2,24 @@
 on three lucky seeds and one that truly holds more claims; only the race's new seeds tell them
 apart. Also: the claims a winner gives up against Table 2 are named, the race resumes from its
 journal without re-running a run and never reads another study's journal as its runs, its seeds are
-new seeds of the search range, the start races beside Table 2; and the winner's curse of the
-selected candidates and the race's means are read from its runs."""
+new seeds of the search range, the start races beside Table 2 (the winner's curse of the
+selected candidates and the race's means: test_curse.py, test_summaries.py)."""
 
 import copy
-import math
-import zlib
 
-import numpy as np
 import pandas as pd
 import pytest
-import yaml
-from conftest import CONFIG
-from scipy.stats import t as student
+from testkit.calibration import PLANTED, fake_runs, race_config, search_table
 
 from leadercells import ConfigError
-from leadercells.claims import definitions
-from leadercells.claims import margins as mg
-from leadercells.claims.definitions import ClaimPart
-from leadercells.studies.calibration import curse, racing, summaries
+from leadercells.studies.calibration import racing
 from leadercells.studies.calibration import tables as cal_tables
 from leadercells.studies.calibration import validation as cal_validation
-from leadercells.studies.calibration.block import row_values
-from leadercells.studies.calibration.trial import trial_tasks
-
-#: candidate -> true mean of each measurement on 21 kPa (the other substrates have mean 0)
-COLUMNS = ("leader_pct_border", "n_cells", "radial_velocity")
-PLANTED = {1000.0: dict(zip(COLUMNS, (0.3, 0.3, 0.0))),      # lucky: worse in truth
-           2000.0: dict(zip(COLUMNS, (3.0, 3.0, -3.0))),     # the true best: two claims
-           1900.0: dict(zip(COLUMNS, (-3.0, -3.0, 3.0)))}    # Table 2: one, which the best loses
-
-
-#: the planted problem's claim parts (claims.definitions form), registered for these tests only
-PARTS = [ClaimPart("leaders", 1, "top", "substrates", "leader_pct_border", "highest", top="21kPa"),
-         ClaimPart("count", 4, "top", "substrates", "n_cells", "highest", top="21kPa"),
-         ClaimPart("velocity", 3, "top", "substrates", "radial_velocity", "highest", top="21kPa")]
 
 
 @pytest.fixture
 def config(tmp_path, monkeypatch):
-    cfg = yaml.safe_load(CONFIG.read_text())
-    block = cfg["calibration"]
-    block.pop("stages")
-    block.pop("first_seed", None)
-    block.update(storage=str(tmp_path / "study.journal"), trials=3, seeds=3,
-                 scenes={"substrates": {"substrate": ["9.4kPa", "21kPa", "33kPa"]}},
-                 parameters={"Fmax": {"factor": [0.25, 4.0]}},
-                 race={"keep": [2], "seeds": [12]})
-    for p in PARTS:
-        monkeypatch.setitem(definitions.PARTS, p.name, p)
-    block["loss"]["claims"] = [p.name for p in PARTS]
-    cal_validation.validate_calibration(cfg)
-    return cfg
-
-
-def fake_runs(calls):
-    """The planted model: each run's measurements are the candidate's mean on 21 kPa (0
-    elsewhere) plus unit normal noise seeded by the run's seed and substrate; sanity columns
-    inside every limit."""
-    def run(cfg, tasks):
-        calls.extend(tasks)
-        rows = []
-        for t in tasks:
-            rng = np.random.default_rng([t.seed, zlib.crc32(t.substrate.encode())])   # not hash(): salted per process
-            means = PLANTED[t.overrides["Fmax"]] if t.substrate == "21kPa" else {}
-            row = {**t.labels, "substrate": t.substrate, "seed": t.seed, "status": "ok",
-                   "n_fingers": 2.0, "off_sheet_pct": 0.5, "psi6": 0.02, "facet": 0.02,
-                   "normalised_area": 2.0}
-            for k in COLUMNS:
-                row[k] = means.get(k, 0.0) + rng.normal()
-            rows.append(row)
-        return rows
-    return run
-
-
-def search_table():
-    """The search's trials: the lucky candidate ranks first on its 3-seed loss."""
-    rows = []
-    for trial, (fmax, loss, t2) in enumerate(((1900.0, 3.5, True), (1000.0, 0.2, False),
-                                              (2000.0, 1.4, False))):
-        row = {"trial": trial, "state": "COMPLETE", "loss": loss, "distance": 0.1 * trial,
-               "table2": t2}
-        row.update({f"Fmax@{s}": fmax for s in ("9.4kPa", "21kPa", "33kPa")})
-        rows.append(row)
-    return pd.DataFrame(rows)
+    return race_config(tmp_path, monkeypatch)
 
 
 def test_the_race_finds_the_planted_best_and_names_what_it_gives_up(config, tmp_path):
@@ -208,58 +142,3 @@ def test_race_seeds_from_first_seed_must_be_new(config):
     cfg["calibration"]["race"]["first_seed"] = 10001
     with pytest.raises(ConfigError, match=r"overlap the search's own \(10000-10002\)"):
         cal_validation.validate_calibration(cfg)
-
-
-# ---- the winner's curse on the selected candidates (studies.calibration.curse) and the race's
-# means (studies.calibration.summaries), on the planted race: a level's curse reads only the seeds
-# that level adds, both sides Hedges-corrected, the references apart; a t interval over candidates
-
-def raced(config, tmp_path):
-    cfg = {**config, "calibration": {**config["calibration"], "race": {"keep": [2, 1], "seeds": [4, 8]}}}
-    table = search_table()
-    for name in cfg["calibration"]["loss"]["claims"]:
-        table[f"estimate_{name}"] = [0.5, 2.0, 1.0]          # the search's (optimistic) estimates
-    journal = str(tmp_path / "race.jsonl")
-    races = racing.race(cfg, table, run=fake_runs([]), journal=journal)
-    return cfg, table, races, racing.read_journal(journal)
-
-
-def test_a_levels_curse_reads_only_the_seeds_it_adds(config, tmp_path):
-    cfg, table, races, journal = raced(config, tmp_path)
-    c = curse.curse_table(cfg, table, races, journal)
-    one = c[c["level"] == 1]
-    assert set(one["seeds_new"]) == {"10007-10010"} and set(c[c["level"] == 0]["seeds_new"]) == {"10003-10006"}
-    assert set(c.loc[c["trial"] == 0, "role"]) == {"reference"}          # Table 2: unselected
-    assert set(c.loc[c["trial"] != 0, "role"]) == {"selected"}
-    # the level-1 candidate's race estimate: its runs on 10007-10010 alone
-    row = one[(one["role"] == "selected")].iloc[0]
-    runs = pd.DataFrame(fake_runs([])(cfg, trial_tasks(
-        cfg, row_values(table.set_index("trial").loc[int(row["trial"])]), range(10007, 10011))))
-    expect = mg.margin(definitions.PARTS[row["part"]], {"substrates": runs}, 1.0)
-    assert math.isclose(row["race"], expect)
-    j_new, j_search = 1 - 3 / (4 * 6 - 1), 1 - 3 / (4 * 4 - 1)     # df = 4 + 4 - 2, 3 + 3 - 2
-    assert math.isclose(row["curse_g"], j_new * row["race"] - j_search * row["search"])
-    assert math.isclose(curse.hedges_j(14), 0.9454545454545454)
-
-
-def test_the_summary_is_a_t_interval_over_candidates(config, tmp_path):
-    cfg, table, races, journal = raced(config, tmp_path)
-    c = curse.curse_table(cfg, table, races, journal)
-    s = curse.curse_summary(c).set_index(["level", "role"])
-    per = c[(c["level"] == 0) & (c["role"] == "selected")].groupby("trial")["curse_g"].mean()
-    half = student.ppf(0.975, len(per) - 1) * per.std(ddof=1) / math.sqrt(len(per))
-    got = s.loc[(0, "selected")]
-    assert got["candidates"] == 2 and math.isclose(got["mean"], per.mean())
-    assert math.isclose(got["high"] - got["low"], 2 * half)
-    assert np.isnan(s.loc[(1, "selected"), "low"])                  # one candidate: no interval
-
-
-def test_race_means_are_the_levels_runs(config, tmp_path):
-    cfg, table, races, journal = raced(config, tmp_path)
-    m = summaries.race_means(cfg, table, races, journal)
-    assert len(m) == len(races) * 3
-    row = m[(m["trial"] == 2) & (m["level"] == 1) & (m["substrate"] == "21kPa")].iloc[0]
-    runs = pd.DataFrame(fake_runs([])(cfg, trial_tasks(
-        cfg, row_values(table.set_index("trial").loc[2]), range(10003, 10011))))
-    runs = runs[runs["substrate"] == "21kPa"]
-    assert row["n_runs"] == 8 and math.isclose(row["leader_pct_border"], runs["leader_pct_border"].mean())
