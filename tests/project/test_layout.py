@@ -46,7 +46,6 @@ NOT_YET = {
     "figures/variants.py",
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
     "model/noise.py",            # tests/model/test_forces.py, tests/core/test_step.py
-    "planning/validation.py",    # tests/planning/test_experiments.py
     "reporting/tables.py",       # tests/reporting/test_reporting.py
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)
