@@ -2,7 +2,7 @@
 
 Equivalences (band vs full on hand-built sheets and on every frame of real runs), the pieces of
 the sector graph vs the pieces of "closer than edge_max", permutation cycles vs a walk, and the
-fallback when the band is too thin.
+fallback when the band is too thin; the leader threshold, strictly beyond -Hmax.
 """
 
 import numpy as np
@@ -10,10 +10,12 @@ import pytest
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial.distance import pdist, squareform
+from testkit.model import params
 
 import leadercells as lc
 from leadercells import geometry as g
 from leadercells.model import border as bm
+from leadercells.model.border import border_geometry
 from leadercells.model.seeding import random_disc_points
 
 P = lc.resolve_params(None, "33kPa")  # the band applies to sector neighbours, directed or symmetric
@@ -130,3 +132,23 @@ def test_cycles_of_a_permutation(seed):
                 e = succ[e]
             want.append(c)
     assert [c.tolist() for c in got] == want
+
+
+def test_leader_threshold_is_strictly_beyond_minus_Hmax():
+    from leadercells.model.border import leaders
+    p = params(Hmax=0.045)
+    H = np.array([-0.0451, -0.045, -0.0449, -0.2, 0.05, 0.0])
+    np.testing.assert_array_equal(leaders(H, p), [True, False, False, True, False, False])
+    # a smooth circle (H = -1/80) has no leader; pushing one cell out makes exactly it a leader,
+    # at the curvature of the circle through it and its two loop neighbours (circumradius by hand)
+    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    xy = 80.0 * np.c_[np.cos(th), np.sin(th)]
+    loop = np.arange(40)
+    assert not leaders(border_geometry(xy, loop, p).H, p).any()
+    xy[7] *= 1.1
+    geo = border_geometry(xy, loop, p)
+    a, b, c = (np.hypot(*(xy[i] - xy[j])) for i, j in ((6, 7), (7, 8), (6, 8)))
+    s = (a + b + c) / 2
+    radius = a * b * c / (4 * np.sqrt(s * (s - a) * (s - b) * (s - c)))
+    assert geo.H[7] == pytest.approx(-1 / radius, rel=1e-9) and -1 / radius < -p.Hmax
+    np.testing.assert_array_equal(np.flatnonzero(leaders(geo.H, p)), [7])

@@ -2,18 +2,14 @@
 
 import numpy as np
 import pytest
-from conftest import CONFIG, ellipse
+from conftest import ellipse
+from testkit.model import params
 
 import leadercells as lc
 from leadercells.model import forces
 from leadercells.model.border import border_geometry, detect_border
 from leadercells.model.density import pair_density
 from leadercells.model.neighbours import find_neighbours
-from leadercells.model.noise import ou_update
-
-
-def params(substrate="33kPa", **over):
-    return lc.resolve_params(CONFIG, substrate, over)
 
 
 @pytest.mark.parametrize("u1_sign,substrate,expected", [(-1, "33kPa", 15.9), (-1, "21kPa", 15.2),
@@ -128,26 +124,6 @@ def test_contour_force_along_the_normals_with_a_pinch_cell():
                                   np.zeros((4, 2)))
 
 
-def test_leader_threshold_is_strictly_beyond_minus_Hmax():
-    from leadercells.model.border import leaders
-    p = params(Hmax=0.045)
-    H = np.array([-0.0451, -0.045, -0.0449, -0.2, 0.05, 0.0])
-    np.testing.assert_array_equal(leaders(H, p), [True, False, False, True, False, False])
-    # a smooth circle (H = -1/80) has no leader; pushing one cell out makes exactly it a leader,
-    # at the curvature of the circle through it and its two loop neighbours (circumradius by hand)
-    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
-    xy = 80.0 * np.c_[np.cos(th), np.sin(th)]
-    loop = np.arange(40)
-    assert not leaders(border_geometry(xy, loop, p).H, p).any()
-    xy[7] *= 1.1
-    geo = border_geometry(xy, loop, p)
-    a, b, c = (np.hypot(*(xy[i] - xy[j])) for i, j in ((6, 7), (7, 8), (6, 8)))
-    s = (a + b + c) / 2
-    radius = a * b * c / (4 * np.sqrt(s * (s - a) * (s - b) * (s - c)))
-    assert geo.H[7] == pytest.approx(-1 / radius, rel=1e-9) and -1 / radius < -p.Hmax
-    np.testing.assert_array_equal(np.flatnonzero(leaders(geo.H, p)), [7])
-
-
 def test_noise_amplitude_clip_counted():
     p = params()
     sigma, n = forces.noise_amplitude(np.array([0.0, p.rho0, 10 * p.rho0]), p)
@@ -155,18 +131,6 @@ def test_noise_amplitude_clip_counted():
     assert sigma[2] == 0.0 and n == 1
     sigma, n = forces.noise_amplitude(np.array([10 * p.rho0]), params(clip_density_ratio=True))
     assert sigma[0] == pytest.approx(p.sigma0) and n == 0
-
-
-def test_ou_update_stationary_variance_and_correlation():
-    tau, dt = 1.39, 0.05
-    rng = np.random.default_rng(0)
-    eta = rng.standard_normal(20000) * np.sqrt(1 / (2 * tau))
-    start = eta.copy()
-    for _ in range(40):
-        eta = ou_update(eta, dt, tau, rng.standard_normal(eta.shape))
-    assert eta.var() == pytest.approx(1 / (2 * tau), rel=0.03)
-    corr = np.corrcoef(start, eta)[0, 1]
-    assert corr == pytest.approx(np.exp(-40 * dt / tau), abs=0.02)
 
 
 def test_friction_and_alignment_split_adds_up_to_eq1():
@@ -182,23 +146,6 @@ def test_friction_and_alignment_split_adds_up_to_eq1():
     np.testing.assert_allclose(split, [[-a * 1 + b * (3 - 1), b * (-2 - 0)],
                                        [-a * 3 + b * (0.5 - 3), -a * -2 + b * (2 + 2)],
                                        [0, -a * 4]])
-
-
-def test_coarse_noise_reproduces_the_fine_ou_path():
-    from leadercells.model.noise import coarse_noise
-    rng = np.random.default_rng(0)
-    tau, dtf, m = 1.39, 0.001, 20
-    xi = rng.standard_normal((400, 7, 2))
-    fine = coarse = np.full((7, 2), 0.3)
-    for k in range(400):
-        fine = ou_update(fine, dtf, tau, xi[k])
-    xc = coarse_noise(xi, m, dtf, tau)
-    assert xc.shape == (20, 7, 2)
-    for k in range(20):
-        coarse = ou_update(coarse, m * dtf, tau, xc[k])
-    np.testing.assert_allclose(coarse, fine, atol=1e-12)
-    big = coarse_noise(rng.standard_normal((50 * 2000, 1, 1)), 50, dtf, tau)
-    assert big.var() == pytest.approx(1.0, rel=0.1)                # still standard normal
 
 
 @pytest.mark.parametrize("frame", ["lab", "random"])

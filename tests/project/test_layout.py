@@ -45,7 +45,6 @@ NOT_YET = {
     "figures/fingers.py", "figures/leaders.py", "figures/sensitivity.py",
     "figures/variants.py",
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
-    "model/noise.py",            # tests/model/test_forces.py, tests/core/test_step.py
     "reporting/tables.py",       # tests/reporting/test_reporting.py
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)
