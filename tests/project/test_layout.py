@@ -36,7 +36,7 @@ WITHOUT_BEHAVIOUR = {
 NOT_YET = {
     # new homes of issue 33, tested through the modules they came from:
     "claims/effects.py",              # the margins' arithmetic: tests/claims/test_margins.py
-    "reporting/formats.py",           # number formats: tests/reporting/test_reporting.py
+    "reporting/formats.py",           # number formats: tests/reporting/test_tables.py
     "studies/calibration/block.py",   # the calibration block: tests/studies/calibration/test_racing.py
     # Figs 4 and 8 drawn in tests/figures/test_fig2.py (test_fig2_fig3_fig4) and
     # tests/figures/test_eventmaps.py (Fig 8's colour scale); the leaders figure in
@@ -45,7 +45,6 @@ NOT_YET = {
     "figures/fingers.py", "figures/leaders.py", "figures/sensitivity.py",
     "figures/variants.py",
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
-    "reporting/tables.py",       # tests/reporting/test_reporting.py
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)
     "studies/search/space.py",       # tests/studies/test_sensitivity.py
