@@ -1,6 +1,7 @@
 """Hand-built tables with known verdicts for the claims' tests (tests/claims/): per-substrate
 runs, sweeps, per-run event sums and regions, and a substrates table with two sweeps."""
 
+
 import numpy as np
 import pandas as pd
 
@@ -110,3 +111,14 @@ def tables(seed, n=4, holes=False):
         fcable.loc[fcable["Fcable"] == 100.0, "leader_pct_border"] = 1.0
         fcable.loc[fcable["Fcable"] == 900.0, "leader_pct_border"] = 1.0
     return {"substrates": subs, "fmax": fmax, "fcable": fcable}
+
+
+def subs_table(values: dict, column="leader_pct_border") -> pd.DataFrame:
+    """substrate -> list of values, one row per value."""
+    return pd.DataFrame([{"substrate": s, "seed": i, column: v}
+                         for s, vs in values.items() for i, v in enumerate(vs)])
+
+
+def sweep_table(values: dict, x="Fcable", column="leader_pct_border") -> pd.DataFrame:
+    return pd.DataFrame([{"substrate": "33kPa", x: lv, column: v}
+                         for lv, vs in values.items() for v in vs])
