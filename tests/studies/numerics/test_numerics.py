@@ -90,7 +90,7 @@ def test_tiny_numerics_study_end_to_end(tmp_path):
     work = workdir(tmp_path, tiny_config())
     targets = ["results/numerics/table.csv", "results/numerics/step_cost.txt",
                "results/figures/speed_accuracy.png", "results/figures/stability.png"]
-    result = snakemake(work, "--cores", "2", *targets, timeout=170)
+    result = snakemake(work, "--cores", "2", *targets, timeout=900)  # 35 s quiet; 170 s was hit at load 20
     assert result.returncode == 0, (result.stdout + result.stderr)[-5000:]
     out = work / "results"
     table = pd.read_csv(out / "numerics" / "table.csv")
