@@ -45,7 +45,6 @@ NOT_YET = {
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)
-    "studies/search/space.py",       # tests/studies/test_sensitivity.py
 }
 
 #: Test modules that test no one module: the checkout as a whole, the workflow, a study end to end.
