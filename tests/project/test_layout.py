@@ -35,7 +35,6 @@ WITHOUT_BEHAVIOUR = {
 #: today. This list must shrink: move or write the tests, then delete the line.
 NOT_YET = {
     # new homes of issue 33, tested through the modules they came from:
-    "studies/calibration/block.py",   # the calibration block: tests/studies/calibration/test_racing.py
     # Figs 4 and 8 drawn in tests/figures/test_fig2.py (test_fig2_fig3_fig4) and
     # tests/figures/test_eventmaps.py (Fig 8's colour scale); the leaders figure in
     # tests/studies/leaders/test_prediction.py; the others not written yet
