@@ -34,13 +34,11 @@ WITHOUT_BEHAVIOUR = {
 #: Modules with behaviour that have no tests/<layer>/test_<module>.py yet; where their tests are
 #: today. This list must shrink: move or write the tests, then delete the line.
 NOT_YET = {
-    # new homes of issue 33, tested through the modules they came from:
     # Figs 4 and 8 drawn in tests/figures/test_fig2.py (test_fig2_fig3_fig4) and
     # tests/figures/test_eventmaps.py (Fig 8's colour scale); the leaders figure in
     # tests/studies/leaders/test_prediction.py; the others not written yet
     "figures/calibration.py", "figures/fig4.py", "figures/fig8.py",
     "figures/fingers.py", "figures/leaders.py", "figures/sensitivity.py",
-    "figures/variants.py",
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)

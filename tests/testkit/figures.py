@@ -84,3 +84,17 @@ def is_png(path) -> bool:
 
 def is_pdf(path) -> bool:
     return open(path, "rb").read()[:5] == b"%PDF-"
+
+
+def capture_figures(monkeypatch) -> list:
+    """The figures handed to ``figures.style.save_figure`` from now on (it still writes them), to
+    read their titles, labels and drawn arrays after the call."""
+    from leadercells.figures import style
+
+    figs, save = [], style.save_figure
+
+    def spy(fig, *a, **kw):
+        figs.append(fig)
+        return save(fig, *a, **kw)
+    monkeypatch.setattr(style, "save_figure", spy)
+    return figs
