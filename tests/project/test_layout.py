@@ -36,9 +36,8 @@ WITHOUT_BEHAVIOUR = {
 NOT_YET = {
     # Figs 4 and 8 drawn in tests/figures/test_fig2.py (test_fig2_fig3_fig4) and
     # tests/figures/test_eventmaps.py (Fig 8's colour scale); the leaders figure in
-    # tests/studies/leaders/test_prediction.py; the others not written yet
-    "figures/calibration.py", "figures/fig4.py", "figures/fig8.py",
-    "figures/leaders.py",
+    # tests/studies/leaders/test_prediction.py
+    "figures/fig4.py", "figures/fig8.py", "figures/leaders.py",
     "measure/events/files.py",   # the workflow's events rule (tests/workflow/test_workflow.py)
     "studies/leaders/intervention_picture.py",  # tests/figures/test_leader_interventions.py
     "studies/numerics/runners.py",   # tests/studies/numerics/test_numerics.py (end to end)
