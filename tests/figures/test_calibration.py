@@ -125,3 +125,29 @@ def test_held_figure_says_why_the_claim_plane_is_missing(tmp_path, monkeypatch):
     axes = figs[0].axes
     assert any("This search weighs no part claim6_flat" in s for s in texts(figs[0]))
     assert not axes[2].axison and not axes[4].axison       # no plane, no race
+
+
+def test_held_figure_draws_the_winners_curse_clipped_and_summarised(tmp_path, monkeypatch):
+    figs = capture_figures(monkeypatch)
+    rows = []
+    for trial, search, race in ((6, [1.0, 9.0], [0.5, 7.0]), (4, [2.0, 1.0], [1.0, 0.0]),
+                                (1, [0.5, 0.5], [0.5, 0.5])):
+        for s, r in zip(search, race, strict=True):
+            rows.append(dict(level=1, role="selected", trial=trial, search=s, race=r,
+                             curse_g=r - s, seeds_new="3-5", n_search=3))
+    rows.append(dict(level=1, role="unselected", trial=0, search=-1.0, race=-1.5, curse_g=-0.5,
+                     seeds_new="3-5", n_search=3))
+    calibration.held_figure(trials(), moves(), None, BLOCK, str(tmp_path / "held.png"),
+                            curse=pd.DataFrame(rows))
+    assert_figure(tmp_path / "held.png")
+    ax = figs[0].axes[3]
+    assert ax.axison
+    sel, ref = ax.get_lines()[:2]
+    assert sel.get_xdata().max() == 6.0 and sel.get_ydata().max() == 6.0   # 9 and 7 clipped
+    assert len(sel.get_xdata()) == 6 and len(ref.get_xdata()) == 1
+    # the selected: mean over 3 candidates of their mean change (-1.25, -1, 0) = -0.75, with a
+    # t interval; one unselected: no interval
+    assert sel.get_label().startswith("level 1 selected (3; seeds 3-5): g change -0.75 [")
+    assert ref.get_label() == "level 1 unselected (1; seeds 3-5): g change -0.50 sd"
+    assert ax.get_title().startswith("Winner's curse on the selected (n = 3 search seeds")
+    assert ax.get_xlabel() == "margin on the search's 3 seeds (pooled sd; clipped to +-6)"
