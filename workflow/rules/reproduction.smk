@@ -61,8 +61,8 @@ CLAIMS_TARGETS.append("results/reproduction/tables.md")
 
 
 rule docs_tables:
-    """The result tables of README.md and docs/*.md, generated from this run
-    (leadercells.reporting; `python -m leadercells.reporting README.md docs/*.md`
+    """The result tables of README.md and the docs pages, generated from this run
+    (leadercells.reporting; ``python -m leadercells.reporting README.md docs/*.md``
     copies them into the documents, tests/reporting/test_reporting.py checks them)."""
     input:
         **DOCS_TABLE_INPUTS,
