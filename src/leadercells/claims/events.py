@@ -43,17 +43,17 @@ def claim_7(inp):
     # every run with the same fraction above 0.5: no spread to test, and none needed
     certain = one["n"] >= 2 and one["sd"] == 0
     parts = [part_row(claim, "border", WORDED, "over half the leaders were border cells", pooled > 0.5,
-                   estimate=pooled, n=len(on)),
+                      estimate=pooled, n=len(on)),
              part_row(claim, "border", STRICT, "per-run border-origin fraction above 0.5",
-                   one["mean"] > 0.5 and (one["p"] < alpha or certain), estimate=one["mean"], p=one["p"],
-                   ci_low=one["ci_low"], ci_high=one["ci_high"], min_detectable=one["min_detectable"],
-                   n=one["n"])]
+                      one["mean"] > 0.5 and (one["p"] < alpha or certain), estimate=one["mean"], p=one["p"],
+                      ci_low=one["ci_low"], ci_high=one["ci_high"], min_detectable=one["min_detectable"],
+                      n=one["n"])]
     have = [s for s in SUBSTRATES if (per_run["substrate"] == s).any()]
     if len(have) == 3 and constant_or_absent(per_run, "tortuosity") == "":
         t = Tests(per_run, "substrate", "tortuosity", alpha)
         parts.insert(0, part_row(claim, "straighter", WORDED, "21 kPa most tortuous (means)",
-                              all(t.means["21kPa"] > t.means[o] for o in ("9.4kPa", "33kPa")),
-                              "21kPa", p=t.anova["p"], row=t.anova))
+                                 all(t.means["21kPa"] > t.means[o] for o in ("9.4kPa", "33kPa")),
+                                 "21kPa", p=t.anova["p"], row=t.anova))
         parts += pairs_part(claim, "straighter", "21 kPa more tortuous than both others", t,
                              [("21kPa", o) for o in ("9.4kPa", "33kPa")], alpha, "21kPa")
     else:
@@ -93,7 +93,7 @@ def _interval_part(claim, part, reading, what, r, sign, event_only=False):
     else:
         holds = np.isfinite(lo) and (lo > 0 if sign > 0 else hi < 0)
     return part_row(claim, part, reading, what, holds if np.isfinite(est) else None, r["substrate"],
-                 estimate=est, ci_low=lo, ci_high=hi, n=r["n_events"])
+                    estimate=est, ci_low=lo, ci_high=hi, n=r["n_events"])
 
 
 def claim_8(inp, et):
@@ -116,8 +116,8 @@ def claim_8(inp, et):
             parts.append(part_row(claim, "ordered", WORDED, "no onsets", None, s))
             continue
         parts.append(part_row(claim, "ordered", WORDED, "event order > 0 at every lag before onset",
-                           bool((before["event_mean"] > 0).all()), s,
-                           estimate=float(before["event_mean"].min()), n=int(before["n_events"].min())))
+                              bool((before["event_mean"] > 0).all()), s,
+                              estimate=float(before["event_mean"].min()), n=int(before["n_events"].min())))
         for ctrl, rd in (("matched", STRICT), ("control", UNMATCHED)):
             r = e[(e["substrate"] == s) & (e["controls"] == ctrl) & (e["lag_min"] == first)]
             if len(r):
@@ -135,7 +135,7 @@ def claim_8(inp, et):
             t = ranking["order_sheet"]
             m = t.means
             parts.append(part_row(claim, "ranking", WORDED, "sheet-wide order 33 > 21 > 9.4 kPa (means)",
-                               m["33kPa"] > m["21kPa"] > m["9.4kPa"], p=t.anova["p"], row=t.anova))
+                                  m["33kPa"] > m["21kPa"] > m["9.4kPa"], p=t.anova["p"], row=t.anova))
             parts += pairs_part(claim, "ranking", "sheet-wide order 33 > 21 > 9.4 kPa", t,
                                  [("33kPa", "21kPa"), ("21kPa", "9.4kPa")], alpha)
         for region in ("order_edge", "order_deep"):     # reported, not deciding
@@ -144,22 +144,22 @@ def claim_8(inp, et):
                 for a, b in (("33kPa", "21kPa"), ("21kPa", "9.4kPa")):
                     r = t.pair[(a, b)]
                     parts.append(part_row(claim, f"ranking_{region}:{a}>{b}", REPORTED,
-                                       f"{region} {a} above {b}", r["diff"] > 0, a,
-                                       estimate=r["diff"], p=r["p_bonferroni"],
-                                       min_detectable=r["min_detectable"], row=r))
+                                          f"{region} {a} above {b}", r["diff"] > 0, a,
+                                          estimate=r["diff"], p=r["p_bonferroni"],
+                                          min_detectable=r["min_detectable"], row=r))
         for s in SUBSTRATES:
             g = reg[reg["substrate"] == s]
             d = (g["order_edge"] - g["order_deep"]).to_numpy(float)
             one = stats.one_sample(d, 0.0, alternative="greater", alpha=alpha / 3)
             parts.append(part_row(claim, "edge>interior", WORDED, "edge above deep interior (mean over runs)",
-                               one["mean"] > 0 if np.isfinite(one["mean"]) else None, s,
-                               estimate=one["mean"], ci_low=one["ci_low"], ci_high=one["ci_high"],
-                               n=one["n"]))
+                                  one["mean"] > 0 if np.isfinite(one["mean"]) else None, s,
+                                  estimate=one["mean"], ci_low=one["ci_low"], ci_high=one["ci_high"],
+                                  n=one["n"]))
             parts.append(part_row(claim, "edge>interior", STRICT, "edge above deep interior, paired over runs",
-                               (one["mean"] > 0 and one["p"] < alpha / 3) if np.isfinite(one["mean"]) else None,
-                               s, estimate=one["mean"], p=one["p"], ci_low=one["ci_low"],
-                               ci_high=one["ci_high"], min_detectable=one["min_detectable"],
-                               n=one["n"]))
+                                  (one["mean"] > 0 and one["p"] < alpha / 3) if np.isfinite(one["mean"]) else None,
+                                  s, estimate=one["mean"], p=one["p"], ci_low=one["ci_low"],
+                                  ci_high=one["ci_high"], min_detectable=one["min_detectable"],
+                                  n=one["n"]))
     else:
         parts += [part_row(claim, p, rd, "no order_regions table", None)
                   for p in ("ranking", "edge>interior") for rd in (WORDED, STRICT)]
@@ -190,12 +190,12 @@ def claim_9(inp, et):
             continue
         b, a = g[g["lag_min"] < 0], g[g["lag_min"] > 0]
         parts.append(part_row(claim, "before", WORDED, "event divergence < 0 at every lag before",
-                           bool((b["event_mean"] < 0).all()), s,
-                           estimate=float(b["event_mean"].max()), n=int(b["n_events"].min())))
+                              bool((b["event_mean"] < 0).all()), s,
+                              estimate=float(b["event_mean"].max()), n=int(b["n_events"].min())))
         parts.append(part_row(claim, "after", WORDED, "event divergence > 0 after, larger than before",
-                           bool((a["event_mean"] > 0).all() and a["event_mean"].abs().max()
+                              bool((a["event_mean"] > 0).all() and a["event_mean"].abs().max()
                                 > b["event_mean"].abs().max()), s,
-                           estimate=float(a["event_mean"].min()), n=int(a["n_events"].min())))
+                              estimate=float(a["event_mean"].min()), n=int(a["n_events"].min())))
         for ctrl, rd in (("matched", STRICT), ("control", UNMATCHED)):
             c = _rows(et, "division", "divergence_cells", ctrl)
             c = c[c["substrate"] == s]
@@ -214,18 +214,18 @@ def claim_9(inp, et):
                 ev_pct = float(np.average(x["event_negative_pct"], weights=x["n_events"]))
                 ct_pct = float(np.average(x["control_negative_pct"], weights=x["n_controls"]))
                 parts.append(part_row(claim, f"single_sample_dip:{q}", REPORTED,
-                                   f"% of single {q} samples before division below 0: events "
-                                   f"(estimate) against matched controls (reference)", ev_pct > ct_pct,
-                                   s, estimate=ev_pct, reference=ct_pct, n=int(x["n_events"].sum())))
+                                      f"% of single {q} samples before division below 0: events "
+                                      f"(estimate) against matched controls (reference)", ev_pct > ct_pct,
+                                      s, estimate=ev_pct, reference=ct_pct, n=int(x["n_events"].sum())))
                 chance.append(f"{s} {q}: {ev_pct:.0f} % of event samples negative, {ct_pct:.0f} % of controls")
     for q in ("dip_site", "dip_cells"):
         c = _rows(et, "division", q, "matched")
         for r in c.itertuples():
             parts.append(part_row(claim, f"example_dip:{q}", REPORTED,
-                               f"share of single examples negative at every lag before "
-                               f"({q}): events (estimate) against matched controls (reference)",
-                               r.event_mean > r.control_mean, r.substrate, estimate=r.event_mean,
-                               reference=r.control_mean, n=r.n_events))
+                                  f"share of single examples negative at every lag before "
+                                  f"({q}): events (estimate) against matched controls (reference)",
+                                  r.event_mean > r.control_mean, r.substrate, estimate=r.event_mean,
+                                  reference=r.control_mean, n=r.n_events))
             chance.append(f"{r.substrate} {q}: {100 * r.event_mean:.0f} % of events dip at every lag "
                           f"before, {100 * r.control_mean:.0f} % of controls")
     cells = _rows(et, "division", "divergence_cells", "matched")
@@ -262,10 +262,10 @@ def claim_10(inp, et):
         for r in e[e["lag_min"] == first].itertuples():
             r = r._asdict()
             parts.append(part_row(claim, f"level:{q}", REPORTED,
-                               f"{q} at {first:g} min, event - {r['controls']}",
-                               np.isfinite(r["ci_low"]) and r["ci_low"] > 0, r["substrate"],
-                               estimate=r["difference"], ci_low=r["ci_low"], ci_high=r["ci_high"],
-                               n=r["n_events"]))
+                                  f"{q} at {first:g} min, event - {r['controls']}",
+                                  np.isfinite(r["ci_low"]) and r["ci_low"] > 0, r["substrate"],
+                                  estimate=r["difference"], ci_low=r["ci_low"], ci_high=r["ci_high"],
+                                  n=r["n_events"]))
     ours = "; ".join(f"{r.substrate} change vs {r.controls}: event {r.event_mean:.3g}, control "
                      f"{r.control_mean:.3g}, difference {_ci(r)}" for r in ch.itertuples())
     lv = _rows(et, "onset", "follower_density_behind")

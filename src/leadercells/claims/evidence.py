@@ -164,8 +164,8 @@ def pairs_part(claim, part, what, t: Tests, pairs, alpha, substrate="") -> list[
     for a, b in pairs:
         r = t.pair[(a, b)]
         rows.append(part_row(claim, f"{part}:{a}>{b}", REPORTED, f"{a} above {b}", t.above(a, b, alpha),
-                          a, estimate=r["diff"], p=r["p_bonferroni"],
-                          min_detectable=r["min_detectable"], row=r))
+                             a, estimate=r["diff"], p=r["p_bonferroni"],
+                             min_detectable=r["min_detectable"], row=r))
     held = all(bool(r["holds"]) for r in rows)
     head = part_row(claim, part, STRICT, what, held, substrate,
                     estimate=min(r["estimate"] for r in rows), p=max(r["p"] for r in rows))

@@ -115,7 +115,7 @@ def _highest(c: Context, p: ClaimPart):
         w = part_row(c.claim, p.part, WORDED, w_what, is_top, p.top, p=t.anova["p"], row=t.anova)
     else:
         w = part_row(c.claim, p.part, WORDED, w_what, is_top, p.top,
-                  estimate=min(t.pair[(p.top, o)]["diff"] for o in others))
+                     estimate=min(t.pair[(p.top, o)]["diff"] for o in others))
     strict = pairs_part(c.claim, p.part, s_what, t, [(p.top, o) for o in others], c.alpha, p.top)
     effect = min(abs(t.pair[(p.top, o)]["diff"]) for o in others)
     return [w], strict, {"is_top": is_top, "effect": effect}
@@ -132,10 +132,10 @@ def _similar(c: Context, p: ClaimPart):
     w_what, s_what = _what(p, KIND["similar"])
     ok = sim["p_bonferroni"] >= c.alpha
     w = part_row(c.claim, p.part, WORDED, w_what, ok, estimate=sim["diff"], p=sim["p_bonferroni"],
-              row=sim)
+                 row=sim)
     s = part_row(c.claim, p.part, STRICT, s_what, ok and sim["min_detectable"] <= effect,
-              estimate=sim["diff"], p=sim["p_bonferroni"], min_detectable=sim["min_detectable"],
-              reference=effect, row=sim)
+                 estimate=sim["diff"], p=sim["p_bonferroni"], min_detectable=sim["min_detectable"],
+                 reference=effect, row=sim)
     return [w], [s], {"p_bonferroni": sim["p_bonferroni"], "min_detectable": sim["min_detectable"],
                       "reference": effect}
 
@@ -165,7 +165,7 @@ def _flat(c: Context, p: ClaimPart):
     w_what, s_what = _what(p, KIND["flat"])
     w = part_row(c.claim, p.part, WORDED, w_what, ok, p=a["p"], row=a)
     s = part_row(c.claim, p.part, STRICT, s_what, None if ok is None else ok and a["min_detectable"] <= ref,
-              p=a["p"], min_detectable=a["min_detectable"], reference=ref, row=a)
+                 p=a["p"], min_detectable=a["min_detectable"], reference=ref, row=a)
     return [w], [s], {"p": a["p"], "reference": ref, "detectable": _detectable(a, ref)}
 
 
@@ -173,9 +173,9 @@ def _slope(c: Context, p: ClaimPart):
     r = stats.trend(c.df, p.x, p.observable, block=c.block, alpha=c.alpha)
     w_what, s_what = _what(p, KIND["slope"])
     w = part_row(c.claim, p.part, WORDED, w_what, r["slope"] > 0, estimate=r["slope"],
-              ci_low=r["ci_low"], ci_high=r["ci_high"], n=r["n"])
+                 ci_low=r["ci_low"], ci_high=r["ci_high"], n=r["n"])
     s = part_row(c.claim, p.part, STRICT, s_what, r["slope"] > 0 and r["p"] < c.alpha,
-              estimate=r["slope"], p=r["p"], ci_low=r["ci_low"], ci_high=r["ci_high"], n=r["n"])
+                 estimate=r["slope"], p=r["p"], ci_low=r["ci_low"], ci_high=r["ci_high"], n=r["n"])
     return [w], [s], {"slope": r["slope"], "p": r["p"], "n": r["n"]}
 
 
@@ -191,7 +191,7 @@ def _attached_slope(c: Context, p: ClaimPart):
     r = stats.trend(calm, p.x, p.observable, block=None, alpha=c.alpha)
     (w_what,) = _what(p, KIND["attached_slope"])[:1]
     w = part_row(c.claim, p.part, WORDED, w_what, r["slope"] > 0 if np.isfinite(r["slope"]) else None,
-              estimate=r["slope"], ci_low=r["ci_low"], ci_high=r["ci_high"], n=r["n"])
+                 estimate=r["slope"], ci_low=r["ci_low"], ci_high=r["ci_high"], n=r["n"])
     return [w], [], {"slope": r["slope"], "n": r["n"]}
 
 
@@ -218,11 +218,11 @@ def _detachment(c: Context, p: ClaimPart):
     w_what, s_what = _what(p, KIND["detachment"])
     n = int((det > 0).sum())
     w = part_row(c.claim, p.part, WORDED, w_what, dtrend["slope"] > 0 and bool(lower),
-              estimate=r["diff"], ci_low=lo, ci_high=hi, n=n)
+                 estimate=r["diff"], ci_low=lo, ci_high=hi, n=n)
     s = part_row(c.claim, p.part, STRICT, s_what, dtrend["slope"] > 0 and dtrend["p"] < alpha
-              and r["diff"] < 0 and r["p_bonferroni"] < alpha, estimate=r["diff"], ci_low=lo,
-              ci_high=hi, p=max(dtrend["p"], r["p_bonferroni"]) if np.isfinite(r["p_bonferroni"])
-              else np.nan, n=n)
+                 and r["diff"] < 0 and r["p_bonferroni"] < alpha, estimate=r["diff"], ci_low=lo,
+                 ci_high=hi, p=max(dtrend["p"], r["p_bonferroni"]) if np.isfinite(r["p_bonferroni"])
+                 else np.nan, n=n)
     return [w], [s], {"slope": dtrend["slope"], "p": dtrend["p"], "n": n}
 
 

@@ -82,8 +82,8 @@ def claim_11(inp, tolerance: float = 0.10):
         errs = [abs(r[a] - r[b]) / r[b] for a, b in checks]
         for rd in (WORDED, STRICT):
             parts.append(part_row(claim, "table1", rd, "largest relative error within tolerance",
-                               max(errs) <= tolerance, r["substrate"], estimate=max(errs),
-                               reference=tolerance, n=r["n_seeds"]))
+                                  max(errs) <= tolerance, r["substrate"], estimate=max(errs),
+                                  reference=tolerance, n=r["n_seeds"]))
         rows.append(f"{r['substrate']}: {r['distance_mean_um']:.2f} +- {r['distance_sd_um']:.2f} um "
                     f"(paper {r['distance_mean_paper_um']} +- {r['distance_sd_paper_um']}), angle sd "
                     f"{r['angle_sd_deg']:.1f} (paper {r['angle_sd_paper_deg']}) deg, n={int(r['n_seeds'])}")

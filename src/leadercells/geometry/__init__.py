@@ -9,22 +9,22 @@ All functions take plain arrays; positions in um. Every public name is re-export
 """
 
 from .curves import (
-                     circle_curvature,
-                     outward_normals,
-                     second_derivative_along,
-                     smooth_circular,
-                     tangent_curvature,
+    circle_curvature,
+    outward_normals,
+    second_derivative_along,
+    smooth_circular,
+    tangent_curvature,
 )
 from .polygons import distance_to_polyline, points_in_polygon, polygon_area
 from .sectors import (
-                     N_SECTORS,
-                     candidate_pairs,
-                     frame_vectors,
-                     padded_lists,
-                     sector_index,
-                     sector_neighbours,
-                     sector_search,
-                     sorted_padded,
+    N_SECTORS,
+    candidate_pairs,
+    frame_vectors,
+    padded_lists,
+    sector_index,
+    sector_neighbours,
+    sector_search,
+    sorted_padded,
 )
 from .triangulation import alpha_shape_loops, cycles, delaunay_edges, neighbour_components
 

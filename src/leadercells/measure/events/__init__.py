@@ -20,51 +20,51 @@ frame k is frame k + round(L / spacing). Units: um, h; lags in minutes.
 
 from ...stats import bootstrap_difference, run_weights
 from .aggregate import (
-                        EVENT_TABLE_COLUMNS,
-                        PER_RUN_COLUMNS,
-                        SAMPLES_CSV_COLUMNS,
-                        combine,
-                        event_table,
-                        per_run_table,
-                        regions_table,
-                        representative,
-                        samples_table,
+    EVENT_TABLE_COLUMNS,
+    PER_RUN_COLUMNS,
+    SAMPLES_CSV_COLUMNS,
+    combine,
+    event_table,
+    per_run_table,
+    regions_table,
+    representative,
+    samples_table,
 )
 from .analyse import (
-                        EVENTS,
-                        GROUPS,
-                        MAP_FIELDS,
-                        QUANTITY_COLUMNS,
-                        REGION_COLUMNS,
-                        SELECT_FIELD,
-                        analyse_run,
-                        lag_frames,
+    EVENTS,
+    GROUPS,
+    MAP_FIELDS,
+    QUANTITY_COLUMNS,
+    REGION_COLUMNS,
+    SELECT_FIELD,
+    analyse_run,
+    lag_frames,
 )
 from .config import EVENT_KEYS, event_config, lag_axis, map_axis
 from .controls import CONTROL_GROUPS, COVARIATES, control_rng, controls, nearest, sheet_centre
 from .detect import (
-                        DIVISION_COLUMNS,
-                        ONSET_COLUMNS,
-                        children,
-                        divisions,
-                        find_events,
-                        leader_onsets,
-                        lineage_cell,
-                        origins,
-                        tortuosity,
-                        tracked,
+    DIVISION_COLUMNS,
+    ONSET_COLUMNS,
+    children,
+    divisions,
+    find_events,
+    leader_onsets,
+    lineage_cell,
+    origins,
+    tortuosity,
+    tracked,
 )
 from .files import analyse_files
 from .frame import SAMPLED, event_frame, frame_data, outward_directions, sample_bins, sample_maps
 from .quantities import (
-                        CELL_QUANTITIES,
-                        DERIVED,
-                        MAP_QUANTITIES,
-                        follower_density_behind,
-                        local_divergence,
-                        map_quantities,
-                        quantities,
-                        region_order,
+    CELL_QUANTITIES,
+    DERIVED,
+    MAP_QUANTITIES,
+    follower_density_behind,
+    local_divergence,
+    map_quantities,
+    quantities,
+    region_order,
 )
 from .runfile import RunArrays, even_spacing, run_arrays
 
