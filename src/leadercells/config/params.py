@@ -65,13 +65,14 @@ def parse_number(value: Any, where: str) -> float:
 #: same file (leadercells.planning.schema.PACKAGE_SCHEMA; workflow/schemas/config.schema.yaml is a
 #: symlink to it for readers).
 SCHEMA_RESOURCE = "leadercells/data/config.schema.yaml"
+#: that file's path (a real file in an editable and in a regular, wheel, install alike)
+SCHEMA_FILE = Path(str(resources.files("leadercells").joinpath("data", "config.schema.yaml")))
 
 
 @functools.lru_cache(maxsize=1)
 def packaged_schema() -> dict:
     """The packaged JSON schema, parsed once (shared: do not modify it)."""
-    text = resources.files("leadercells").joinpath("data", "config.schema.yaml").read_text()
-    return _yaml_mapping(text, SCHEMA_RESOURCE)
+    return _yaml_mapping(SCHEMA_FILE.read_text(), SCHEMA_RESOURCE)
 
 
 def _yaml_mapping(text: str, name: str) -> Any:

@@ -9,22 +9,20 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from ..config.checks import describe
-from ..config.params import packaged_schema
+from ..config.params import SCHEMA_FILE, packaged_schema
 from ..errors import ConfigError
 
 #: where a checkout keeps a link to the schema for its readers (a symlink to the packaged file)
 SCHEMA_IN_CHECKOUT = Path("workflow") / "schemas" / "config.schema.yaml"
-#: the packaged schema's file, the one the package reads and the Snakefile validates with
-#: (``validate(config, str(PACKAGE_SCHEMA), set_default=False)``); a real file in an editable and
-#: in a regular (wheel) install alike
-PACKAGE_SCHEMA = Path(str(resources.files("leadercells").joinpath("data", "config.schema.yaml")))
+#: the packaged schema's file (``config.params.SCHEMA_FILE``), the one the package reads and the
+#: Snakefile validates with (``validate(config, str(PACKAGE_SCHEMA), set_default=False)``)
+PACKAGE_SCHEMA = SCHEMA_FILE
 
 
 def load_schema(path: str | Path = PACKAGE_SCHEMA) -> dict:
