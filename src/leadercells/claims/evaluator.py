@@ -76,4 +76,4 @@ def evaluate_claim(claim: Claim, inp: ClaimInputs) -> tuple[dict, list[dict]]:
     ours = claim.join.join(t for t in (_format(o, ns) for o in claim.ours) if t is not None)
     detail = _format(claim.detail, ns) or ""
     return claim_row(n, rows, test, test_strict, ours, detail, central=claim.central,
-                      note="; ".join(notes), alpha=alpha), rows
+                     note="; ".join(notes), alpha=alpha), rows

@@ -55,7 +55,7 @@ def claim_7(inp):
                                  all(t.means["21kPa"] > t.means[o] for o in ("9.4kPa", "33kPa")),
                                  "21kPa", p=t.anova["p"], row=t.anova))
         parts += pairs_part(claim, "straighter", "21 kPa more tortuous than both others", t,
-                             [("21kPa", o) for o in ("9.4kPa", "33kPa")], alpha, "21kPa")
+                            [("21kPa", o) for o in ("9.4kPa", "33kPa")], alpha, "21kPa")
     else:
         parts += [part_row(claim, "straighter", rd, "onsets on fewer than three substrates", None)
                   for rd in (WORDED, STRICT)]
@@ -137,7 +137,7 @@ def claim_8(inp, et):
             parts.append(part_row(claim, "ranking", WORDED, "sheet-wide order 33 > 21 > 9.4 kPa (means)",
                                   m["33kPa"] > m["21kPa"] > m["9.4kPa"], p=t.anova["p"], row=t.anova))
             parts += pairs_part(claim, "ranking", "sheet-wide order 33 > 21 > 9.4 kPa", t,
-                                 [("33kPa", "21kPa"), ("21kPa", "9.4kPa")], alpha)
+                                [("33kPa", "21kPa"), ("21kPa", "9.4kPa")], alpha)
         for region in ("order_edge", "order_deep"):     # reported, not deciding
             if region in ranking:
                 t = ranking[region]
@@ -170,7 +170,7 @@ def claim_8(inp, et):
         f"{region}: " + ", ".join(f"{s} {t.means[s]:.3f}" for s in SUBSTRATES)
         for region, t in ranking.items())
     return claim_row(claim, parts, test, test_s, ours, f"per-run means by region: {rank_txt}",
-                      alpha=alpha), parts
+                     alpha=alpha), parts
 
 
 def claim_9(inp, et):
@@ -231,7 +231,7 @@ def claim_9(inp, et):
     cells = _rows(et, "division", "divergence_cells", "matched")
     ours = "; ".join(f"{r.substrate} {int(r.lag_min):+d} min: {_ci(r)}" for r in cells.itertuples())
     return claim_row(claim, parts, test, test_s, "grid-free, against matched controls: " + ours,
-                      "chance of a dip: " + "; ".join(chance), alpha=inp.alpha), parts
+                     "chance of a dip: " + "; ".join(chance), alpha=inp.alpha), parts
 
 
 def claim_10(inp, et):

@@ -88,7 +88,7 @@ def claim_11(inp, tolerance: float = 0.10):
                     f"(paper {r['distance_mean_paper_um']} +- {r['distance_sd_paper_um']}), angle sd "
                     f"{r['angle_sd_deg']:.1f} (paper {r['angle_sd_paper_deg']}) deg, n={int(r['n_seeds'])}")
     return claim_row(claim, parts, test, test_s, "; ".join(rows),
-                      note="from every seed of table1.csv (not re-evaluated on a subset of seeds)"), parts
+                     note="from every seed of table1.csv (not re-evaluated on a subset of seeds)"), parts
 
 
 # --------------------------------------------------------------------------------------------
