@@ -60,9 +60,8 @@ __all__ = [
 ]
 
 _EXPERIMENT = packaged_schema()["$defs"]["experiment"]
-#: Keys an experiment block may have, and those it must have: the schema's `experiment`.
+#: Keys an experiment block may have: the schema's `experiment` (it also says which it must have).
 EXPERIMENT_KEYS = tuple(_EXPERIMENT["properties"])
-REQUIRED_KEYS = tuple(_EXPERIMENT["required"])
 #: `record: full` keeps every `record_interval` frame; `snapshots` only the frames analysis reads.
 RECORD_MODES = tuple(_EXPERIMENT["properties"]["record"]["enum"])
 
