@@ -14,6 +14,7 @@ import re
 import numpy as np
 import pandas as pd
 
+from ..claims.definitions import SANITY_LIMITS
 from ..core.io import read_dataset
 from ..measure import observables as measure
 from ..measure.metadata import VARIANT_MAP, label, value_format
@@ -23,14 +24,9 @@ from .fig1 import cell_colours, cell_diameter, draw_cells, frame_at
 VERDICT_VALUE = {"reproduced": 1.0, "partly": 0.5, "not reproduced": 0.0, "not testable": 0.0}
 VERDICT_SHORT = {"reproduced": "yes", "partly": "part", "not reproduced": "no", "not testable": "n/t"}
 
-#: the sanity columns' stem -> passes(value, limits) (labels and formats: ``measure.metadata``)
-SANITY = {
-    "n_fingers": lambda v, lim: v >= lim["min_fingers"],
-    "off_sheet_pct": lambda v, lim: v < lim["max_off_sheet_pct"],
-    "psi6": lambda v, lim: v <= lim["max_psi6"],
-    "facet": lambda v, lim: v <= lim["max_facet"],
-    "normalised_area": lambda v, lim: lim["area_range"][0] <= v <= lim["area_range"][1],
-}
+#: the sanity columns' stem -> its limit (``claims.definitions.SANITY_LIMITS``: the check the
+#: variant scores apply; labels and formats: ``measure.metadata``)
+SANITY = {s.column: s for s in SANITY_LIMITS}
 
 
 def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | None = None,
@@ -54,7 +50,8 @@ def heatmap(scores: pd.DataFrame, limits: dict, out_png: str, out_pdf: str | Non
                 text[i, j] = VERDICT_SHORT.get(r[c], "?") + ("" if pd.isna(p) else f"\n{p:.2g}")
             for k, (stem, s) in enumerate(morph):
                 v = r[f"{stem}_{s}"]
-                ok = SANITY[stem](v, limits) if np.isfinite(v) else False
+                limit = SANITY[stem]
+                ok = bool(np.isfinite(v)) and limit.passes(v, limits[limit.key])
                 grid[i, len(claims) + k] = 1.0 if ok else 0.0
                 text[i, len(claims) + k] = format(v, value_format(stem, VARIANT_MAP))
             grid[i, -1] = 1.0 if r["sane"] else 0.0
