@@ -10,10 +10,8 @@ Randomness"; or a bold run-in head such as ``**Which claims conflict.**``). The 
 textual references.
 
 The code, config and workflow files are held to the same textual references by
-``test_every_reference_in_code_resolves``: docs/reproduction.md was split (issue 33) while other
-branches edited those files, so their references move with ``python tools/docs-moves.py`` after
-the merge; until then that test is an expected failure (strict: once the script has run it passes,
-and the marker must go).
+``test_every_reference_in_code_resolves``, and none may point at docs/reproduction.md (the entry
+page for readers; code points at the page of its topic).
 """
 
 from __future__ import annotations
@@ -167,7 +165,7 @@ def test_every_reference_in_code_resolves():
     points at the page of its topic)."""
     files = [p for p in tracked("src", "tests", "workflow", "benchmarks", "tools", "config",
                                 "Snakefile", "pyproject.toml")
-             if p.suffix not in (".md", ".rst") and p.name not in ("docs-moves.py", "test_links.py")]
+             if p.suffix not in (".md", ".rst") and p.name != "test_links.py"]
     bad = [b for path in files for b in reference_problems(path)]
     bad += [f"{p.relative_to(ROOT)}: points at docs/reproduction.md" for p in files
             if "docs/reproduction.md" in p.read_text(errors="replace")]
