@@ -52,8 +52,7 @@ def continue_run(ck: Checkpoint, p: Params, substrate: str, seed: int, stream: i
     time h) of ids 0 .. ck.state.next_id - 1 from the parent run; noise: a
     `model.streams.ReplayStreams` for fresh streams (a replica), None to continue the parent's;
     checkpoints: keep the run's own checkpoints (every checkpoint_interval) in the Dataset."""
-    from .simulate import checkpoint_steps, record_steps
-    from .simulate import loop as _run
+    from .simulate import checkpoint_steps, loop, record_steps
 
     n = int(round(hours / p.dt))
     if not hours > 0 or abs(n * p.dt - hours) > 1e-6 * max(1.0, hours):
@@ -67,7 +66,7 @@ def continue_run(ck: Checkpoint, p: Params, substrate: str, seed: int, stream: i
                               np.asarray(birth)[:ck.state.next_id])
     ck_steps = checkpoint_steps(p, k0, k1) & frozenset(frames) if checkpoints and noise is None \
         else frozenset()
-    return _run(p, substrate, seed, stream, k1, every, frames,
+    return loop(p, substrate, seed, stream, k1, every, frames,
                 "full" if isinstance(record, str) else "snapshots", progress,
                 start=(ck, rec, False), checkpoint_steps=ck_steps, noise=noise)
 

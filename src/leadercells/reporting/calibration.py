@@ -10,9 +10,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .formats import SHORT_VERDICT as _SHORT
-from .formats import format_share as _pct
-from .formats import format_value as _fmt
+from .formats import SHORT_VERDICT, format_share, format_value
 from .tables import HELDOUT_MEANS, SUBSTRATES, heldout_margins
 
 __all__ = ["curse_markdown", "heldout_final_markdown", "ledger_markdown", "race_markdown",
@@ -89,7 +87,7 @@ def winner_markdown(trials: pd.DataFrame, races: pd.DataFrame, means: pd.DataFra
     lines += ["", "| trial | " + " | ".join(c[1] for c in cols) + " |", "|---|" + "---|" * len(cols)]
     for trial, part in m.groupby("trial", sort=False):
         part = part.set_index("substrate")
-        cells = [" / ".join(_fmt(part.loc[s, c], f) for s in subs) for c, _, f in cols]
+        cells = [" / ".join(format_value(part.loc[s, c], f) for s in subs) for c, _, f in cols]
         lines.append(f"| {int(trial)} | " + " | ".join(cells) + " |")
     r0 = last.iloc[0]
     lines += ["", f"Seeds {r0['seeds']} ({int(r0['n_seeds'])} per condition, the race's last level); "
@@ -122,9 +120,9 @@ def heldout_final_markdown(rob: pd.DataFrame, tables: Mapping[str, pd.DataFrame]
     means per substrate."""
     lines = ["| claim | as worded (six seeds give it) | strict |", "|---|---|---|"]
     for _, r in rob.iterrows():
-        lines.append(f"| {r['claim']} | {_SHORT.get(r['verdict'], r['verdict'])} "
-                     f"({_pct(r['share'])}) | {_SHORT.get(r['verdict_strict'], r['verdict_strict'])} "
-                     f"({_pct(r['share_strict'])}) |")
+        lines.append(f"| {r['claim']} | {SHORT_VERDICT.get(r['verdict'], r['verdict'])} "
+                     f"({format_share(r['share'])}) | {SHORT_VERDICT.get(r['verdict_strict'], r['verdict_strict'])} "
+                     f"({format_share(r['share_strict'])}) |")
     m = heldout_margins(tables, parts, tolerance, alpha)
     lines += ["", f"| claim part | kind | estimate (sd) | {100 * (1 - alpha):.0f} % bound |",
               "|---|---|---|---|"]
@@ -136,7 +134,7 @@ def heldout_final_markdown(rob: pd.DataFrame, tables: Mapping[str, pd.DataFrame]
     means = tables["substrates"].assign(psi6=tables["substrates"].get("psi6", np.nan)) \
         .groupby("substrate").mean(numeric_only=True)
     lines += ["", "| " + " | ".join(c[1] for c in cols) + " |", "|" + "---|" * len(cols),
-              "| " + " | ".join(" / ".join(_fmt(means.loc[s, c], f) for s in subs)
+              "| " + " | ".join(" / ".join(format_value(means.loc[s, c], f) for s in subs)
                                for c, _, f in cols) + " |"]
     r0 = rob.iloc[0]
     lines += ["", f"Seeds {r0['seeds']} ({int(r0['n_seeds'])} per condition; commit {r0['commit']}); "

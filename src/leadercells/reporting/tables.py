@@ -13,9 +13,7 @@ import pandas as pd
 
 from ..measure import metadata as meta
 from ..measure.columns import QUOTED
-from .formats import SHORT_VERDICT as _SHORT
-from .formats import format_share as _pct
-from .formats import format_value as _fmt
+from .formats import SHORT_VERDICT, format_share, format_value
 
 SUBSTRATES = ("9.4kPa", "21kPa", "33kPa")
 
@@ -30,7 +28,7 @@ def summary_markdown(subs: pd.DataFrame) -> str:
              "|---|---|" + "---|" * len(cols)]
     for s in [s for s in SUBSTRATES if s in set(subs["substrate"])]:
         g = subs[subs["substrate"] == s]
-        cells = [f"{_fmt(g[c].mean(), f)} +- {_fmt(g[c].std(ddof=1), f)}" for c, _, f in cols]
+        cells = [f"{format_value(g[c].mean(), f)} +- {format_value(g[c].std(ddof=1), f)}" for c, _, f in cols]
         lines.append(f"| {s.replace('kPa', ' kPa')} | {int(n[s])} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -56,7 +54,7 @@ def claims_markdown(table: pd.DataFrame) -> str:
     head += SIX_SEEDS_HEAD + "|" if six else ""
     lines = [head + " note |", "|---|---|---|---|---|---|" + ("---|" if six else "") + "---|"]
     for _, r in table.iterrows():
-        shares = f" {_pct(r['six_seeds'])} / {_pct(r['six_seeds_strict'])} |" if six else ""
+        shares = f" {format_share(r['six_seeds'])} / {format_share(r['six_seeds_strict'])} |" if six else ""
         lines.append(f"| {r['claim']}. {r['paper']} | {r['verdict']} | {_p(r['p'])} | "
                      f"{r['verdict_strict']} | {_p(r['p_strict'])} | "
                      f"{_text(r['verdict_unmatched'])} |{shares} {_text(r['note'])} |")
@@ -108,9 +106,9 @@ def robustness_markdown(rob: pd.DataFrame) -> str:
         need = r["seeds_needed"]
         need = "" if pd.isna(need) else "never (an effect of 0)" if np.isinf(need) else f"{need:.0f}"
         un = _text(r["verdict_unmatched"])
-        un = f"{un} ({_pct(r['share_unmatched'])})" if un else ""
-        lines.append(f"| {r['claim']} | {r['verdict']} | {_pct(r['share'])} | {r['verdict_strict']} | "
-                     f"{_pct(r['share_strict'])} | {_text(r['disjoint'])}, {_text(r['disjoint_strict'])} | "
+        un = f"{un} ({format_share(r['share_unmatched'])})" if un else ""
+        lines.append(f"| {r['claim']} | {r['verdict']} | {format_share(r['share'])} | {r['verdict_strict']} | "
+                     f"{format_share(r['share_strict'])} | {_text(r['disjoint'])}, {_text(r['disjoint_strict'])} | "
                      f"{un} | {r['settled']} | {need} |")
     r0 = rob.iloc[0]
     kind = (f"{int(r0['sets_resampled'])} sets of {size} seeds drawn without replacement"
@@ -191,7 +189,7 @@ def balance_markdown(samples: pd.DataFrame) -> str:
                 g = s[(s["event"] == ev) & (s["substrate"] == sub)].groupby("group")[c].mean()
                 if g.empty:
                     continue
-                cells = [_fmt(g.get(k, np.nan), f) for k in ("event", "control", "matched")]
+                cells = [format_value(g.get(k, np.nan), f) for k in ("event", "control", "matched")]
                 lines.append(f"| {ev} | {label} | {sub} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -215,7 +213,7 @@ def variants_markdown(scores: pd.DataFrame, rows: int | None = None) -> str:
     for _, r in (scores if rows is None else scores.head(rows)).iterrows():
         knobs = r["knobs"] if isinstance(r["knobs"], str) and r["knobs"] else "(defaults)"
         lines.append(f"| {r['variant']} | {knobs} | {r['score']:g} | {int(r['sanity_passed'])}/4 | "
-                     + " | ".join(_SHORT.get(r[c], "?") for c in claims) + " | "
+                     + " | ".join(SHORT_VERDICT.get(r[c], "?") for c in claims) + " | "
                      + " | ".join(per(r, c) for c in VARIANT_COLUMNS) + " |")
     return "\n".join(lines)
 
@@ -270,7 +268,7 @@ def heldout_markdown(rob: pd.DataFrame, rob_cal: pd.DataFrame, tables: Mapping[s
     for _, r in rob.iterrows():
         c = cal.loc[r["claim"]] if r["claim"] in cal.index else None
         def v(x, key):
-            return f"{_SHORT.get(x[key], x[key])} ({_pct(x['share' + key[len('verdict'):]])})"
+            return f"{SHORT_VERDICT.get(x[key], x[key])} ({format_share(x['share' + key[len('verdict'):]])})"
         other = f"{v(c, 'verdict')} | {v(c, 'verdict_strict')}" if c is not None else "- | -"
         lines.append(f"| {r['claim']} | {v(r, 'verdict')} | {v(r, 'verdict_strict')} | {other} |")
     m2 = heldout_margins(tables, margins, tolerance, alpha).set_index("part")
@@ -288,7 +286,7 @@ def heldout_markdown(rob: pd.DataFrame, rob_cal: pd.DataFrame, tables: Mapping[s
     lines += ["", "| set | " + " | ".join(c[1] for c in cols) + " |", "|---|" + "---|" * len(cols)]
     for label, t in (("Table 2", tables["substrates"]), ("calibrated", tables_cal["substrates"])):
         means = t.groupby("substrate").mean(numeric_only=True)
-        cells = [" / ".join(_fmt(means.loc[s, c], f) if s in means.index else "" for s in subs)
+        cells = [" / ".join(format_value(means.loc[s, c], f) if s in means.index else "" for s in subs)
                  for c, _, f in cols]
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     r0 = rob.iloc[0]

@@ -8,8 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .sweeps import POWER, detectable_paired
-from .sweeps import is_constant as _constant
+from .sweeps import POWER, detectable_paired, is_constant
 
 
 def one_sample(values, mu: float = 0.0, alternative: str = "two-sided", alpha: float = 0.05) -> dict:
@@ -29,7 +28,7 @@ def one_sample(values, mu: float = 0.0, alternative: str = "two-sided", alpha: f
            "ci_high": np.nan, "note": ""}
     if v.size < 2:
         out["note"] = "fewer than 2 values"
-    elif _constant(v):
+    elif is_constant(v):
         out["note"] = "zero variance: t undefined"
     else:
         from scipy.stats import t as t_dist
@@ -61,7 +60,7 @@ def trend(df: pd.DataFrame, x: str, y: str, block: str | None = None, alpha: flo
     if len(d) < 3 or d[x].nunique() < 2:
         out["note"] = "fewer than 3 values or a single level"
         return out
-    if _constant(d[y].to_numpy()):
+    if is_constant(d[y].to_numpy()):
         out["note"] = "constant values: slope 0, t undefined"
         out["slope"] = 0.0
         return out

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .intervention_traces import arm_run as _run
+from .intervention_traces import arm_run
 from .interventions import ORDER_RADIUS, arm_checkpoint, sampled_cells
 from .replays import load_frame, replay_hours, replica_onsets
 
@@ -49,7 +49,7 @@ def picture_data(ds, name: str, at: float, arm: str, dose: float, replicas: int,
     for a, d in (("control", 0.0), (arm, dose)):
         paths, onset = [], []
         for r in range(replicas):
-            rep = _run(frame, cell, a, d, normal, r, hours, width, depth)
+            rep = arm_run(frame, cell, a, d, normal, r, hours, width, depth)
             n = int(round(horizon_min / 60.0 / frame.params.record_interval))
             paths.append(np.stack([rep["x"].values[:n + 1, cell],
                                    rep["y"].values[:n + 1, cell]], axis=1))

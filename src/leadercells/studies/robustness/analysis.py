@@ -37,8 +37,7 @@ from ...claims.verdicts import (
 )
 from ...measure.seeding_stats import table1_from_seeding
 from ...model import streams
-from .settling import as_float as _f
-from .settling import claim_settling, effects_text, settling
+from .settling import as_float, claim_settling, effects_text, settling
 
 __all__ = ["DISJOINT", "LAST_RUN_COLUMNS", "RESAMPLED", "ROBUSTNESS_COLUMNS", "SET_COLUMNS",
            "SIX_SEED_COLUMNS", "VERDICTS", "last_robustness", "robustness_table", "run_study",
@@ -254,13 +253,13 @@ def six_seed_columns(claims: pd.DataFrame, robustness: pd.DataFrame | None) -> p
         r = rob.loc[claim]
         if isinstance(r, pd.DataFrame):
             r = r.iloc[0]
-        worded.append(_f(r.get(f"share_worded_{_key(str(c['verdict']))}")))
-        strict.append(_f(r.get(f"share_strict_{_key(str(c['verdict_strict']))}")))
-        n_res, n_dis = int(_f(r["sets_resampled"])), int(_f(r["sets_disjoint"]))
+        worded.append(as_float(r.get(f"share_worded_{_key(str(c['verdict']))}")))
+        strict.append(as_float(r.get(f"share_strict_{_key(str(c['verdict_strict']))}")))
+        n_res, n_dis = int(as_float(r["sets_resampled"])), int(as_float(r["sets_disjoint"]))
         kind = "resampled" if n_res else "disjoint"
         n = n_res or n_dis
         commit = r["commit"] if isinstance(r["commit"], str) and r["commit"] else "unknown"
-        run.append(f"commit {commit}, seeds {r['seeds']}, {n} {kind} sets of {int(_f(r['set_size']))}")
+        run.append(f"commit {commit}, seeds {r['seeds']}, {n} {kind} sets of {int(as_float(r['set_size']))}")
     out["six_seeds"], out["six_seeds_strict"], out["robustness_run"] = worded, strict, run
     return out
 
