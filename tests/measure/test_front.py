@@ -40,6 +40,19 @@ def test_roughness_of_a_cosine_outline():
     assert front.roughness(noisy_circle(250.0, 720))["w"] < 0.01
 
 
+def test_roughness_of_a_crescent_is_nan_without_a_warning():
+    """A C-shaped outline (an annulus 150-200 um, 300 degrees of it) has its area centroid in its
+    hole: r(theta) about it is not defined, and the measure says NaN rather than inf."""
+    th = np.radians(np.linspace(30.0, 330.0, 400))
+    loop = np.vstack([np.column_stack([200 * np.cos(th), 200 * np.sin(th)]),
+                      np.column_stack([150 * np.cos(th[::-1]), 150 * np.sin(th[::-1])])])
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rr = front.roughness(loop)
+    assert all(np.isnan(rr[k]) for k in ("w", "mode", "mode_amp"))
+
+
 @pytest.mark.parametrize("sigma", [12.0, 25.0, 40.0])
 def test_a_planted_velocity_correlation_length_is_recovered(sigma):
     got = [front.velocity_correlation_length(*planted_field(sigma, half=700.0, seed=s),

@@ -21,7 +21,8 @@ def roughness(loop_xy, max_mode: int = 32, spacing: float = 0.5) -> dict:
     r exp(-i k theta) dtheta along the outline, as ``morphology.facet_measure``; mode 1 is the
     centroid's offset, 0 there). Averages over theta run along the outline resampled every
     `spacing` um (a stretch that turns back counts with its sign). Returns w, mode, mode_amp;
-    NaN for fewer than 3 vertices."""
+    NaN for fewer than 3 vertices, and where the outline does not wind once round its centroid
+    (a crescent: r(theta) is not defined there)."""
     a = loop_array(loop_xy)
     nan = {"w": float("nan"), "mode": float("nan"), "mode_amp": float("nan")}
     if len(a) < 3 or polygon_area(a) <= 0:
@@ -34,6 +35,8 @@ def roughness(loop_xy, max_mode: int = 32, spacing: float = 0.5) -> dict:
     rr = np.hypot(p[:, 0], p[:, 1])
     mid_r, mid_t = 0.5 * (rr[1:] + rr[:-1]), 0.5 * (theta[1:] + theta[:-1])
     total = dth.sum()
+    if abs(total) < np.pi:              # winding number 0: the centroid lies outside the outline
+        return nan
     mean_r = np.sum(mid_r * dth) / total
     var = np.sum((mid_r - mean_r) ** 2 * dth) / total
     k = np.arange(2, max_mode + 1)
