@@ -21,12 +21,13 @@ SEARCH = DATA / "tiny_search.yaml"
 
 def workdir(tmp_path: Path, config: dict | None = None) -> Path:
     """A fresh working directory laid out like the checkout's: config/config.yaml (the default or
-    `config`), config/reference.yaml, config/calibrated.yaml (the robustness study's overlay) and
-    config/calibration_start*.yaml (the calibrations' starts), no results/. Runs there neither see nor touch the checkout's own results/ and .snakemake/."""
+    `config`) and every other config/*.yaml of the checkout (the overlays the config names:
+    reference, calibrated, the calibrations' starts, the finger extension...), no results/. Runs there neither see nor touch the checkout's own results/ and .snakemake/."""
     work = tmp_path / "work"
     (work / "config").mkdir(parents=True)
-    for name in ("reference.yaml", "calibrated.yaml", "calibration_start.yaml", "calibration_start3.yaml"):
-        shutil.copy(ROOT / "config" / name, work / "config" / name)
+    for path in sorted((ROOT / "config").glob("*.yaml")):
+        if path.name != "config.yaml":
+            shutil.copy(path, work / "config" / path.name)
     if config is None:
         shutil.copy(ROOT / "config" / "config.yaml", work / "config" / "config.yaml")
     else:
