@@ -2,11 +2,12 @@
 calibration.
 
     python benchmarks/finger_extension.py [--seeds 4] [--first-seed 10500] [--hours 16]
-        [--out results/morphology] [--only NAME ...]
+        [--base config/calibrated.yaml] [--out results/morphology] [--only NAME ...]
 
 The extension is the term `correlated_noise` (docs/model.md section 3, off by default): an active
 force sigma_c eta~_i, the cells' own Ornstein-Uhlenbeck noise smoothed over a length l. Each
-setting sets (sigma_c, l) on top of Table 2 (config/config.yaml), on every substrate, at the
+setting sets (sigma_c, l) on top of Table 2 (config/config.yaml), or of the overlay `--base` (its
+`substrates:` laid over Table 2's, as the workflow lays an overlay), on every substrate, at the
 variant study's time step (dt 2.5 min, border every 2 steps, density every 8); each runs `--seeds`
 seeds from the search range (10000 on, never the verdict seeds) for 16 h and is measured at 16 h:
 fingers by the finger measure (leadercells.measure.finger_run: L >= 2 d, W >= 2 d, N >= 5,
@@ -50,6 +51,14 @@ SETTINGS = {
     "s300_l50": (300.0, 50.0), "s500_l50": (500.0, 50.0), "s600_l50": (600.0, 50.0),
     "s400_l35": (400.0, 35.0), "s400_l75": (400.0, 75.0),
 }
+#: name -> (c, l um, whose sigma1): sigma_c = c x the substrate's sigma1 (the noise amplitude at
+#: high density, Eq 4), of the set run ('own') or of Table 2 ('t2'): an amplitude ordered by the
+#: substrate as the paper's noise is, rather than one everywhere (round 3, seeds 10600-10611: the
+#: uniform amplitude flattened claim 3's velocity order)
+SCALED = {"x1_l50": (1.0, 50.0, "own"), "x1.25_l50": (1.25, 50.0, "own"),
+          "x1.5_l50": (1.5, 50.0, "own"), "t2x1_l50": (1.0, 50.0, "t2"),
+          "t2x1.25_l50": (1.25, 50.0, "t2"), "t2x1.5_l50": (1.5, 50.0, "t2"),
+          "t2x1.25_l75": (1.25, 75.0, "t2"), "t2x1.25_l35": (1.25, 35.0, "t2")}
 CFG = load_config(os.path.join(ROOT, "config", "config.yaml"))
 ANALYSIS = CFG["analysis"]
 LONG = 50.0        # um, issue 32's finger length
@@ -62,12 +71,30 @@ def record_times(hours):
     return sorted({round(x / dt) * dt for x in t if x <= hours})
 
 
-def one_run(name, sub, seed, hours):
-    s, ell = SETTINGS[name]
+def setting(name, sub, cfg):
+    """(sigma_c um h^-3/2, l um) of a setting on a substrate of `cfg`."""
+    if name in SCALED:
+        c, ell, whose = SCALED[name]
+        return c * float((cfg if whose == "own" else CFG)["substrates"][sub]["sigma1"]), ell
+    return SETTINGS[name]
+
+
+def with_base(path):
+    """CFG with the overlay's substrate values laid over Table 2's (CFG itself without one)."""
+    if not path:
+        return CFG
+    from leadercells.studies.calibration.trial import substrate_overlay
+    subs = substrate_overlay(path, f"--base ({path})")
+    return {**CFG, "substrates": {s: {**dict(v), **dict(subs.get(s) or {})}
+                                  for s, v in CFG["substrates"].items()}}
+
+
+def one_run(name, sub, seed, hours, cfg=CFG):
+    s, ell = setting(name, sub, cfg)
     over = dict(NUMERICS, corr_noise_sigma=s, corr_noise_length=ell)
     row = {"setting": name, "sigma_c": s, "length": ell, "substrate": sub, "seed": seed}
     try:
-        ds = lc.simulate(sub, seed=seed, hours=hours, config=CFG, overrides=over,
+        ds = lc.simulate(sub, seed=seed, hours=hours, config=cfg, overrides=over,
                          record=record_times(hours))
     except lc.NumericalInstability as err:
         return {**row, "status": f"unstable: {err}"}
@@ -93,31 +120,54 @@ def orders(d):
     return ",".join(str(i + 1) for i, h in enumerate(held) if h) or "none"
 
 
+#: claim -> its orders (column, higher substrate, lower substrate), as orders() reads them
+PAIRS = {1: [("leader_pct_border", "21kPa", "9.4kPa"), ("leader_pct_border", "21kPa", "33kPa")],
+         2: [("normalised_area", "33kPa", "9.4kPa"), ("normalised_area", "33kPa", "21kPa")],
+         3: [(c, hi, lo) for c in ("radial_velocity", "piv_velocity")
+             for hi, lo in (("33kPa", "21kPa"), ("21kPa", "9.4kPa"))],
+         4: [("n_cells", "21kPa", "9.4kPa"), ("n_cells", "21kPa", "33kPa")]}
+
+
+def order_z(d):
+    """claim -> the smallest Welch z = (mean_hi - mean_lo) / sqrt(se_hi^2 + se_lo^2) over its
+    orders (independent seeds per substrate); z > 1.645 is a one-sided 95 % bound above 0, the
+    claims' own reading up to the t quantile. A screen, not the claims' test."""
+    g = d.groupby("substrate")
+    m, se = g.mean(numeric_only=True), g.sem(numeric_only=True)
+    return {k: min((m.loc[hi, c] - m.loc[lo, c]) / np.hypot(se.loc[hi, c], se.loc[lo, c])
+                   for c, hi, lo in pairs) for k, pairs in PAIRS.items()}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--first-seed", type=int, default=10500)
     ap.add_argument("--hours", type=float, default=16.0)
+    ap.add_argument("--base", default=None, help="an overlay (e.g. config/calibrated.yaml) under the settings")
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "morphology"))
     ap.add_argument("--only", nargs="*", default=None)
     args = ap.parse_args()
     if args.first_seed < 10000:
         raise SystemExit("--first-seed: the exploration uses search-range seeds (10000 on)")
     names = args.only or list(SETTINGS)
+    unknown = [n for n in names if n not in SETTINGS and n not in SCALED]
+    if unknown:
+        raise SystemExit(f"--only: unknown setting(s) {unknown}; known: {list(SETTINGS) + list(SCALED)}")
+    cfg = with_base(args.base)
     rows, start = [], time.time()
     for name in names:
         for sub in SUBSTRATES:
             for seed in range(args.first_seed, args.first_seed + args.seeds):
-                rows.append(one_run(name, sub, seed, args.hours))
+                rows.append(one_run(name, sub, seed, args.hours, cfg))
         print(f"  {name}: done ({time.time() - start:.0f} s)", flush=True)
     df = pd.DataFrame(rows)
     os.makedirs(args.out, exist_ok=True)
     write_csv(df, os.path.join(args.out, "extension.csv"))
     seeds = f"{args.first_seed}-{args.first_seed + args.seeds - 1}"
-    print(f"\nseeds {seeds}, {args.hours:g} h; per substrate (9.4, 21, 33 kPa), means over seeds")
+    print(f"\nbase {args.base or 'Table 2'}, seeds {seeds}, {args.hours:g} h; per substrate (9.4, 21, 33 kPa), means over seeds")
     lines = ["| setting | sigma_c, l | fingers / sheet | of them L >= 50 um | spikes | lobes | "
              "finger L, W (um), N | corr. length (um) | area ratio | orders held (1-4, means) "
-             "| unstable |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| smallest z of claims 1-4 | unstable |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name in names:
         d = df[df["setting"] == name]
         ok = d[d["status"] == "ok"]
@@ -128,12 +178,13 @@ def main():
             return ", ".join(fmt.format(g.get(s, np.nan)) for s in SUBSTRATES)
         lw = (f"{np.nanmean(ok['finger_length']):.0f}, {np.nanmean(ok['finger_width']):.0f}, "
               f"{np.nanmean(ok['finger_cells']):.0f}") if ok["finger_count"].sum() else "-"
-        s, ell = SETTINGS[name]
-        lines.append(f"| {name} | {s:g}, {ell:g} | {per_sub('finger_count')} | "
+        sig = ", ".join(f"{setting(name, sub, cfg)[0]:.0f}" for sub in SUBSTRATES)
+        lines.append(f"| {name} | {sig}; {setting(name, SUBSTRATES[0], cfg)[1]:g} | {per_sub('finger_count')} | "
                      f"{per_sub('long_fingers')} | {per_sub('spike_count', '{:.1f}')} | "
                      f"{per_sub('lobe_count', '{:.1f}')} | {lw} | "
                      f"{per_sub('velocity_corr_length', '{:.0f}')} | "
-                     f"{per_sub('normalised_area')} | {orders(ok)} | {bad} |")
+                     f"{per_sub('normalised_area')} | {orders(ok)} | "
+                     f"{', '.join(f'{z:.1f}' for z in order_z(ok).values())} | {bad} |")
     print("\n".join(lines))
 
 
