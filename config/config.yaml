@@ -142,7 +142,7 @@ variants:
     F0_400: {F0: 400.0}
     flat_eps_0.01: {cable_flat_eps: 0.01}
     parent: {parameter_set: parent}              # Table 2's ref 12 column (parameter_sets: below)
-    corr_noise: {corr_noise_sigma: 400.0, corr_noise_length: 50.0}   # the correlated-noise extension (docs/model.md section 3), config/finger_extension.yaml
+    corr_noise: {corr_noise_sigma: 400.0, corr_noise_length: 50.0}   # the correlated-noise extension (docs/model.md section 3) over Table 2; config/finger_extension.yaml lays it over the calibrated set
   score:                       # sanity limits (docs/variants.md gives their reasons)
     min_fingers: 1.0           # fingers per sheet (finger_count: L, W >= 2 d, N >= 5, L >= W), mean over seeds, on every substrate
     min_finger_length: 50.0    # um, the fingers' mean length L (finger_length) on every substrate; spikes count nothing
@@ -176,6 +176,7 @@ robustness:
   final: false                 # true: the final look at a fresh range (config/final_look.yaml), refused where docs/heldout_ledger.csv holds a look at any of its seeds
   overlays:                    # config overlays judged on the same seeds, each its own study and target
     calibrated: config/calibrated.yaml   # snakemake --cores 2 robustness_calibrated -> results/robustness_calibrated/
+    finger_extension: config/finger_extension.yaml   # the calibrated set + the correlated-noise extension (issue 32): robustness_finger_extension
 
 # The finger measure on parameter sets (docs/morphology.md, "Fingers on the shipped sets" and "Fingers
 # on the held-out seeds"; leadercells.planning.finger_sets; not part of the default run): Table 2,
@@ -185,10 +186,12 @@ robustness:
 # (1000-1023) -> results/fingers_heldout/, each set's look a row of docs/heldout_ledger.csv.
 fingers:
   seeds: 6                     # fingers: seeds 0-5, as the experiments
-  heldout_seeds: 12            # fingers_heldout: seeds 1000-1011 (24, 1000-1023, cost ~48 min under the load measured: docs/morphology.md)
+  heldout_seeds: 24            # fingers_heldout: seeds 1000-1023 (1000-1011 first, at stop 36, under load: docs/morphology.md)
   hours: 24.0                  # one run per seed gives both frames
   times: [16.0, 24.0]          # h, the frames measured
-  sets: {}                     # name -> {overlay: <file>} or {parameter_set: <name>}, e.g. searched: {overlay: config/searched.yaml}
+  sets:                        # name -> {overlay: <file>} or {parameter_set: <name>}; the finger search's best set is
+                               # config/calibrated.yaml unchanged (read at 24 h): its rows are the calibrated set's
+    extension: {overlay: config/finger_extension.yaml}   # the calibrated set + the correlated-noise extension (docs/model.md section 3)
 
 # The leader prediction study (docs/leader_study.md, "What makes a leader"; `snakemake --cores 2 leaders`,
 # and `leaders_robustness` on the robustness study's substrate runs; not part of the default run):

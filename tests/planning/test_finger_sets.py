@@ -19,14 +19,14 @@ def with_fingers(config, **block):
     return cfg
 
 
-def test_the_shipped_block_gives_three_sets_on_seeds_0_5_and_1000_1011(config):
-    assert F.finger_sets(config) == ["table2", "calibrated", "parent"]
+def test_the_shipped_block_gives_four_sets_on_seeds_0_5_and_1000_1023(config):
+    assert F.finger_sets(config) == ["table2", "calibrated", "parent", "extension"]
     assert F.look_seeds(config, "morphology") == list(range(6))
-    assert F.look_seeds(config, "fingers_heldout") == list(range(1000, 1012))
+    assert F.look_seeds(config, "fingers_heldout") == list(range(1000, 1024))
     assert F.finger_settings({**config, "fingers": None}) == {**F.DEFAULTS, "sets": {}}
     assert F.look_seeds({**config, "fingers": None}, "fingers_heldout") == list(range(1000, 1024))
     runs = F.run_paths(config, "fingers_heldout")
-    assert len(runs) == 3 * 3 * 12 and runs[0] == "results/fingers_heldout/runs/table2_9.4kPa_seed1000.nc"
+    assert len(runs) == 4 * 3 * 24 and runs[0] == "results/fingers_heldout/runs/table2_9.4kPa_seed1000.nc"
     assert F.overlay_files(config, "calibrated") == ["config/calibrated.yaml"]
     assert F.overlay_files(config, "parent") == F.overlay_files(config, "table2") == []
 
@@ -37,6 +37,12 @@ def test_the_builtin_sets_overrides(config):
         assert F.set_overrides(config, "table2", sub) == {}
         assert F.set_overrides(config, "calibrated", sub) == shipped[sub]
         assert F.set_overrides(config, "parent", sub) == config["parameter_sets"]["parent"]
+        assert F.set_overrides(config, "extension", sub) == {
+            **shipped[sub], "corr_noise_sigma": 400.0, "corr_noise_length": 50.0}
+    # the extension's fingers look and its robustness look carry one parameter-set hash
+    from leadercells.studies.robustness.study import load_overlay
+    assert ledger.parameter_set(config, F.set_overlay(config, "extension")) == \
+        ledger.parameter_set(config, load_overlay(config, "finger_extension"))
 
 
 def test_extra_sets_from_the_config_an_overlay_and_a_parameter_set(config, tmp_path):

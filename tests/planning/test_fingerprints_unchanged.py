@@ -24,13 +24,13 @@ ROOT = Path(__file__).resolve().parents[2]
 MAIN = {
     "block:analysis": "157cb563c01558e6",
     "block:calibration": "0a752411e09b0754",
-    "block:fingers": "2b2f29fcfe9495f7",
+    "block:fingers": "0a778aed0af5ef0d",       # + the set extension and heldout_seeds 24 (issue 32, part 5)
     "block:experiments": "96bd4b08c305d4d8",
     "block:leaders": "89994686259836bf",       # main's e323002d829c90f0 + force_out, leaders.change_horizons_min and leaders.heldout (issue 30)
     "block:model": "8cb603d363b9a307",
     "block:numerics": "2b0b735733245014",
     "block:parameter_sets": "70b85a460f0059d5",
-    "block:robustness": "77a7db46f5ada0cd",
+    "block:robustness": "0721e04a7892e50d",    # 77a7db46f5ada0cd + the overlay finger_extension (issue 32, part 5)
     "block:seed_ranges": "0de644e409facd07",
     "block:sensitivity": "38702a7d9a487fd6",
     "block:substrates": "e784654c37949ec5",

@@ -32,7 +32,9 @@ def test_blocks_are_the_default_experiments_with_the_studys_seeds_and_the_sweeps
     assert list(blocks) == robustness_experiments(config) == [
         "robustness/substrates", "robustness/fmax_sweep", "robustness/fcable_sweep",
         "robustness_calibrated/substrates", "robustness_calibrated/fmax_sweep",
-        "robustness_calibrated/fcable_sweep"]                  # robustness.overlays.calibrated
+        "robustness_calibrated/fcable_sweep",                   # robustness.overlays.calibrated
+        "robustness_finger_extension/substrates", "robustness_finger_extension/fmax_sweep",
+        "robustness_finger_extension/fcable_sweep"]             # robustness.overlays.finger_extension
     fmax = blocks["robustness/fmax_sweep"]
     assert fmax["set"] == {**config["experiments"]["fmax_sweep"]["set"]}   # carried over
     assert fmax["set"]["T0"] == 30.0 and fmax["set"]["dt"] == "1/24"
@@ -109,7 +111,8 @@ def test_a_config_without_the_claims_experiments_has_an_empty_study(config):
     assert robustness_blocks(config) == {} and study_notes(config) == {}
     config["experiments"]["fmax_sweep"] = {"substrate": "33kPa", "seeds": 2, "hours": 16.0,
                                            "record": "snapshots", "grid": {"Fmax": [1600.0, 2500.0]}}
-    assert list(robustness_blocks(config)) == ["robustness/fmax_sweep", "robustness_calibrated/fmax_sweep"]
+    assert list(robustness_blocks(config)) == ["robustness/fmax_sweep", "robustness_calibrated/fmax_sweep",
+                                               "robustness_finger_extension/fmax_sweep"]
     assert robustness_blocks(config)["robustness/fmax_sweep"]["grid"] == {"Fmax": [1600.0, 2500.0]}
 
 
