@@ -104,3 +104,30 @@ def test_a_file_only_key_keeps_the_sets_name_and_a_model_key_renames_it():
     assert ledger.parameter_set(other) == name
     other["model"]["dt"] = 0.5 * cfg["model"]["dt"]
     assert ledger.parameter_set(other) != name
+
+
+def test_the_tree_is_dirty_for_any_tracked_change_but_the_ledgers_own_rows(tmp_path):
+    """A look writes its rows one after another into docs/heldout_ledger.csv: the later rows must
+    not read the earlier ones as a dirty tree; any other tracked change (a subfolder included,
+    whatever folder the state is read from) is dirty."""
+    import subprocess
+
+    def git(*args):
+        subprocess.run(["git", "-C", str(tmp_path), *args], check=True, capture_output=True)
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "src").mkdir()
+    (tmp_path / "docs" / "heldout_ledger.csv").write_text("date\n")
+    (tmp_path / "src" / "model.py").write_text("x = 1\n")
+    git("init", "-q")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "start")
+    assert ledger.checkout_state(tmp_path)[1] == "clean"
+    (tmp_path / "docs" / "heldout_ledger.csv").write_text("date\nrow\n")
+    assert ledger.checkout_state(tmp_path)[1] == "clean"
+    assert ledger.checkout_state(tmp_path / "src")[1] == "clean"
+    (tmp_path / "src" / "model.py").write_text("x = 2\n")
+    assert ledger.checkout_state(tmp_path)[1] == "dirty"
+    assert ledger.checkout_state(tmp_path / "docs")[1] == "dirty"
+    (tmp_path / "untracked.txt").write_text("")
+    git("checkout", "src/model.py")
+    assert ledger.checkout_state(tmp_path)[1] == "clean"

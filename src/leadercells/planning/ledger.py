@@ -91,7 +91,9 @@ def _span(text: str) -> tuple[int, int] | None:
 
 def checkout_state(path: str | Path = ".") -> tuple[str, str]:
     """(commit, tree) of the git checkout at `path`: the short hash and 'clean' or 'dirty' (a
-    tracked file differs from the commit); ('unknown', 'unknown') outside a checkout."""
+    tracked file other than the ledger itself, docs/heldout_ledger.csv, differs from the commit:
+    the rows a look writes one after another must not make its later rows dirty);
+    ('unknown', 'unknown') outside a checkout."""
     def git(*args):
         return subprocess.run(["git", "-C", str(path), *args], capture_output=True, text=True,
                               timeout=30)
@@ -99,7 +101,8 @@ def checkout_state(path: str | Path = ".") -> tuple[str, str]:
         head = git("rev-parse", "--short", "HEAD")
         if head.returncode != 0:
             return "unknown", "unknown"
-        dirty = git("status", "--porcelain", "--untracked-files=no")
+        dirty = git("status", "--porcelain", "--untracked-files=no", "--", ":(top)",
+                    f":(top,exclude){DEFAULT.as_posix()}")
     except (OSError, subprocess.SubprocessError):
         return "unknown", "unknown"
     return head.stdout.strip(), "dirty" if dirty.stdout.strip() else "clean"
