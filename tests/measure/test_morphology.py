@@ -249,3 +249,32 @@ def test_morphology_of_run_counts_only_fingers_with_finger_min_cells_interior_ce
     assert m.morphology_of_run(ds, 16.0, {**base, "finger_min_cells": 2})["n_fingers"] == 1
     assert m.morphology_of_run(ds, 16.0, {**base, "finger_min_cells": 0})["n_fingers"] == 2
     assert m.morphology_of_run(ds, 16.0, {**base, "finger_min_cells": 7})["n_fingers"] == 0
+
+
+def test_hole_area_pct_reads_a_planted_hole_and_nothing_else():
+    """A hexagonal disc (spacing 20 um, radius 200 um) has no hole; the same disc with the
+    cells within 80 um of a point 60 um off centre removed has one: its loop runs through the
+    rim cells (80-100 um from that point) and the outer border through the outermost cells
+    (190-200 um), so it reads between (80/200)^2 and (100/190)^2 of the area; an island
+    left inside the hole is not the sheet, a detached piece outside counts nothing, and the
+    measure is blind to a rigid motion. The lattice is jittered by up to 2 um, as a sheet's cells
+    are: an exact lattice's Delaunay triangulation is degenerate (cocircular and collinear
+    points), and after a rotation its border slivers split the alpha shape's outer loop."""
+    from testkit import hex_disc
+
+    disc = hex_disc(20.0, 200.0)
+    disc = disc + np.random.default_rng(0).uniform(-2.0, 2.0, disc.shape)
+    assert m.hole_area_pct(disc, 45.0) == pytest.approx(0.0, abs=1e-9)
+    centre = np.array([60.0, 0.0])
+    holed = disc[np.hypot(*(disc - centre).T) > 80.0]
+    pct = m.hole_area_pct(holed, 45.0)
+    assert 100 * (80 / 200) ** 2 < pct < 100 * (100 / 190) ** 2             # 16-28 %
+    island = centre + np.array([[0.0, 0.0], [20.0, 0.0], [10.0, 17.3]])   # 3 cells in the hole
+    far = np.array([[500.0, 0.0], [520.0, 0.0], [510.0, 17.3]])            # a piece off the sheet
+    assert m.hole_area_pct(np.concatenate([holed, island, far]), 45.0) == pytest.approx(pct)
+    c, s = np.cos(0.7), np.sin(0.7)
+    moved = holed @ np.array([[c, s], [-s, c]]) + np.array([1234.0, -987.0])
+    assert m.hole_area_pct(moved, 45.0) == pytest.approx(pct, rel=1e-9)
+    # a gap narrower than edge_max is no hole: one cell out of the lattice
+    assert m.hole_area_pct(disc[np.hypot(*disc.T) > 1.0], 45.0) == pytest.approx(0.0, abs=1e-9)
+    assert np.isnan(m.hole_area_pct(disc[:2], 45.0))

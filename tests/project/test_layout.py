@@ -55,6 +55,7 @@ NOT_A_MODULE = {
     "planning/test_fingerprints_unchanged.py",  # config fingerprints as on main after validate
     "planning/test_reserved_folders.py",    # every results/ folder of the rules is reserved
     "config/test_params_schema.py",         # Params are the schema's entries, bound by bound
+    "config/test_finger_extension.py",      # config/finger_extension.yaml is config/calibrated.yaml + the extension
     "project/test_ruff.py",       # the lint
     "workflow/test_cluster.py", "workflow/test_search_workflow.py",
     "workflow/test_workflow.py",  # the Snakefile, run by Snakemake

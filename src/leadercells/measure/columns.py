@@ -16,11 +16,13 @@ MORPHOLOGY = ("n_fingers", "finger_mean_depth", "leader_finger_pct", "facet", "p
               "off_sheet_pct", "border_spacing")
 #: The finger measure's summary columns (`finger_run.fingers_of_run`, docs/morphology.md): fingers,
 #: spikes and lobes by length, width and cells, the front's roughness and the velocity correlation
-#: length. Not among the OBSERVABLES a search reads (yet: issue 32's sanity switch comes later).
+#: length, and the holes torn into the sheet (what a count of protrusions on the outer border
+#: cannot see). Not among the OBSERVABLES a search reads (the sanity limit reads finger_count and
+#: finger_length).
 FINGER_COLUMNS = ("finger_count", "spike_count", "lobe_count", "fingers_per_mm", "finger_length",
                   "finger_width", "finger_cells", "finger_tip_speed_ratio",
                   "finger_leader_tip_pct", "front_roughness", "front_mode", "front_mode_amp",
-                  "velocity_corr_length")
+                  "velocity_corr_length", "hole_pct")
 #: The morphology columns the sweep statistics test (finger depth and leaders on fingers are
 #: undefined in runs without fingers or leaders).
 TESTED = ("n_fingers", "facet", "psi6", "off_sheet_pct", "border_spacing")

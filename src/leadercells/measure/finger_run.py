@@ -11,9 +11,10 @@ import numpy as np
 
 from ..config.params import ConfigError
 from .columns import FINGER_COLUMNS
-from .fields import piv_frames, velocity_grid
+from .fields import piv_frames, run_params, velocity_grid
 from .finger_measure import frame_fingers, protrusions, track_tips
 from .front import roughness, velocity_correlation_length
+from .morphology import hole_area_pct
 from .observables import border_polygon, frame, frame_times
 
 __all__ = ["FINGER_COLUMNS", "cell_length", "correlation_curve", "finger_lifetimes",
@@ -102,7 +103,9 @@ def fingers_of_run(ds, t: float, analysis: Mapping) -> dict:
     finger_cells, finger_tip_speed_ratio, finger_leader_tip_pct (``finger_measure.frame_fingers``);
     front_roughness (um), front_mode, front_mode_amp (``front.roughness``);
     velocity_corr_length (um): the PIV field (analysis.piv_grid, piv_interval) of the frames
-    around t, its radial expansion subtracted (``front.velocity_correlation_length``).
+    around t, its radial expansion subtracted (``front.velocity_correlation_length``);
+    hole_pct (% of the area inside the outer border): the holes of the sheet's alpha shape at
+    the run's border_edge_max (``morphology.hole_area_pct``).
     """
     prots, f, loop = frame_protrusions(ds, t, analysis)
     per = frame_fingers(prots, loop)
@@ -116,6 +119,7 @@ def fingers_of_run(ds, t: float, analysis: Mapping) -> dict:
         "finger_leader_tip_pct": per["leader_tip_pct"],
         "front_roughness": rough["w"], "front_mode": rough["mode"],
         "front_mode_amp": rough["mode_amp"], "velocity_corr_length": corr["length"],
+        "hole_pct": hole_area_pct(f["xy"], float(run_params(ds).get("border_edge_max", 45.0))),
     }
     assert tuple(values) == FINGER_COLUMNS
     return values

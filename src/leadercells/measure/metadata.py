@@ -129,6 +129,8 @@ _ENTRIES = (
        ".3f"),
     _O("velocity_corr_length", "Velocity correlation length",
        "velocity correlation length (µm)", "µm", ".1f"),
+    _O("hole_pct", "Holes in the sheet", "holes' area (% of the area inside the border)",
+       "% of the area inside the border", ".1f"),
 )
 del _O
 

@@ -25,7 +25,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..config.params import ConfigError
-from ..geometry import delaunay_edges, polygon_area
+from ..geometry import alpha_shape_loops, delaunay_edges, polygon_area
 from .columns import MORPHOLOGY, TESTED  # noqa: F401 (the names, re-exported here)
 from .observables import border_polygon, frame
 
@@ -220,6 +220,25 @@ def off_sheet_fraction(xy, contact_distance: float = 35.0) -> float:
     graph = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
     _, labels = connected_components(graph, directed=False)
     return 1.0 - np.bincount(labels).max() / n
+
+
+def hole_area_pct(xy, edge_max: float = 45.0) -> float:
+    """The holes of the sheet: the area of the alpha shape's holes (``geometry.alpha_shape_loops``
+    at `edge_max` um: its clockwise loops, gaps that no triangle with edges <= edge_max covers) in
+    the largest piece, as % of the area inside that piece's outer border. xy: (N, 2) um. 0 for a
+    sheet without a gap wider than about edge_max, NaN for fewer than 3 cells. A torn sheet (a
+    crack or a hole opening inside it) reads high; cells off the sheet count nothing here."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    if len(xy) < 3:
+        return float("nan")
+    loops, labels = alpha_shape_loops(xy, edge_max)
+    if not loops:
+        return float("nan")
+    outer = loops[0]
+    piece = labels[outer[0]]
+    area = [polygon_area(xy[lp]) for lp in loops]
+    holes = sum(-a for lp, a in zip(loops, area) if a < 0 and labels[lp[0]] == piece)
+    return float(100.0 * holes / area[0])
 
 
 def analysis_values(analysis: Mapping | None) -> dict:

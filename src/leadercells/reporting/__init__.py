@@ -91,6 +91,17 @@ def _final(t, config):
                                   float(loss.get("tolerance", 1.0)), float(loss.get("alpha", 0.05)))
 
 
+def _parts(t, config):
+    """A robustness overlay's look (any seeds): each claim's verdicts and each claim part of
+    claims 1-6 with its one-sided bound, read with the calibration's tolerance and alpha."""
+    from ..claims.definitions import PARTS
+
+    loss = ((config or {}).get("calibration") or {}).get("loss") or {}
+    names = ("substrates", "fmax", "fcable")
+    return heldout_final_markdown(t[0], dict(zip(names, t[1:4])), list(PARTS),
+                                  float(loss.get("tolerance", 1.0)), float(loss.get("alpha", 0.05)))
+
+
 def _heldout(t, config):
     """Every claim part of claims 1-6 (not only those the calibration weighs: the held-out seeds
     judge all of them), read with the calibration's tolerance and alpha."""
@@ -104,6 +115,13 @@ def _heldout(t, config):
     return heldout_markdown(t[0], t[1], dict(zip(names, t[2:5])), dict(zip(names, t[5:8])),
                             list(PARTS), float(loss.get("tolerance", 1.0)),
                             float(loss.get("alpha", 0.05)))
+
+
+def _fingers(t, config):
+    """The finger look on the held-out seeds, its fingers check by the config's sanity limits."""
+    from .fingers import fingers_markdown
+
+    return fingers_markdown(t[0], t[1], ((config or {}).get("variants") or {}).get("score"))
 
 
 #: Files named "ledger:<path>" are read from the working directory (the repository's held-out ledger).
@@ -143,6 +161,12 @@ SECTIONS = {
     "claims-final-short": (("reproduction/robustness_calibrated.csv", "ledger:docs/heldout_ledger.csv"),
                            lambda t: None if str(t[0]["seeds"].iloc[0]) == "1000-1023"
                            else final_short_markdown(t[0], t[1])),
+    # the correlated-noise extension over the calibrated set on the held-out seeds (issue 32)
+    "heldout-extension": (("reproduction/robustness_finger_extension.csv",
+                           *(f"robustness_finger_extension/{e}/summary.csv"
+                             for e in ("substrates", "fmax_sweep", "fcable_sweep"))), "config"),
+    # the finger measure of every set on the held-out seeds (target fingers_heldout)
+    "fingers-heldout": (("fingers_heldout/fingers.csv", "fingers_heldout/protrusions.csv"), "config"),
     # the held-out ledger (the repository's, not results/)
     "heldout-ledger": (("ledger:docs/heldout_ledger.csv",), lambda t: ledger_markdown(t[0])),
 }
@@ -161,7 +185,8 @@ def sections(results: str | Path = "results", config: str | Path = "config/confi
             import yaml
 
             cfg = yaml.safe_load(Path(config).read_text())
-            how = _final if name == "heldout-final" else _heldout
+            how = {"heldout-final": _final, "heldout-extension": _parts,
+                   "fingers-heldout": _fingers}.get(name, _heldout)
             make = (lambda c, h: (lambda t: h(t, c)))(cfg, how)
         paths = [Path(f.split(":", 1)[1]) if f.startswith("ledger:") else root / f for f in files]
         if all(p.is_file() for p in paths):
