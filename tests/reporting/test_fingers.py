@@ -20,7 +20,7 @@ def tables(counts, lengths, fset="extension", t=16.0):
             sheets.append({"fset": fset, "substrate": sub, "seed": seed, "time": t,
                            "finger_count": c, "spike_count": 3, "n_fingers": c + 3,
                            "finger_length": lengths[sub] if c else float("nan"),
-                           "velocity_corr_length": 80.0})
+                           "velocity_corr_length": 80.0, "hole_pct": 1.0 * seed % 2})
             prot += [{"fset": fset, "substrate": sub, "seed": seed, "time": t, "kind": "finger",
                       "L": lengths[sub], "W": 40.0, "N": 10} for _ in range(c)]
             prot += [{"fset": fset, "substrate": sub, "seed": seed, "time": t, "kind": "spike",
@@ -45,7 +45,9 @@ def test_the_row_reads_the_tables():
     assert cells[5:8] == ["60 / 45 / 90", "40 / 40 / 40", "10 / 10 / 10"]
     assert cells[8] == "4/4 / 0/4 / 2/2"              # L >= 50 um
     assert cells[9] == "80 / 80 / 80"
-    assert cells[10] == "fails"                        # mean L 45 um on 21 kPa
+    assert cells[10] == "0.5 / 0.5 / 0.5"             # holes: 0 and 1 % of the area
+    assert cells[11] == "fails"                        # mean L 45 um on 21 kPa
+    assert row(fingers_markdown(sheets.drop(columns="hole_pct"), prot))[10] == "- / - / -"
 
 
 @pytest.mark.parametrize("counts, lengths, check", [
@@ -56,8 +58,8 @@ def test_the_row_reads_the_tables():
 def test_the_fingers_check_is_the_sanity_limits(counts, lengths, check):
     sheets, prot = tables(counts, dict.fromkeys(SUBS, lengths))
     cells = row(fingers_markdown(sheets, prot))
-    assert cells[10] == check
+    assert cells[11] == check
     if counts["9.4kPa"] == (0, 0):
         assert cells[5].startswith("-")            # no finger: no median
-    assert row(fingers_markdown(sheets, prot, {"min_fingers": 0.4}))[10] == \
+    assert row(fingers_markdown(sheets, prot, {"min_fingers": 0.4}))[11] == \
         ("passes" if counts["9.4kPa"] != (0, 0) else "fails")

@@ -35,7 +35,9 @@ def fingers_markdown(sheets: pd.DataFrame, protrusions: pd.DataFrame,
     """One row per set and frame (sets in `sets` order, default their order in `sheets`): per
     substrate (9.4 / 21 / 33 kPa) fingers and spikes per sheet (mean +- sd over the sheets),
     the mean of the old `n_fingers`, the fingers' L, W and N medians (um, um, cells), how many of
-    the fingers have L >= 50 um, the mean velocity correlation length (um) and the fingers check
+    the fingers have L >= 50 um, the mean velocity correlation length (um), the mean area of the
+    holes torn into the sheet (% of the area inside its border; '-' in a table without the
+    column) and the fingers check
     of ``claims.variant_scores.sanity`` (>= min_fingers per sheet and mean L >= min_finger_length
     on every substrate; limits: config values over the defaults). The header names the sheets
     per substrate (seeds)."""
@@ -45,13 +47,13 @@ def fingers_markdown(sheets: pd.DataFrame, protrusions: pd.DataFrame,
     lines = [f"Sheets per set, substrate and frame: {', '.join(map(str, seeds))}.", "",
              "| set | t (h) | fingers / sheet | spikes / sheet | `n_fingers` (spikes >20 um) | "
              "L median (um) | W median (um) | N median | fingers with L >= 50 um | "
-             "corr. length (um) | fingers check |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "corr. length (um) | holes (% of area) | fingers check |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for fset in sets:
         for t in sorted(set(sheets.loc[sheets["fset"] == fset, "time"])):
             st = sheets[(sheets["fset"] == fset) & (sheets["time"] == t)]
             pr = protrusions[(protrusions["fset"] == fset) & (protrusions["time"] == t)]
-            cells = {k: [] for k in ("f", "s", "n", "L", "W", "N", "long", "corr")}
+            cells = {k: [] for k in ("f", "s", "n", "L", "W", "N", "long", "corr", "holes")}
             for sub in SUBSTRATES:
                 g = st[st["substrate"] == sub]
                 fg = pr[(pr["substrate"] == sub) & (pr["kind"] == "finger")]
@@ -62,8 +64,11 @@ def fingers_markdown(sheets: pd.DataFrame, protrusions: pd.DataFrame,
                     cells[key].append(_num(float(fg[col].median()) if len(fg) else None, fmt))
                 cells["long"].append(f"{int((fg['L'] >= LONG).sum())}/{len(fg)}")
                 cells["corr"].append(_num(float(g["velocity_corr_length"].mean()), ".0f"))
+                cells["holes"].append(_num(float(g["hole_pct"].mean()), ".1f")
+                                      if "hole_pct" in g else "-")
             check = "passes" if sanity(st, limits)["sane_fingers"] else "fails"
             lines.append(f"| {SET_NAMES.get(fset, fset)} | {t:g} | " +
-                         " | ".join(_per(cells[k]) for k in ("f", "s", "n", "L", "W", "N", "long", "corr"))
+                         " | ".join(_per(cells[k]) for k in ("f", "s", "n", "L", "W", "N", "long", "corr",
+                                                             "holes"))
                          + f" | {check} |")
     return "\n".join(lines)
