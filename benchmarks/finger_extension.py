@@ -12,7 +12,7 @@ variant study's time step (dt 2.5 min, border every 2 steps, density every 8); e
 seeds from the search range (10000 on, never the verdict seeds) for 16 h and is measured at 16 h:
 fingers by the finger measure (leadercells.measure.finger_run: L >= 2 d, W >= 2 d, N >= 5,
 L >= W), those of them with L >= 50 um (issue 32's bar), their L, W, N, the velocity correlation
-length, and the section-9 measurements whose means give claims 1-4's orders (leaders: 21 kPa
+length, the holes torn into the sheet (`hole_pct`), and the section-9 measurements whose means give claims 1-4's orders (leaders: 21 kPa
 highest; area: 33 kPa highest; radial and PIV velocity: 33 > 21 > 9.4 kPa; cells: 21 kPa
 highest) - by the means of a handful of seeds, not the claims' tests. Prints one row per setting
 and writes OUT/extension.csv (one row per run). A run that goes unstable is recorded as such.
@@ -167,7 +167,8 @@ def main():
     print(f"\nbase {args.base or 'Table 2'}, seeds {seeds}, {args.hours:g} h; per substrate (9.4, 21, 33 kPa), means over seeds")
     lines = ["| setting | sigma_c, l | fingers / sheet | of them L >= 50 um | spikes | lobes | "
              "finger L, W (um), N | corr. length (um) | area ratio | orders held (1-4, means) "
-             "| smallest z of claims 1-4 | unstable |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| smallest z of claims 1-4 | sheets with a hole (%) | unstable |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name in names:
         d = df[df["setting"] == name]
         ok = d[d["status"] == "ok"]
@@ -184,7 +185,8 @@ def main():
                      f"{per_sub('lobe_count', '{:.1f}')} | {lw} | "
                      f"{per_sub('velocity_corr_length', '{:.0f}')} | "
                      f"{per_sub('normalised_area')} | {orders(ok)} | "
-                     f"{', '.join(f'{z:.1f}' for z in order_z(ok).values())} | {bad} |")
+                     f"{', '.join(f'{z:.1f}' for z in order_z(ok).values())} | "
+                     f"{per_sub('holed', '{:.0%}', ok.assign(holed=ok['hole_pct'] > 0))} | {bad} |")
     print("\n".join(lines))
 
 

@@ -3,7 +3,7 @@
 # every substrate, corr_noise_sigma 400 um h^-3/2 and corr_noise_length 50 um
 # (tests/config/test_finger_extension.py holds it to exactly that). Chosen on search seeds only
 # (docs/morphology.md, "The extension"): benchmarks/finger_extension.py over Table 2 (seeds
-# 10500-10511) and over the calibrated set (10600-10611, 13 settings), then a race of five on 24
+# 10500-10511) and over the calibrated set (10600-10611, 10 settings), then a race of five on 24
 # new seeds (10612-10635) ranked by the finger search's objective (claims 1-4 held by a one-sided
 # z > 1.645 of the seeds' means first, fingers next): 400 / 50 over the calibrated set won, claims
 # 1, 2 and 4 held, claim 3 not (z -1.1), 1.00 / 1.33 / 1.54 fingers per sheet, L 102 um. Over
