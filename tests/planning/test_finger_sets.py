@@ -89,7 +89,7 @@ def test_a_bad_overlay_is_refused_naming_the_set_and_the_value(config, tmp_path)
         path.write_text(yaml.safe_dump(data))
         with pytest.raises(ConfigError, match=match):
             F.finger_settings(with_fingers(config, sets={"o": {"overlay": str(path)}}))
-    refused({"analysis": {}}, r"fingers\.sets\.o\.overlay: .* expected a mapping of substrates")
+    refused({"analysis": {}}, r"fingers\.sets\.o\.overlay \(.*o\.yaml\)\.analysis: unknown key \(allowed: substrates, model")
     refused({"substrates": {"1kPa": {"Fmax": 1.0}}}, r"substrates\.1kPa: not a substrate")
     refused({"model": {"Fmx": 1.0}}, r"fingers\.sets\.o: Fmx: not a model parameter")
     refused({"model": {"Fmax": "a lot"}}, r"fingers\.sets\.o \(9\.4kPa\): .*Fmax")

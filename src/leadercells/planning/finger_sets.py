@@ -27,6 +27,7 @@ import re
 from collections.abc import Mapping
 
 from ..config.checks import describe
+from ..config.overlays import read_overlay
 from ..config.parameter_sets import parameter_set
 from ..config.params import MODEL_KEYS, ConfigError, resolve_params
 from .seeds import check_held_out, verdict_ranges
@@ -127,23 +128,10 @@ def overlay_files(config: Mapping, name: str, calibrated: str = CALIBRATED) -> l
 
 
 def _read_overlay(path, where: str) -> dict:
-    import yaml
-
-    if not isinstance(path, str) or not path:
-        raise ConfigError(f"{where}.overlay: expected the path of a config overlay file, got "
-                          f"{describe(path)}")
-    try:
-        with open(path) as fh:
-            data = yaml.safe_load(fh)
-    except OSError as err:
-        raise ConfigError(f"{where}.overlay: cannot read {path}: {err.strerror}") from None
-    if not isinstance(data, Mapping) or not data or set(data) - set(OVERLAY_KEYS):
-        got = sorted(data) if isinstance(data, Mapping) else describe(data)
-        raise ConfigError(f"{where}.overlay: {path}: expected a mapping of "
-                          f"{', '.join(OVERLAY_KEYS)}, got {got}")
-    return {"model": dict(data.get("model") or {}),
-            "substrates": {s: dict(v or {}) for s, v in (data.get("substrates") or {}).items()},
-            "experiments": {e: dict(b or {}) for e, b in (data.get("experiments") or {}).items()}}
+    """model:, substrates: and experiments: of a set's overlay (``config.overlays.read_overlay``),
+    ConfigError naming `where`.overlay."""
+    data = read_overlay(path, f"{where}.overlay", allowed=OVERLAY_KEYS, required=())
+    return {k: data[k] for k in ("model", "substrates", "experiments")}
 
 
 def set_overlay(config: Mapping, name: str, sets: Mapping | None = None,

@@ -80,7 +80,7 @@ def _base_substrates(config: Mapping) -> dict:
     path = _block(config).get("base")
     if path is None:
         return {}
-    subs = substrate_overlay(path, f"finger_search.base ({path})")
+    subs = substrate_overlay(path, "finger_search.base")
     return {str(s): dict(v or {}) for s, v in subs.items()}
 
 

@@ -245,7 +245,7 @@ def test_a_start_overlay_starts_the_first_stage_after_table2(config, tmp_path):
                                           r"calibration.parameters.Fmax.factor"):
         cal_validation.validate_calibration(cfg)
     cfg["calibration"]["start"] = str(tmp_path / "missing.yaml")
-    with pytest.raises(ConfigError, match="calibration.start .*cannot read it"):
+    with pytest.raises(ConfigError, match=r"calibration.start: cannot read .*missing\.yaml: No such file"):
         cal_validation.validate_calibration(cfg)
 
 

@@ -23,11 +23,11 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from ...claims import margins as mg
 from ...claims.definitions import PARTS
 from ...config.checks import describe
+from ...config.overlays import read_overlay
 from ...config.params import ConfigError
 from ...planning.experiments import run_stream, substrates_of
 from ...planning.seeds import study_seeds
@@ -181,16 +181,9 @@ def evaluate_trial(config: Mapping, x: Mapping[str, float], processes: int = 1, 
 
 def substrate_overlay(path: str, where: str) -> Mapping:
     """The `substrates: {substrate: {parameter: value}}` mapping of the YAML overlay at ``path``
-    (as config/calibrated.yaml); ConfigError naming ``where`` if it does not read or has none."""
-    try:
-        with open(path) as fh:
-            doc = yaml.safe_load(fh) or {}
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"{where}: cannot read it ({exc})") from None
-    subs = doc.get("substrates") if isinstance(doc, Mapping) else None
-    if not isinstance(subs, Mapping):
-        raise ConfigError(f"{where}: expected a mapping substrates: {{substrate: {{parameter: value}}}}")
-    return subs
+    (as config/calibrated.yaml; ``config.overlays.read_overlay``, any other key let be);
+    ConfigError naming ``where`` if it does not read or has none."""
+    return read_overlay(path, where, allowed=None)["substrates"]
 
 
 def start_point(config: Mapping) -> dict:
@@ -203,10 +196,8 @@ def start_point(config: Mapping) -> dict:
     path = calibration_block(config).get("start")
     if path is None:
         return {d.name: 0.0 for d in dims}
+    subs = substrate_overlay(path, "calibration.start")
     where = f"calibration.start ({path})"
-    if not isinstance(path, str) or not path:
-        raise ConfigError(f"calibration.start: expected the path of a YAML overlay, got {describe(path)}")
-    subs = substrate_overlay(path, where)
     out = {}
     for d in dims:
         value = (subs.get(d.substrate) or {}).get(d.parameter)

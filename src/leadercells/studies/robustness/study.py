@@ -32,7 +32,7 @@ import copy
 from collections.abc import Mapping
 from pathlib import Path
 
-from ...config.checks import check_keys, describe
+from ...config.checks import check_keys
 from ...config.params import ConfigError
 from ...planning.schema import check_block
 from ...planning.seeds import study_seeds
@@ -64,38 +64,26 @@ def robustness_studies(config: Mapping) -> list[str]:
 
 
 def load_overlay(config: Mapping, name: str) -> dict:
-    """The overlay file of `robustness.overlays.<name>` (yaml.safe_load), checked: only
-    `substrates:` (known substrates, model values that resolve) and `experiments:` (only
-    `set:`); ConfigError naming the key and the file."""
-    import yaml
-
+    """The overlay file of `robustness.overlays.<name>` (``config.overlays.read_overlay``),
+    checked: only `substrates:` (known substrates, model values that resolve) and `experiments:`
+    (only `set:`); ConfigError naming the key and the file."""
+    from ...config.overlays import read_overlay
     from ...config.params import resolve_params
 
     path = (robustness_settings(config).get("overlays") or {})[name]
     where = f"robustness.overlays.{name}"
-    if not isinstance(path, str) or not path:
-        raise ConfigError(f"{where}: expected the path of a config overlay file, got {describe(path)}")
-    try:
-        with open(path) as f:
-            data = yaml.safe_load(f)
-    except OSError as err:
-        raise ConfigError(f"{where}: cannot read {path}: {err.strerror}") from None
-    if not isinstance(data, Mapping):
-        raise ConfigError(f"{where}: {path} holds {describe(data)}, expected a mapping")
-    check_keys(data, f"{where} ({path})", ("substrates", "experiments"), ("substrates",))
-    subs = data["substrates"] or {}
-    for sub, values in subs.items():
+    data = read_overlay(path, where, allowed=("substrates", "experiments"))
+    for sub, values in data["substrates"].items():
         if sub not in (config.get("substrates") or {}):
             raise ConfigError(f"{where} ({path}): substrates.{sub}: not a substrate of the config")
         try:
-            resolve_params(config, sub, dict(values or {}))
+            resolve_params(config, sub, values)
         except ConfigError as err:
             raise ConfigError(f"{where} ({path}): substrates.{sub}: {err}") from None
-    for exp, block in (data.get("experiments") or {}).items():
+    for exp, block in data["experiments"].items():
         # an experiment the config does not have is no error: the study has nothing of it to run
         check_keys(block, f"{where} ({path}): experiments.{exp}", ("set",))
-    return {"substrates": {s: dict(v or {}) for s, v in subs.items()},
-            "experiments": {e: dict(b) for e, b in (data.get("experiments") or {}).items()}}
+    return {"substrates": data["substrates"], "experiments": data["experiments"]}
 
 
 def robustness_settings(config: Mapping) -> dict:
