@@ -79,18 +79,6 @@ def _curse(curse):
                           sorted(int(n) for n in curse["n_new"].unique()))
 
 
-def _final(t, config):
-    """The shipped set's final held-out look: every claim part of claims 1-6."""
-    from ..claims.definitions import PARTS
-
-    loss = ((config or {}).get("calibration") or {}).get("loss") or {}
-    names = ("substrates", "fmax", "fcable")
-    if str(t[0]["seeds"].iloc[0]) == "1000-1023":      # not the final look: heldout-calibrated's
-        return None
-    return heldout_final_markdown(t[0], dict(zip(names, t[1:4])), list(PARTS),
-                                  float(loss.get("tolerance", 1.0)), float(loss.get("alpha", 0.05)))
-
-
 def _parts(t, config):
     """A robustness overlay's look (any seeds): each claim's verdicts and each claim part of
     claims 1-6 with its one-sided bound, read with the calibration's tolerance and alpha."""
@@ -100,6 +88,12 @@ def _parts(t, config):
     names = ("substrates", "fmax", "fcable")
     return heldout_final_markdown(t[0], dict(zip(names, t[1:4])), list(PARTS),
                                   float(loss.get("tolerance", 1.0)), float(loss.get("alpha", 0.05)))
+
+
+def _final(t, config):
+    """The shipped set's final held-out look (``_parts``); None for a look at 1000-1023, which
+    is heldout-calibrated's."""
+    return None if str(t[0]["seeds"].iloc[0]) == "1000-1023" else _parts(t, config)
 
 
 def _heldout(t, config):

@@ -42,9 +42,8 @@ def fingers_markdown(sheets: pd.DataFrame, protrusions: pd.DataFrame,
     on every substrate; limits: config values over the defaults). The header names the sheets
     per substrate (seeds)."""
     sets = list(sets) if sets is not None else list(dict.fromkeys(sheets["fset"]))
-    n = sheets.groupby(["fset", "substrate", "time"]).size()
-    seeds = sorted(set(int(v) for v in n.values))
-    lines = [f"Sheets per set, substrate and frame: {', '.join(map(str, seeds))}.", "",
+    counts = sorted(set(int(v) for v in sheets.groupby(["fset", "substrate", "time"]).size()))
+    lines = [f"Sheets per set, substrate and frame: {', '.join(map(str, counts))}.", "",
              "| set | t (h) | fingers / sheet | spikes / sheet | `n_fingers` (spikes >20 um) | "
              "L median (um) | W median (um) | N median | fingers with L >= 50 um | "
              "corr. length (um) | holes (% of area) | fingers check |",

@@ -80,8 +80,7 @@ def _base_substrates(config: Mapping) -> dict:
     path = _block(config).get("base")
     if path is None:
         return {}
-    subs = substrate_overlay(path, "finger_search.base")
-    return {str(s): dict(v or {}) for s, v in subs.items()}
+    return {str(s): v for s, v in substrate_overlay(path, "finger_search.base").items()}
 
 
 def arm_config(config: Mapping, arm: Mapping, objective: bool = True) -> dict:
